@@ -1,0 +1,43 @@
+// Per-frame statistics as JSON lines, merged with what an earlier run left.
+#include "pipeline/frame_stats.hpp"
+
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "pipeline/output_files.hpp"
+
+namespace meniscus::pipeline {
+
+std::string FrameStats::to_json_line() const {
+  nlohmann::ordered_json j;
+  j["frame"] = frame;
+  j["time"] = time;
+  j["substeps"] = substeps;
+  nlohmann::ordered_json mats = nlohmann::ordered_json::object();
+  for (const auto& m : materials) mats[m.name] = {{"triangles", m.triangles}, {"volume", m.volume}};
+  j["materials"] = mats;
+  nlohmann::ordered_json secs = nlohmann::ordered_json::object();
+  for (const auto& [stage, s] : seconds) secs[stage] = s;
+  j["seconds"] = secs;
+  return j.dump();
+}
+
+StatsLog::StatsLog(std::filesystem::path path) : path_(std::move(path)) {
+  std::ifstream in(path_);
+  std::string line;
+  while (std::getline(in, line)) {
+    const auto j = nlohmann::json::parse(line, nullptr, false);
+    if (j.is_object() && j.contains("frame") && j["frame"].is_number_integer()) {
+      lines_[j["frame"].get<int>()] = line;
+    }
+  }
+}
+
+void StatsLog::record(const FrameStats& stats) {
+  lines_[stats.frame] = stats.to_json_line();
+  std::string text;
+  for (const auto& [frame, line] : lines_) text += line + "\n";
+  write_file_atomic(path_, text);
+}
+
+}  // namespace meniscus::pipeline

@@ -1,0 +1,41 @@
+// stats.jsonl: one JSON object per frame (frame, time, per-material triangles and volume,
+// seconds per stage). Lines of frames that this run does not write are kept as they were.
+#pragma once
+
+#include <filesystem>
+#include <map>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace meniscus::pipeline {
+
+struct MaterialStats {
+  std::string name;
+  int triangles = 0;
+  double volume = 0.0;
+};
+
+struct FrameStats {
+  int frame = 0;
+  double time = 0.0;
+  int substeps = 0;
+  std::vector<MaterialStats> materials;
+  std::vector<std::pair<std::string, double>> seconds;  ///< stage name -> seconds, in stage order
+
+  std::string to_json_line() const;
+};
+
+class StatsLog {
+ public:
+  /// Reads an existing stats.jsonl at `path`, if any, so its other frames survive.
+  explicit StatsLog(std::filesystem::path path);
+  /// Replaces the line of this frame and rewrites the file atomically, sorted by frame.
+  void record(const FrameStats& stats);
+
+ private:
+  std::filesystem::path path_;
+  std::map<int, std::string> lines_;
+};
+
+}  // namespace meniscus::pipeline

@@ -1,0 +1,157 @@
+// Body meshes (icosphere, box, layer, mesh file) and exact carving of nested bodies.
+#include "pipeline/initial_surfaces.hpp"
+
+#include <functional>
+
+#include "pipeline/input_error.hpp"
+#include "pipeline/mesh_io.hpp"
+#include "tracker/mesh_validate.hpp"
+#include "tracker/primitive_meshes.hpp"
+#include "tracker/winding_number.hpp"
+
+namespace meniscus::pipeline {
+namespace {
+
+using tracker::SurfaceMesh;
+
+struct Body {
+  const BodyDesc* desc;
+  const MaterialDesc* material;
+  SurfaceMesh mesh;                       // outward surface, labelled with the material id
+  std::function<bool(const Vec3&)> inside;
+  Aabb bounds;
+  std::vector<int> shells;  // bodies carved out of this one
+  bool alive = true;
+};
+
+enum class Relation { disjoint, inside, contains, partial };
+
+// Where body n stands relative to body e, from each one's vertices tested against the other's
+// shape. Exact for convex shapes; for meshes from files it is as good as their sampling.
+Relation relate(const Body& n, const Body& e) {
+  if (!n.bounds.overlaps(e.bounds)) return Relation::disjoint;
+  size_t n_in = 0, e_in = 0;
+  for (const Vec3& p : n.mesh.positions()) n_in += e.inside(p);
+  for (const Vec3& p : e.mesh.positions()) e_in += n.inside(p);
+  const size_t nn = n.mesh.positions().size(), ne = e.mesh.positions().size();
+  if (n_in == nn && e_in == 0) return Relation::inside;
+  if (e_in == ne && n_in == 0) return Relation::contains;
+  if (n_in == 0 && e_in == 0) return Relation::disjoint;
+  return Relation::partial;
+}
+
+}  // namespace
+
+InitialSurfaces build_initial_surfaces(const SceneDesc& scene) {
+  Diagnostics diag(scene.source.empty() ? scene.name : scene.source.string());
+  InitialSurfaces out;
+  std::vector<Body> bodies;
+  const Aabb& dom = scene.domain;
+  for (const BodyDesc& d : scene.bodies) {
+    const MaterialDesc& mat = scene.materials.at(d.material);
+    const double edge = d.edge_length > 0 ? d.edge_length : scene.h();
+    Body b{&d, &mat, {}, {}, {}, {}, true};
+    switch (d.shape) {
+      case BodyShape::sphere: {
+        b.mesh = tracker::make_icosphere(d.center, d.radius, edge, mat.id);
+        const Vec3 c = d.center;
+        const double r2 = d.radius * d.radius;
+        b.inside = [c, r2](const Vec3& p) { return (p - c).squaredNorm() < r2; };
+        break;
+      }
+      case BodyShape::box:
+      case BodyShape::layer: {
+        const Vec3 lo = d.shape == BodyShape::box ? d.min : dom.min;
+        const Vec3 hi = d.shape == BodyShape::box ? d.max : Vec3(dom.max.x(), d.height, dom.max.z());
+        b.mesh = tracker::make_box(lo, hi, edge, mat.id);
+        b.inside = [lo, hi](const Vec3& p) {
+          return (p.array() > lo.array()).all() && (p.array() < hi.array()).all();
+        };
+        break;
+      }
+      case BodyShape::mesh: {
+        try {
+          b.mesh = load_mesh_file(d.file, mat.id);
+        } catch (const InputError& e) {
+          diag.error(d.pointer + "/file", e.messages().front());
+          continue;
+        }
+        for (Vec3& p : b.mesh.mutable_positions()) p = d.scale * p + d.translate;
+        const auto report = tracker::validate(b.mesh);
+        const auto* r = report.find(mat.id);
+        if (r && r->volume < 0) {  // inward-facing file: turn it outward
+          SurfaceMesh flipped;
+          flipped.append(b.mesh, true);
+          b.mesh = std::move(flipped);
+        }
+        // Orientation is fixed above, so only the topology decides.
+        std::string defect = report.first_defect();
+        if (!defect.empty() && !defect.ends_with("is not positive")) {
+          diag.error(d.pointer + "/file", d.file.string() +
+                                              ": expected a closed manifold mesh, found " + defect);
+          continue;
+        }
+        const tracker::MaterialMesh mm = b.mesh.material_mesh(mat.id);
+        b.inside = [mm](const Vec3& p) { return tracker::winding_number(mm.positions, mm.triangles, p) > 0.5; };
+        break;
+      }
+    }
+    b.bounds = b.mesh.bounds();
+    const double tol = 1e-9 * dom.size().maxCoeff();
+    if ((b.bounds.min.array() < dom.min.array() - tol).any() ||
+        (b.bounds.max.array() > dom.max.array() + tol).any()) {
+      if (d.shape == BodyShape::mesh) {
+        diag.error(d.pointer, "the transformed mesh extends outside the domain; adjust scale or translate");
+        continue;
+      }
+    }
+    bodies.push_back(std::move(b));
+  }
+  diag.throw_if_any();
+
+  // Later bodies carve earlier ones; solids stand apart as static containers.
+  for (size_t i = 0; i < bodies.size(); ++i) {
+    Body& n = bodies[i];
+    if (n.material->kind == MaterialKind::solid) continue;
+    int owner = -1;
+    for (size_t j = 0; j < i; ++j) {
+      Body& e = bodies[j];
+      if (!e.alive || e.material->kind == MaterialKind::solid) continue;
+      const Relation rel = relate(n, e);
+      if (rel == Relation::contains) {
+        e.alive = false;
+      } else if (rel == Relation::inside) {
+        owner = static_cast<int>(j);
+      } else if (rel == Relation::partial) {
+        owner = -2 - static_cast<int>(j);
+      }
+    }
+    if (owner >= 0) {
+      Body& e = bodies[owner];
+      if (e.material == n.material) {
+        n.alive = false;  // already that material there
+      } else {
+        e.shells.push_back(static_cast<int>(i));
+      }
+    } else if (owner <= -2) {
+      out.warnings.push_back(n.desc->pointer + " overlaps " + bodies[-2 - owner].desc->pointer +
+                             " partly; the overlap is kept as it is until the topology pass resolves it");
+    }
+  }
+
+  for (const Body& b : bodies) {
+    if (!b.alive) continue;
+    if (b.material->kind == MaterialKind::solid) {
+      out.solids.push_back({b.desc->material, b.mesh.material_mesh(b.material->id)});
+      continue;
+    }
+    if (b.material->kind != MaterialKind::liquid) continue;  // air is the background medium
+    out.liquids.append(b.mesh);
+    for (int s : b.shells) {
+      if (bodies[s].alive) out.liquids.append(bodies[s].mesh, true, b.material->id);
+    }
+  }
+  return out;
+}
+
+}  // namespace meniscus::pipeline

@@ -1,0 +1,30 @@
+// Scene bodies -> the initial multi-material surface S and the static solid meshes.
+// Later bodies carve earlier ones: exactly where a body lies wholly inside another (the outer
+// material gains the inner body's surface, reversed, as an inner shell); partial overlaps are
+// reported and left for the tracker's topology pass.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "pipeline/scene_desc.hpp"
+#include "tracker/surface_mesh.hpp"
+
+namespace meniscus::pipeline {
+
+struct SolidMesh {
+  int material = 0;  ///< index into SceneDesc::materials
+  tracker::MaterialMesh mesh;
+};
+
+struct InitialSurfaces {
+  tracker::SurfaceMesh liquids;  ///< closed per-material meshes of every liquid, for the tracker
+  std::vector<SolidMesh> solids; ///< static containers and obstacles
+  std::vector<std::string> warnings;  ///< one line each, located by JSON pointer
+};
+
+/// Builds the bodies' meshes; mesh files that are missing, unreadable, open or outside the
+/// domain are reported together as one InputError.
+InitialSurfaces build_initial_surfaces(const SceneDesc& scene);
+
+}  // namespace meniscus::pipeline

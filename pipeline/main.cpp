@@ -1,0 +1,113 @@
+// meniscus: command-line entry point. Exit codes: 0 success, 2 bad input, 1 internal failure.
+#include <tbb/global_control.h>
+
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <iostream>
+#include <memory>
+#include <regex>
+
+#include "pipeline/initial_surfaces.hpp"
+#include "pipeline/input_error.hpp"
+#include "pipeline/memory_estimate.hpp"
+#include "pipeline/run_scene.hpp"
+#include "pipeline/scene_parse.hpp"
+#include "tracker/check.hpp"
+
+namespace {
+
+using namespace meniscus::pipeline;
+
+constexpr const char* kVersion = "0.1.0";
+
+void print_summary(const SceneDesc& s, const InitialSurfaces& init) {
+  std::printf("scene %s: domain [%g %g %g]-[%g %g %g], resolution %d (h = %g)\n", s.name.c_str(),
+              s.domain.min.x(), s.domain.min.y(), s.domain.min.z(), s.domain.max.x(),
+              s.domain.max.y(), s.domain.max.z(), s.resolution, s.h());
+  std::printf("  %zu materials:", s.materials.size());
+  for (const auto& m : s.materials) {
+    const char* kind = m.kind == MaterialKind::air ? "air" : m.kind == MaterialKind::solid ? "solid" : "liquid";
+    std::printf(" %s (%s, id %d)", m.name.c_str(), kind, m.id);
+  }
+  std::printf("\n  %zu bodies, %d liquid triangles, %zu solid meshes\n", s.bodies.size(),
+              init.liquids.triangle_count(), init.solids.size());
+  std::printf("  %d frames at %g fps; grids need about %.1f MiB\n", s.time.frames, s.time.fps,
+              estimate_grid_bytes(s.domain, s.resolution) / 1048576.0);
+  for (const auto& w : init.warnings) std::printf("  warning: %s\n", w.c_str());
+}
+
+bool parse_frame_range(const std::string& text, RunOptions& opt) {
+  std::smatch m;
+  if (std::regex_match(text, m, std::regex(R"((\d+)(?:-(\d+))?)"))) {
+    opt.first_frame = std::stoi(m[1]);
+    opt.last_frame = m[2].matched ? std::stoi(m[2]) : opt.first_frame;
+    return true;
+  }
+  return false;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "meniscus: multi-phase immiscible liquids, tracked with the semi-explicit surface tracker\n"
+      "(explicit meshes + regional level sets), rendered to PNG frames and exported as meshes.\n"
+      "Start with:  meniscus run scenes/default.json   (frames go to out/<scene-name>/)"};
+  app.set_version_flag("--version", kVersion);
+  app.require_subcommand(1);
+
+  RunOptions run_opt;
+  std::string scene_path, frames, out_dir;
+  int threads = 0;
+  auto* run = app.add_subcommand("run", "simulate a scene and write frames, meshes and stats");
+  run->add_option("SCENE", scene_path, "scene file (JSON, see scenes/SCHEMA.md)")->required();
+  run->add_option("-o,--output", out_dir, "output folder (default out/<scene-name>)");
+  run->add_option("--frames", frames, "frames to write, A-B inclusive or a single A (default all)");
+  run->add_option("--threads", threads, "worker threads (default: all cores)")->check(CLI::Range(1, 4096));
+  run->add_flag("--check", run_opt.check, "validate every mesh after each pass (slow)");
+  run->add_flag("-q,--quiet", run_opt.quiet, "no progress output");
+  run->add_flag("-v,--verbose", run_opt.verbose, "print each frame's statistics");
+
+  std::string validate_path;
+  auto* validate = app.add_subcommand("validate", "check a scene file and print a summary");
+  validate->add_option("SCENE", validate_path, "scene file")->required();
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? 0 : 2;
+  }
+
+  try {
+    if (*validate) {
+      const SceneDesc scene = load_scene(validate_path);
+      print_summary(scene, build_initial_surfaces(scene));
+      return 0;
+    }
+    if (run_opt.quiet && run_opt.verbose) throw InputError("-q and -v: expected at most one of them");
+    if (!frames.empty() && !parse_frame_range(frames, run_opt)) {
+      throw InputError("--frames " + frames + ": expected A-B or A, with frame numbers from 0");
+    }
+    std::unique_ptr<tbb::global_control> limit;
+    if (threads > 0) {
+      limit = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, threads);
+    }
+    run_opt.output_dir = out_dir;
+    const SceneDesc scene = load_scene(scene_path);
+    const RunResult r = run_scene(scene, run_opt);
+    if (!run_opt.quiet) {
+      std::fprintf(stderr, "wrote %d frames to %s\n", r.frames_written, r.output_dir.c_str());
+    }
+    return 0;
+  } catch (const InputError& e) {
+    for (const auto& line : e.messages()) std::fprintf(stderr, "error: %s\n", line.c_str());
+    return 2;
+  } catch (const meniscus::InvariantError& e) {
+    std::fprintf(stderr, "internal error: %s\n", e.what());
+    return 1;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return 1;
+  }
+}

@@ -1,0 +1,19 @@
+// Up-front memory estimate for a scene's grids, so an impossible resolution is rejected
+// before anything is allocated.
+#pragma once
+
+#include <cstdint>
+
+#include "tracker/vec.hpp"
+
+namespace meniscus::pipeline {
+
+/// Bytes the grids of a run at this domain and finest resolution may need at most: 128 bytes
+/// per cell of the 2h mesh/fluid level (velocities with their BFECC copies, pressure, solver
+/// vectors, material) plus 16 bytes per cell of the h level, as if the band filled it.
+std::uint64_t estimate_grid_bytes(const tracker::Aabb& domain, int resolution);
+
+/// Physical memory this process may use: MemAvailable from /proc/meminfo, else total RAM.
+std::uint64_t available_memory_bytes();
+
+}  // namespace meniscus::pipeline

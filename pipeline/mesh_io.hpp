@@ -1,0 +1,21 @@
+// Mesh files in and out through assimp (its headers stay in mesh_io.cpp): loading bodies from
+// OBJ/PLY/STL/glTF/..., and encoding per-material meshes as binary PLY.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "tracker/surface_mesh.hpp"
+
+namespace meniscus::pipeline {
+
+/// Loads every triangle of a mesh file as one mesh of material m, with identical vertices
+/// joined. Throws InputError "<file>: <reason>" when the file is missing or unreadable.
+tracker::SurfaceMesh load_mesh_file(const std::filesystem::path& file, tracker::MaterialId m);
+
+/// Binary little-endian PLY of one material's mesh (vertices and triangles).
+std::vector<std::uint8_t> encode_ply(const tracker::MaterialMesh& mesh);
+
+}  // namespace meniscus::pipeline

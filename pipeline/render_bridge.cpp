@@ -1,0 +1,52 @@
+// Conversion of tracker meshes (double) to render meshes (float) with scene materials.
+#include "pipeline/render_bridge.hpp"
+
+#include "tracker/check.hpp"
+
+namespace meniscus::pipeline {
+namespace {
+
+render::RenderMesh to_render_mesh(const tracker::MaterialMesh& m, int material) {
+  render::RenderMesh r;
+  r.material = material;
+  r.positions.reserve(m.positions.size());
+  for (const auto& p : m.positions) r.positions.push_back(p.cast<float>());
+  r.triangles.reserve(m.triangles.size());
+  for (const auto& t : m.triangles) {
+    r.triangles.push_back({static_cast<std::uint32_t>(t[0]), static_cast<std::uint32_t>(t[1]),
+                           static_cast<std::uint32_t>(t[2])});
+  }
+  return r;
+}
+
+}  // namespace
+
+int scene_material_of(const SceneDesc& scene, tracker::MaterialId id) {
+  for (size_t i = 0; i < scene.materials.size(); ++i) {
+    if (scene.materials[i].id == id && scene.materials[i].kind != MaterialKind::solid) {
+      return static_cast<int>(i);
+    }
+  }
+  MENISCUS_CHECK(false, "no scene material has tracker id " + std::to_string(id));
+}
+
+render::RenderScene to_render_scene(const SceneDesc& scene, const tracker::FrameSurfaces& frame,
+                                    const std::vector<SolidMesh>& solids) {
+  render::RenderScene r;
+  for (const auto& m : scene.materials) {
+    render::RenderMaterial rm;
+    rm.name = m.name;
+    rm.color = m.color.cast<float>();
+    rm.ior = static_cast<float>(m.ior);
+    r.materials.push_back(rm);
+  }
+  for (const auto& s : solids) r.meshes.push_back(to_render_mesh(s.mesh, s.material));
+  for (const auto& m : frame.materials) {
+    r.meshes.push_back(to_render_mesh(m, scene_material_of(scene, m.material)));
+  }
+  r.camera = scene.camera;
+  r.environment = scene.environment;
+  return r;
+}
+
+}  // namespace meniscus::pipeline

@@ -1,0 +1,134 @@
+// Frame loop of `meniscus run` (DESIGN.md "one frame, as data").
+#include "pipeline/run_scene.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <optional>
+
+#include "pipeline/frame_stats.hpp"
+#include "pipeline/initial_surfaces.hpp"
+#include "pipeline/input_error.hpp"
+#include "pipeline/mesh_io.hpp"
+#include "pipeline/output_files.hpp"
+#include "pipeline/progress.hpp"
+#include "pipeline/render_bridge.hpp"
+#include "pipeline/velocity_source.hpp"
+#include "render/preview.hpp"
+#include "tracker/check.hpp"
+#include "tracker/mesh_validate.hpp"
+#include "tracker/surface_tracker.hpp"
+
+namespace meniscus::pipeline {
+namespace fs = std::filesystem;
+
+namespace {
+
+class Stopwatch {
+ public:
+  double lap() {
+    const auto now = std::chrono::steady_clock::now();
+    const double s = std::chrono::duration<double>(now - last_).count();
+    last_ = now;
+    return s;
+  }
+
+ private:
+  std::chrono::steady_clock::time_point last_ = std::chrono::steady_clock::now();
+};
+
+void check_mesh(const tracker::SurfaceMesh& mesh, const std::string& when) {
+  const auto report = tracker::validate(mesh);
+  MENISCUS_CHECK(report.ok(), "--check after " + when + ": " + report.first_defect());
+}
+
+// Substeps for one frame: fixed, or enough that the fastest vertex moves at most cfl * h.
+int substeps_for_frame(const SceneDesc& scene, const tracker::SurfaceMesh& mesh,
+                       const tracker::VelocityField& u, double t) {
+  if (scene.time.cfl <= 0) return scene.time.substeps;
+  double vmax = 0.0;
+  for (const auto& p : mesh.positions()) vmax = std::max(vmax, u.at(p, t).norm());
+  const double travel = vmax / scene.time.fps;
+  const int n = static_cast<int>(std::ceil(travel / (scene.time.cfl * scene.h())));
+  return std::max(scene.time.substeps, n);
+}
+
+}  // namespace
+
+RunResult run_scene(const SceneDesc& scene, const RunOptions& opt) {
+  const int last_frame = opt.last_frame < 0 ? scene.time.frames - 1 : opt.last_frame;
+  if (opt.first_frame < 0 || opt.first_frame > last_frame || last_frame >= scene.time.frames) {
+    throw InputError("--frames " + std::to_string(opt.first_frame) + "-" + std::to_string(last_frame) +
+                     ": expected a range inside 0-" + std::to_string(scene.time.frames - 1));
+  }
+  RunResult result;
+  result.output_dir = opt.output_dir.empty() ? fs::path("out") / scene.name : opt.output_dir;
+  const fs::path out = result.output_dir;
+  prepare_output_folder(out);
+  if (scene.output.preview) prepare_output_folder(out / "preview");
+  if (scene.output.meshes) prepare_output_folder(out / "mesh");
+
+  Progress progress(last_frame - opt.first_frame + 1, opt.quiet);
+  InitialSurfaces init = build_initial_surfaces(scene);
+  for (const auto& w : init.warnings) progress.message("warning: " + w);
+  if (opt.check) check_mesh(init.liquids, "building the bodies");
+
+  tracker::SurfaceTracker tracker(std::move(init.liquids));
+  const auto velocity = make_velocity_field(scene);
+  std::optional<render::Preview> preview;
+  if (scene.output.preview) preview.emplace(scene.output.preview_options);
+  StatsLog stats(out / "stats.jsonl");
+
+  double t = 0.0;
+  int substeps = 0;
+  double advect_seconds = 0.0;
+  const double frame_dt = 1.0 / scene.time.fps;
+  for (int frame = 0; frame <= last_frame; ++frame) {
+    if (frame >= opt.first_frame) {
+      Stopwatch watch;
+      FrameStats st;
+      st.frame = frame;
+      st.time = t;
+      st.substeps = substeps;
+      const tracker::FrameSurfaces surfaces = tracker.extract();
+      for (const auto& m : surfaces.materials) {
+        st.materials.push_back({scene.materials[scene_material_of(scene, m.material)].name,
+                                static_cast<int>(m.triangles.size()),
+                                tracker::enclosed_volume(m.positions, m.triangles)});
+      }
+      st.seconds.emplace_back("advect", advect_seconds);
+      watch.lap();
+      if (preview) {
+        const auto image = preview->render(to_render_scene(scene, surfaces, init.solids));
+        write_file_atomic(out / "preview" / frame_file_name("frame_", frame, ".png"),
+                          render::encode_png(image));
+        st.seconds.emplace_back("preview", watch.lap());
+      }
+      if (scene.output.meshes) {
+        for (const auto& m : surfaces.materials) {
+          const std::string& name = scene.materials[scene_material_of(scene, m.material)].name;
+          write_file_atomic(out / "mesh" / frame_file_name(name + "_", frame, ".ply"), encode_ply(m));
+        }
+        st.seconds.emplace_back("export", watch.lap());
+      }
+      stats.record(st);
+      ++result.frames_written;
+      progress.update(result.frames_written, frame);
+      if (opt.verbose) progress.message(st.to_json_line());
+    }
+    if (frame == last_frame) break;
+    // Advance one frame interval.
+    Stopwatch watch;
+    substeps = substeps_for_frame(scene, tracker.mesh(), *velocity, t);
+    const double dt = frame_dt / substeps;
+    for (int s = 0; s < substeps; ++s) {
+      tracker.advance(*velocity, t, dt);
+      t = (frame + double(s + 1) / substeps) * frame_dt;
+    }
+    advect_seconds = watch.lap();
+    if (opt.check) check_mesh(tracker.mesh(), "advection to frame " + std::to_string(frame + 1));
+  }
+  progress.finish();
+  return result;
+}
+
+}  // namespace meniscus::pipeline

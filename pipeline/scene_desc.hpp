@@ -1,0 +1,90 @@
+// A validated scene file as plain structs (scene file v1, documented in scenes/SCHEMA.md).
+// Every field has been checked by parse_scene; builders can trust it.
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "render/preview.hpp"
+#include "render/render_scene.hpp"
+#include "tracker/fluid/analytic_fields.hpp"
+#include "tracker/surface_mesh.hpp"
+
+namespace meniscus::pipeline {
+
+using tracker::Aabb;
+using tracker::MaterialId;
+using tracker::Vec3;
+
+enum class MaterialKind { liquid, air, solid };
+
+struct MaterialDesc {
+  std::string name;
+  MaterialKind kind = MaterialKind::liquid;
+  double density = 1000.0;  ///< kg/m^3
+  Vec3 color{0.3, 0.5, 0.9};
+  double ior = 1.33;
+  MaterialId id = tracker::kAir;  ///< tracker id: 0 solid, 1 air, 2.. liquids in file order
+};
+
+enum class BodyShape { sphere, box, layer, mesh };
+enum class Representation { mesh, rls };
+
+struct BodyDesc {
+  std::string pointer;  ///< where it came from, e.g. "/bodies/2", for later messages
+  BodyShape shape = BodyShape::sphere;
+  int material = 0;  ///< index into SceneDesc::materials
+  Representation representation = Representation::mesh;
+  Vec3 center = Vec3::Zero();  ///< sphere
+  double radius = 0.0;         ///< sphere
+  Vec3 min = Vec3::Zero(), max = Vec3::Zero();  ///< box
+  double height = 0.0;                          ///< layer: fill of the domain below this y
+  std::filesystem::path file;                   ///< mesh, resolved against the scene's folder
+  double scale = 1.0;                           ///< mesh
+  Vec3 translate = Vec3::Zero();                ///< mesh
+  double edge_length = 0.0;  ///< target triangle edge; 0 means the grid spacing h
+};
+
+enum class VelocityType { rotation, enright, curl_noise };
+
+struct VelocityDesc {
+  VelocityType type = VelocityType::curl_noise;
+  Vec3 center{0.5, 0.5, 0.5};  ///< rotation
+  Vec3 axis{0.0, 1.0, 0.0};    ///< rotation
+  double period = 1.0;         ///< rotation: one turn; enright: T
+  fluid::CurlNoiseOptions curl_noise;
+};
+
+struct TimeDesc {
+  double fps = 24.0;
+  int frames = 48;
+  int substeps = 1;   ///< fixed substeps per frame (when cfl == 0)
+  double cfl = 0.0;   ///< > 0: substeps so that no vertex moves more than cfl * h per substep
+};
+
+struct OutputDesc {
+  bool preview = true;
+  bool meshes = true;
+  render::PreviewOptions preview_options;
+};
+
+struct SceneDesc {
+  std::string name;
+  std::filesystem::path source;  ///< the scene file
+  Aabb domain;
+  int resolution = 64;  ///< effective resolution of the finest grid level, longest axis
+  std::vector<MaterialDesc> materials;
+  std::vector<BodyDesc> bodies;
+  VelocityDesc velocity;
+  TimeDesc time;
+  render::Camera camera;
+  render::Environment environment;
+  OutputDesc output;
+
+  /// Grid spacing h of the finest level.
+  double h() const { return domain.size().maxCoeff() / resolution; }
+  const MaterialDesc* find_material(const std::string& name) const;
+};
+
+}  // namespace meniscus::pipeline

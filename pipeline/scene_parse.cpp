@@ -1,0 +1,325 @@
+// Scene file v1 parser and validator. Keys map one to one onto SceneDesc and the Options
+// structs it carries; scenes/SCHEMA.md documents each with its type, default and range.
+#include "pipeline/scene_parse.hpp"
+
+#include <cmath>
+#include <fstream>
+#include <regex>
+#include <sstream>
+
+#include "pipeline/json_reader.hpp"
+#include "pipeline/memory_estimate.hpp"
+
+namespace meniscus::pipeline {
+namespace {
+
+constexpr int kMinResolution = 8;
+constexpr int kMaxResolution = 8192;
+
+Range unit_interval() { return {0.0, 1.0, false}; }
+
+std::string gib(std::uint64_t bytes) {
+  std::ostringstream s;
+  s.precision(3);
+  s << bytes / double(1ull << 30) << " GiB";
+  return s.str();
+}
+
+std::vector<std::string> material_names(const SceneDesc& s) {
+  std::vector<std::string> out;
+  for (const auto& m : s.materials) out.push_back(m.name);
+  return out;
+}
+
+void parse_materials(ObjectReader& top, SceneDesc& scene, Diagnostics& diag) {
+  const Json* arr = top.array("materials");
+  if (!arr) {
+    if (!top.has("materials")) top.error("materials", "missing; expected an array of materials");
+    return;
+  }
+  int next_liquid = tracker::kFirstLiquid;
+  bool have_air = false;
+  for (size_t i = 0; i < arr->size(); ++i) {
+    ObjectReader r(&(*arr)[i], top.pointer_of("materials") + "/" + std::to_string(i), diag);
+    if (!r.valid()) continue;
+    MaterialDesc m;
+    m.name = r.required_string("name").value_or("");
+    const std::string kind = r.choice("kind", {"liquid", "air", "solid"}, "liquid");
+    m.kind = kind == "air" ? MaterialKind::air : kind == "solid" ? MaterialKind::solid : MaterialKind::liquid;
+    const double default_density = m.kind == MaterialKind::air ? 1.2 : m.kind == MaterialKind::solid ? 2500.0 : 1000.0;
+    m.density = r.number("density", default_density, positive());
+    m.color = r.vec3("color", m.color, unit_interval());
+    m.ior = r.number("ior", m.kind == MaterialKind::air ? 1.0 : 1.33, {1.0, 4.0, false});
+    r.finish();
+    if (!m.name.empty() && scene.find_material(m.name)) {
+      r.error("name", "duplicate material name \"" + m.name + "\"");
+    }
+    if (m.kind == MaterialKind::air) {
+      if (have_air) r.error("kind", "a second air material; a scene has at most one");
+      have_air = true;
+      m.id = tracker::kAir;
+    } else if (m.kind == MaterialKind::solid) {
+      m.id = tracker::kSolid;
+    } else {
+      m.id = next_liquid++;
+    }
+    scene.materials.push_back(m);
+  }
+  if (next_liquid == tracker::kFirstLiquid && !arr->empty()) {
+    top.error("materials", "no liquid material; expected at least one of kind \"liquid\"");
+  }
+  if (!have_air) {
+    MaterialDesc air;
+    air.name = "air";
+    air.kind = MaterialKind::air;
+    air.density = 1.2;
+    air.ior = 1.0;
+    air.id = tracker::kAir;
+    if (!scene.find_material("air")) scene.materials.push_back(air);
+  }
+}
+
+void check_inside_domain(ObjectReader& r, const std::string& key, const Aabb& box, const Aabb& domain) {
+  if (domain.empty() || box.empty()) return;
+  const double tol = 1e-9 * domain.size().maxCoeff();
+  if ((box.min.array() < domain.min.array() - tol).any() || (box.max.array() > domain.max.array() + tol).any()) {
+    r.error(key, "body extends outside the domain; expected it to fit inside domain min/max");
+  }
+}
+
+void parse_bodies(ObjectReader& top, SceneDesc& scene, Diagnostics& diag, const std::filesystem::path& base) {
+  const Json* arr = top.array("bodies");
+  if (!arr) {
+    if (!top.has("bodies")) top.error("bodies", "missing; expected an array of bodies");
+    return;
+  }
+  for (size_t i = 0; i < arr->size(); ++i) {
+    const std::string ptr = top.pointer_of("bodies") + "/" + std::to_string(i);
+    ObjectReader r(&(*arr)[i], ptr, diag);
+    if (!r.valid()) continue;
+    BodyDesc b;
+    b.pointer = ptr;
+    const auto shape = r.required_choice("shape", {"sphere", "box", "layer", "mesh"});
+    if (auto name = r.required_string("material")) {
+      const MaterialDesc* m = scene.find_material(*name);
+      if (!m) {
+        const std::string guess = suggest(*name, material_names(scene));
+        r.error("material", "unknown material \"" + *name + "\"" +
+                                (guess.empty() ? "" : "; did you mean \"" + guess + "\"?"));
+      } else {
+        b.material = static_cast<int>(m - scene.materials.data());
+      }
+    }
+    if (r.choice("representation", {"mesh", "rls"}, "mesh") == "rls") {
+      r.error("representation",
+              "\"rls\" needs the regional level sets, which this build does not have yet; "
+              "use \"mesh\"");
+    }
+    b.edge_length = r.number("edge_length", 0.0, non_negative());
+    Aabb bounds;
+    if (shape == "sphere") {
+      b.shape = BodyShape::sphere;
+      b.center = r.required_vec3("center").value_or(Vec3::Zero());
+      b.radius = r.required_number("radius", positive()).value_or(0.0);
+      if (b.radius > 0) {
+        bounds.extend(b.center - Vec3::Constant(b.radius));
+        bounds.extend(b.center + Vec3::Constant(b.radius));
+      }
+    } else if (shape == "box") {
+      b.shape = BodyShape::box;
+      auto lo = r.required_vec3("min"), hi = r.required_vec3("max");
+      if (lo && hi) {
+        if (((*hi - *lo).array() <= 0).any()) {
+          r.error("max", "expected max > min on every axis");
+        } else {
+          b.min = *lo, b.max = *hi;
+          bounds.extend(b.min), bounds.extend(b.max);
+        }
+      }
+    } else if (shape == "layer") {
+      b.shape = BodyShape::layer;
+      if (auto y = r.required_number("height")) {
+        if (!scene.domain.empty() && !(*y > scene.domain.min.y() && *y <= scene.domain.max.y())) {
+          r.error("height", "expected a height inside the domain, in (" +
+                                std::to_string(scene.domain.min.y()) + ", " +
+                                std::to_string(scene.domain.max.y()) + "]");
+        }
+        b.height = *y;
+      }
+    } else if (shape == "mesh") {
+      b.shape = BodyShape::mesh;
+      if (auto f = r.required_string("file")) b.file = (base / *f).lexically_normal();
+      b.scale = r.number("scale", 1.0, positive());
+      b.translate = r.vec3("translate", Vec3::Zero());
+    }
+    r.finish();
+    check_inside_domain(r, shape == "box" ? "max" : "center", bounds, scene.domain);
+    scene.bodies.push_back(b);
+  }
+  if (arr->empty()) top.error("bodies", "empty; expected at least one body");
+}
+
+void parse_velocity(ObjectReader& top, SceneDesc& scene) {
+  ObjectReader r = top.object("velocity");
+  if (!r.valid()) {
+    if (!top.has("velocity")) top.error("velocity", "missing; expected an object with a \"type\"");
+    return;
+  }
+  VelocityDesc& v = scene.velocity;
+  const auto type = r.required_choice("type", {"rotation", "enright", "curl_noise", "fluid"});
+  const Vec3 c = scene.domain.empty() ? Vec3::Zero() : scene.domain.center();
+  if (type == "rotation") {
+    v.type = VelocityType::rotation;
+    v.center = r.vec3("center", c);
+    v.axis = r.vec3("axis", Vec3(0, 1, 0));
+    if (v.axis.norm() == 0) r.error("axis", "expected a non-zero axis");
+    v.period = r.number("period", 1.0, positive());
+  } else if (type == "enright") {
+    v.type = VelocityType::enright;
+    v.period = r.number("period", 3.0, positive());
+  } else if (type == "curl_noise") {
+    v.type = VelocityType::curl_noise;
+    auto& o = v.curl_noise;
+    o.seed = static_cast<std::uint64_t>(r.integer("seed", 1, 0, std::numeric_limits<int>::max()));
+    o.scale = r.number("scale", o.scale, positive());
+    o.amplitude = r.number("amplitude", o.amplitude, non_negative());
+    o.modes = r.integer("modes", o.modes, 1, 1024);
+    o.boundary_width = r.number("boundary_width", o.boundary_width, positive());
+    o.time_frequency = r.number("time_frequency", o.time_frequency, non_negative());
+  } else if (type == "fluid") {
+    r.error("type", "\"fluid\" needs the multi-phase fluid solver, which this build does not have "
+                    "yet; use \"rotation\", \"enright\" or \"curl_noise\"");
+  }
+  r.finish();
+}
+
+void parse_time(ObjectReader& top, SceneDesc& scene) {
+  ObjectReader r = top.object("time");
+  TimeDesc& t = scene.time;
+  t.fps = r.number("fps", t.fps, {0.0, 10000.0, true});
+  t.frames = r.integer("frames", t.frames, 1, 1000000);
+  t.substeps = r.integer("substeps", t.substeps, 1, 100000);
+  t.cfl = r.number("cfl", 0.0, non_negative());
+  r.finish();
+}
+
+void parse_camera(ObjectReader& top, SceneDesc& scene) {
+  render::Camera& c = scene.camera;
+  if (!scene.domain.empty()) {
+    const Vec3 mid = scene.domain.center(), size = scene.domain.size();
+    c.look_at = mid.cast<float>();
+    c.position = (mid + Vec3(0.0, 0.45 * size.y(), 2.2 * size.maxCoeff())).cast<float>();
+  }
+  ObjectReader r = top.object("camera");
+  c.position = r.vec3("position", c.position.cast<double>()).cast<float>();
+  c.look_at = r.vec3("look_at", c.look_at.cast<double>()).cast<float>();
+  c.up = r.vec3("up", c.up.cast<double>()).cast<float>();
+  c.fov_deg = static_cast<float>(r.number("fov", c.fov_deg, {0.0, 179.0, true}));
+  r.finish();
+  const render::Vec3f f = c.look_at - c.position;
+  if (f.norm() == 0.0f) {
+    top.error("camera", "position and look_at coincide; expected distinct points");
+  } else if (c.up.norm() == 0.0f || f.normalized().cross(c.up.normalized()).norm() < 1e-4f) {
+    top.error("camera", "up is zero or parallel to the view direction; expected another up");
+  }
+}
+
+void parse_environment(ObjectReader& top, SceneDesc& scene) {
+  ObjectReader r = top.object("environment");
+  auto& e = scene.environment;
+  e.background = r.vec3("background", e.background.cast<double>(), unit_interval()).cast<float>();
+  e.light_direction = r.vec3("light_direction", e.light_direction.cast<double>()).cast<float>();
+  if (e.light_direction.norm() == 0.0f) r.error("light_direction", "expected a non-zero direction");
+  r.finish();
+}
+
+void parse_output(ObjectReader& top, SceneDesc& scene) {
+  ObjectReader r = top.object("output");
+  OutputDesc& o = scene.output;
+  o.preview = r.boolean("preview", o.preview);
+  o.meshes = r.boolean("meshes", o.meshes);
+  if (auto size = r.numbers("image_size", 2, {16.0, 8192.0, false})) {
+    if ((*size)[0] != std::floor((*size)[0]) || (*size)[1] != std::floor((*size)[1])) {
+      r.error("image_size", "expected two integers [width, height]");
+    } else {
+      o.preview_options.width = static_cast<int>((*size)[0]);
+      o.preview_options.height = static_cast<int>((*size)[1]);
+    }
+  }
+  o.preview_options.samples = r.integer("samples", o.preview_options.samples, 1, 16);
+  o.preview_options.wireframe = r.boolean("wireframe", o.preview_options.wireframe);
+  r.finish();
+}
+
+}  // namespace
+
+const MaterialDesc* SceneDesc::find_material(const std::string& n) const {
+  for (const auto& m : materials) {
+    if (m.name == n) return &m;
+  }
+  return nullptr;
+}
+
+SceneDesc parse_scene(const std::string& text, const std::string& source,
+                      const std::filesystem::path& base_dir) {
+  const Json json = parse_json_text(text, source);
+  Diagnostics diag(source);
+  SceneDesc scene;
+  ObjectReader top(&json, "", diag);
+  if (!top.valid()) diag.throw_if_any();
+
+  top.integer("version", 1, 1, 1);
+  if (auto name = top.required_string("name")) {
+    if (!std::regex_match(*name, std::regex("[A-Za-z0-9_.-]+")) || *name == "." || *name == "..") {
+      top.error("name", "expected letters, digits, '_', '-' or '.', since it names the output folder");
+    } else {
+      scene.name = *name;
+    }
+  }
+  ObjectReader dom = top.object("domain");
+  if (!dom.valid() && !top.has("domain")) top.error("domain", "missing; expected {\"min\": [x,y,z], \"max\": [x,y,z]}");
+  auto lo = dom.required_vec3("min"), hi = dom.required_vec3("max");
+  dom.finish();
+  if (lo && hi) {
+    if (((*hi - *lo).array() <= 0).any()) {
+      dom.error("max", "expected max > min on every axis");
+    } else {
+      scene.domain.extend(*lo);
+      scene.domain.extend(*hi);
+    }
+  }
+  if (auto res = top.required_integer("resolution", kMinResolution, kMaxResolution)) {
+    scene.resolution = *res;
+    if (!scene.domain.empty()) {
+      const std::uint64_t need = estimate_grid_bytes(scene.domain, *res);
+      const std::uint64_t have = available_memory_bytes();
+      if (need > have) {
+        top.error("resolution", std::to_string(*res) + " would need about " + gib(need) +
+                                    " for the grids but " + gib(have) +
+                                    " is available; expected a lower resolution");
+      }
+    }
+  }
+  parse_materials(top, scene, diag);
+  parse_bodies(top, scene, diag, base_dir);
+  parse_velocity(top, scene);
+  parse_time(top, scene);
+  parse_camera(top, scene);
+  parse_environment(top, scene);
+  parse_output(top, scene);
+  top.finish();
+  diag.throw_if_any();
+  return scene;
+}
+
+SceneDesc load_scene(const std::filesystem::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw InputError(file.string() + ": cannot open scene file: " + std::strerror(errno));
+  std::stringstream ss;
+  ss << in.rdbuf();
+  SceneDesc s = parse_scene(ss.str(), file.string(), file.parent_path());
+  s.source = file;
+  return s;
+}
+
+}  // namespace meniscus::pipeline

@@ -1,0 +1,237 @@
+// OSMesa preview renderer: GL 3.3 core through llvmpipe, one draw call per mesh, rendered into
+// a multisampled framebuffer and resolved before read-back (rows come back bottom-up).
+#define GL_GLEXT_PROTOTYPES 1
+#include "render/preview.hpp"
+
+#include <GL/osmesa.h>
+#include <GL/gl.h>
+#include <GL/glext.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <stdexcept>
+#include <string>
+
+#include "render/camera.hpp"
+
+namespace meniscus::render {
+namespace {
+
+const char* kVertexShader = R"(#version 330 core
+layout(location = 0) in vec3 position;
+layout(location = 1) in vec3 normal;
+uniform mat4 view_projection;
+out vec3 world_position;
+out vec3 world_normal;
+void main() {
+  world_position = position;
+  world_normal = normal;
+  gl_Position = view_projection * vec4(position, 1.0);
+}
+)";
+
+const char* kFragmentShader = R"(#version 330 core
+in vec3 world_position;
+in vec3 world_normal;
+uniform vec3 base_color;
+uniform vec3 light_direction;
+uniform vec3 eye;
+uniform float opacity;
+uniform int wire;
+out vec4 frag_color;
+void main() {
+  if (wire == 1) { frag_color = vec4(0.05, 0.05, 0.05, 1.0); return; }
+  vec3 n = normalize(world_normal);
+  vec3 v = normalize(eye - world_position);
+  if (!gl_FrontFacing) n = -n;  // inner shells (bubbles, pockets) face inward
+  vec3 l = normalize(light_direction);
+  float diffuse = max(dot(n, l), 0.0);
+  float fill = 0.5 + 0.5 * n.y;
+  vec3 h = normalize(l + v);
+  float spec = pow(max(dot(n, h), 0.0), 64.0);
+  float rim = pow(1.0 - max(dot(n, v), 0.0), 3.0);
+  vec3 c = base_color * (0.25 + 0.65 * diffuse + 0.2 * fill) + vec3(0.35 * spec) + 0.25 * rim;
+  frag_color = vec4(pow(clamp(c, 0.0, 1.0), vec3(1.0 / 2.2)), opacity);
+}
+)";
+
+GLuint compile(GLenum type, const char* src) {
+  GLuint s = glCreateShader(type);
+  glShaderSource(s, 1, &src, nullptr);
+  glCompileShader(s);
+  GLint ok = 0;
+  glGetShaderiv(s, GL_COMPILE_STATUS, &ok);
+  if (!ok) {
+    char log[2048];
+    glGetShaderInfoLog(s, sizeof log, nullptr, log);
+    throw std::runtime_error(std::string("preview shader failed to compile: ") + log);
+  }
+  return s;
+}
+
+std::vector<Vec3f> vertex_normals(const RenderMesh& m) {
+  std::vector<Vec3f> n(m.positions.size(), Vec3f::Zero());
+  for (const auto& t : m.triangles) {
+    const Vec3f fn = (m.positions[t[1]] - m.positions[t[0]]).cross(m.positions[t[2]] - m.positions[t[0]]);
+    for (auto v : t) n[v] += fn;  // area-weighted
+  }
+  for (auto& v : n) {
+    const float len = v.norm();
+    v = len > 0 ? Vec3f(v / len) : Vec3f(0, 1, 0);
+  }
+  return n;
+}
+
+}  // namespace
+
+struct Preview::Gl {
+  OSMesaContext context = nullptr;
+  std::vector<unsigned char> buffer;
+  GLuint program = 0, vao = 0, vbo = 0, ibo = 0;
+  GLuint ms_fbo = 0, ms_color = 0, ms_depth = 0, fbo = 0, color = 0;
+};
+
+Preview::Preview(const PreviewOptions& options) : options_(options), gl_(std::make_unique<Gl>()) {
+  if (options.width <= 0 || options.height <= 0) throw std::runtime_error("preview size must be positive");
+  setenv("GALLIUM_DRIVER", "llvmpipe", 0);  // reproducible images unless the user insists
+  const int attribs[] = {OSMESA_FORMAT, OSMESA_RGBA, OSMESA_DEPTH_BITS, 24, OSMESA_STENCIL_BITS, 0,
+                         OSMESA_ACCUM_BITS, 0, OSMESA_PROFILE, OSMESA_CORE_PROFILE,
+                         OSMESA_CONTEXT_MAJOR_VERSION, 3, OSMESA_CONTEXT_MINOR_VERSION, 3, 0};
+  gl_->context = OSMesaCreateContextAttribs(attribs, nullptr);
+  if (!gl_->context) throw std::runtime_error("OSMesa could not create a GL 3.3 core context");
+  gl_->buffer.resize(static_cast<size_t>(options.width) * options.height * 4);
+  if (!OSMesaMakeCurrent(gl_->context, gl_->buffer.data(), GL_UNSIGNED_BYTE, options.width,
+                         options.height)) {
+    throw std::runtime_error("OSMesaMakeCurrent failed");
+  }
+  GLuint vs = compile(GL_VERTEX_SHADER, kVertexShader), fs = compile(GL_FRAGMENT_SHADER, kFragmentShader);
+  gl_->program = glCreateProgram();
+  glAttachShader(gl_->program, vs);
+  glAttachShader(gl_->program, fs);
+  glLinkProgram(gl_->program);
+  glDeleteShader(vs);
+  glDeleteShader(fs);
+  glGenVertexArrays(1, &gl_->vao);
+  glGenBuffers(1, &gl_->vbo);
+  glGenBuffers(1, &gl_->ibo);
+
+  const int w = options.width, h = options.height, samples = std::max(1, options.samples);
+  glGenFramebuffers(1, &gl_->ms_fbo);
+  glGenRenderbuffers(1, &gl_->ms_color);
+  glGenRenderbuffers(1, &gl_->ms_depth);
+  glBindFramebuffer(GL_FRAMEBUFFER, gl_->ms_fbo);
+  glBindRenderbuffer(GL_RENDERBUFFER, gl_->ms_color);
+  glRenderbufferStorageMultisample(GL_RENDERBUFFER, samples, GL_RGBA8, w, h);
+  glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, gl_->ms_color);
+  glBindRenderbuffer(GL_RENDERBUFFER, gl_->ms_depth);
+  glRenderbufferStorageMultisample(GL_RENDERBUFFER, samples, GL_DEPTH_COMPONENT24, w, h);
+  glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, gl_->ms_depth);
+  if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE) {
+    throw std::runtime_error("preview: multisampled framebuffer incomplete");
+  }
+  glGenFramebuffers(1, &gl_->fbo);
+  glGenRenderbuffers(1, &gl_->color);
+  glBindFramebuffer(GL_FRAMEBUFFER, gl_->fbo);
+  glBindRenderbuffer(GL_RENDERBUFFER, gl_->color);
+  glRenderbufferStorage(GL_RENDERBUFFER, GL_RGBA8, w, h);
+  glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, gl_->color);
+}
+
+Preview::~Preview() {
+  if (gl_ && gl_->context) OSMesaDestroyContext(gl_->context);
+}
+
+Image Preview::render(const RenderScene& scene) { return render(scene, scene.camera); }
+
+Image Preview::render(const RenderScene& scene, const Camera& camera) {
+  const int w = options_.width, h = options_.height;
+  if (!OSMesaMakeCurrent(gl_->context, gl_->buffer.data(), GL_UNSIGNED_BYTE, w, h)) {
+    throw std::runtime_error("OSMesaMakeCurrent failed");
+  }
+  // Near and far planes from the scene's bounding sphere, so depth precision follows the scene.
+  Vec3f lo = Vec3f::Constant(1e30f), hi = Vec3f::Constant(-1e30f);
+  for (const auto& m : scene.meshes) {
+    for (const auto& p : m.positions) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
+  }
+  float far_plane = 100.0f, near_plane = 0.01f;
+  if (lo.x() <= hi.x()) {
+    const float radius = 0.5f * (hi - lo).norm() + 1e-4f;
+    const float dist = (0.5f * (lo + hi) - camera.position).norm();
+    far_plane = dist + radius;
+    near_plane = std::max(far_plane * 1e-4f, dist - radius);
+  }
+  const Mat4f vp = projection_matrix(camera, float(w) / float(h), near_plane, far_plane) * view_matrix(camera);
+
+  glBindFramebuffer(GL_FRAMEBUFFER, gl_->ms_fbo);
+  glViewport(0, 0, w, h);
+  const Vec3f& bg = scene.environment.background;
+  glClearColor(bg.x(), bg.y(), bg.z(), 1.0f);
+  glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+  glEnable(GL_DEPTH_TEST);
+  glDisable(GL_CULL_FACE);
+  glEnable(GL_BLEND);
+  glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
+  glUseProgram(gl_->program);
+  glUniformMatrix4fv(glGetUniformLocation(gl_->program, "view_projection"), 1, GL_FALSE, vp.data());
+  const Vec3f l = scene.environment.light_direction.normalized();
+  glUniform3f(glGetUniformLocation(gl_->program, "light_direction"), l.x(), l.y(), l.z());
+  glUniform3f(glGetUniformLocation(gl_->program, "eye"), camera.position.x(), camera.position.y(),
+              camera.position.z());
+  glBindVertexArray(gl_->vao);
+  for (const RenderMesh& m : scene.meshes) {
+    if (m.triangles.empty()) continue;
+    const auto normals = vertex_normals(m);
+    std::vector<float> data;
+    data.reserve(m.positions.size() * 6);
+    for (size_t i = 0; i < m.positions.size(); ++i) {
+      data.insert(data.end(), m.positions[i].data(), m.positions[i].data() + 3);
+      data.insert(data.end(), normals[i].data(), normals[i].data() + 3);
+    }
+    glBindBuffer(GL_ARRAY_BUFFER, gl_->vbo);
+    glBufferData(GL_ARRAY_BUFFER, data.size() * sizeof(float), data.data(), GL_STREAM_DRAW);
+    glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, gl_->ibo);
+    glBufferData(GL_ELEMENT_ARRAY_BUFFER, m.triangles.size() * 3 * sizeof(std::uint32_t),
+                 m.triangles.data(), GL_STREAM_DRAW);
+    glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 6 * sizeof(float), nullptr);
+    glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, 6 * sizeof(float),
+                          reinterpret_cast<void*>(3 * sizeof(float)));
+    glEnableVertexAttribArray(0);
+    glEnableVertexAttribArray(1);
+    const RenderMaterial& mat = scene.materials.at(m.material);
+    glUniform3f(glGetUniformLocation(gl_->program, "base_color"), mat.color.x(), mat.color.y(), mat.color.z());
+    glUniform1f(glGetUniformLocation(gl_->program, "opacity"), mat.opacity);
+    glUniform1i(glGetUniformLocation(gl_->program, "wire"), 0);
+    const GLsizei count = static_cast<GLsizei>(m.triangles.size() * 3);
+    glPolygonMode(GL_FRONT_AND_BACK, GL_FILL);
+    glDrawElements(GL_TRIANGLES, count, GL_UNSIGNED_INT, nullptr);
+    if (options_.wireframe) {
+      glUniform1i(glGetUniformLocation(gl_->program, "wire"), 1);
+      glEnable(GL_POLYGON_OFFSET_LINE);
+      glPolygonOffset(-1.0f, -1.0f);
+      glPolygonMode(GL_FRONT_AND_BACK, GL_LINE);
+      glDrawElements(GL_TRIANGLES, count, GL_UNSIGNED_INT, nullptr);
+      glPolygonMode(GL_FRONT_AND_BACK, GL_FILL);
+    }
+  }
+  glBindFramebuffer(GL_READ_FRAMEBUFFER, gl_->ms_fbo);
+  glBindFramebuffer(GL_DRAW_FRAMEBUFFER, gl_->fbo);
+  glBlitFramebuffer(0, 0, w, h, 0, 0, w, h, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+  glBindFramebuffer(GL_READ_FRAMEBUFFER, gl_->fbo);
+  std::vector<unsigned char> rgba(static_cast<size_t>(w) * h * 4);
+  glPixelStorei(GL_PACK_ALIGNMENT, 1);
+  glReadPixels(0, 0, w, h, GL_RGBA, GL_UNSIGNED_BYTE, rgba.data());
+  glFinish();
+  if (GLenum err = glGetError(); err != GL_NO_ERROR) {
+    throw std::runtime_error("preview: GL error " + std::to_string(err));
+  }
+  Image img(w, h);
+  for (int y = 0; y < h; ++y) {
+    const unsigned char* src = &rgba[static_cast<size_t>(h - 1 - y) * w * 4];  // GL is bottom-up
+    for (int x = 0; x < w; ++x) {
+      for (int c = 0; c < 3; ++c) img.rgb[(static_cast<size_t>(y) * w + x) * 3 + c] = src[x * 4 + c];
+    }
+  }
+  return img;
+}
+
+}  // namespace meniscus::render

@@ -1,0 +1,12 @@
+add_library(meniscus_tracker STATIC
+  check.cpp
+  surface_mesh.cpp
+  mesh_validate.cpp
+  primitive_meshes.cpp
+  winding_number.cpp
+  advect_mesh.cpp
+  surface_tracker.cpp)
+target_include_directories(meniscus_tracker PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(meniscus_tracker PUBLIC Eigen3::Eigen TBB::tbb)
+
+add_subdirectory(fluid)

@@ -1,0 +1,2 @@
+add_library(meniscus_fluid STATIC analytic_fields.cpp)
+target_link_libraries(meniscus_fluid PUBLIC meniscus_tracker)

@@ -1,0 +1,64 @@
+// Analytic velocity fields that drive the tracker without the fluid solver: rigid rotation,
+// the Enright deformation test (Enright et al. 2002) and divergence-free curl noise.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "tracker/velocity_field.hpp"
+
+namespace meniscus::fluid {
+
+using tracker::Aabb;
+using tracker::Vec3;
+
+/// Rigid rotation about the line through `center` along `axis`, one turn per `period`.
+class RotationField final : public tracker::VelocityField {
+ public:
+  RotationField(const Vec3& center, const Vec3& axis, double period);
+  Vec3 at(const Vec3& x, double t) const override;
+
+ private:
+  Vec3 center_, omega_;
+};
+
+/// The Enright 3D deformation field on the unit cube, mapped onto `domain` axis by axis and
+/// modulated by cos(pi t / period), so that the flow reverses and undoes itself at t = period.
+class EnrightField final : public tracker::VelocityField {
+ public:
+  EnrightField(const Aabb& domain, double period);
+  Vec3 at(const Vec3& x, double t) const override;
+
+ private:
+  Aabb domain_;
+  double period_;
+};
+
+struct CurlNoiseOptions {
+  std::uint64_t seed = 1;
+  double scale = 0.25;       ///< dominant wavelength, in domain units
+  double amplitude = 0.5;    ///< typical speed, in domain units per second
+  int modes = 24;            ///< number of random Fourier modes of the vector potential
+  double boundary_width = 0.1;  ///< ramp width at the domain walls, in domain units
+  double time_frequency = 0.5;  ///< how fast the pattern drifts, in radians per second
+};
+
+/// Divergence-free noise u = curl(r * psi): psi is a seeded sum of Fourier modes, r ramps to 0
+/// at the domain walls (Bridson et al. 2007), so the flow is tangential there and keeps
+/// bodies inside the domain. Exactly divergence-free, since it is a curl.
+class CurlNoiseField final : public tracker::VelocityField {
+ public:
+  CurlNoiseField(const Aabb& domain, const CurlNoiseOptions& options);
+  Vec3 at(const Vec3& x, double t) const override;
+
+ private:
+  struct Mode {
+    Vec3 k, a;  // wave vector and potential amplitude
+    double phase, omega;
+  };
+  Aabb domain_;
+  double width_;
+  std::vector<Mode> modes_;
+};
+
+}  // namespace meniscus::fluid

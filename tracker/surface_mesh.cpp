@@ -1,0 +1,103 @@
+// The multi-material surface mesh S (paper §3.1, §6.1) and its per-material views.
+#include "tracker/surface_mesh.hpp"
+
+#include <algorithm>
+
+#include "tracker/check.hpp"
+
+namespace meniscus::tracker {
+
+int SurfaceMesh::add_vertex(const Vec3& p, MaterialId m) {
+  positions_.push_back(p);
+  vertex_materials_.push_back(m);
+  return vertex_count() - 1;
+}
+
+int SurfaceMesh::add_triangle(int a, int b, int c, MaterialId m) {
+  for (int v : {a, b, c}) {
+    MENISCUS_CHECK(v >= 0 && v < vertex_count(), "triangle vertex index out of range");
+    MENISCUS_CHECK(vertex_materials_[v] == m, "triangle and vertex materials differ");
+  }
+  MENISCUS_CHECK(a != b && b != c && a != c, "degenerate triangle index triple");
+  triangles_.push_back({{a, b, c}, m});
+  return triangle_count() - 1;
+}
+
+void SurfaceMesh::append(const SurfaceMesh& other, bool reversed, MaterialId as_material) {
+  const int base = vertex_count();
+  for (int i = 0; i < other.vertex_count(); ++i) {
+    add_vertex(other.positions_[i], as_material >= 0 ? as_material : other.vertex_materials_[i]);
+  }
+  for (const Triangle& t : other.triangles_) {
+    std::array<int, 3> v = {t.v[0] + base, t.v[1] + base, t.v[2] + base};
+    if (reversed) std::swap(v[1], v[2]);
+    triangles_.push_back({v, as_material >= 0 ? as_material : t.material});
+  }
+}
+
+void SurfaceMesh::remove_material(MaterialId m) {
+  std::vector<int> remap(positions_.size(), -1);
+  int kept = 0;
+  for (int i = 0; i < vertex_count(); ++i) {
+    if (vertex_materials_[i] == m) continue;
+    remap[i] = kept;
+    positions_[kept] = positions_[i];
+    vertex_materials_[kept] = vertex_materials_[i];
+    ++kept;
+  }
+  positions_.resize(kept);
+  vertex_materials_.resize(kept);
+  std::erase_if(triangles_, [m](const Triangle& t) { return t.material == m; });
+  for (Triangle& t : triangles_) {
+    for (int& v : t.v) v = remap[v];
+  }
+}
+
+std::vector<MaterialId> SurfaceMesh::materials() const {
+  std::vector<MaterialId> out;
+  for (const Triangle& t : triangles_) out.push_back(t.material);
+  std::sort(out.begin(), out.end());
+  out.erase(std::unique(out.begin(), out.end()), out.end());
+  return out;
+}
+
+MaterialMesh SurfaceMesh::material_mesh(MaterialId m) const {
+  MaterialMesh out;
+  out.material = m;
+  std::vector<int> remap(positions_.size(), -1);
+  for (const Triangle& t : triangles_) {
+    if (t.material != m) continue;
+    std::array<int, 3> tri;
+    for (int k = 0; k < 3; ++k) {
+      int& r = remap[t.v[k]];
+      if (r < 0) {
+        r = static_cast<int>(out.positions.size());
+        out.positions.push_back(positions_[t.v[k]]);
+      }
+      tri[k] = r;
+    }
+    out.triangles.push_back(tri);
+  }
+  return out;
+}
+
+Aabb SurfaceMesh::bounds() const {
+  Aabb b;
+  for (const Vec3& p : positions_) b.extend(p);
+  return b;
+}
+
+double enclosed_volume(std::span<const Vec3> positions, std::span<const std::array<int, 3>> tris) {
+  // Terms summed in triangle order, so the value does not depend on thread count. Positions
+  // are taken relative to one vertex: the volume of a closed mesh does not change, and the
+  // products stay small for bodies far from the origin.
+  if (tris.empty()) return 0.0;
+  const Vec3 o = positions[tris[0][0]];
+  double v = 0.0;
+  for (const auto& t : tris) {
+    v += (positions[t[0]] - o).cross(positions[t[1]] - o).dot(positions[t[2]] - o);
+  }
+  return v / 6.0;
+}
+
+}  // namespace meniscus::tracker

@@ -1,0 +1,66 @@
+// The explicit surface S of paper §3.1: vertex positions, triangles, and a material id on each
+// vertex and triangle. Every material's subset is a closed manifold oriented outward, so where
+// two liquids touch, each keeps its own copy of the contact interface (§6.1).
+#pragma once
+
+#include <array>
+#include <span>
+#include <vector>
+
+#include "tracker/vec.hpp"
+
+namespace meniscus::tracker {
+
+/// Material ids as in paper §3.3: 0 solid, 1 air, 2.. liquids.
+using MaterialId = int;
+constexpr MaterialId kSolid = 0;
+constexpr MaterialId kAir = 1;
+constexpr MaterialId kFirstLiquid = 2;
+
+struct Triangle {
+  std::array<int, 3> v;  ///< vertex indices, counter-clockwise seen from outside the material
+  MaterialId material;
+};
+
+/// A per-material piece of S with compact indices, for export and rendering.
+struct MaterialMesh {
+  MaterialId material = kAir;
+  std::vector<Vec3> positions;
+  std::vector<std::array<int, 3>> triangles;
+};
+
+class SurfaceMesh {
+ public:
+  int add_vertex(const Vec3& p, MaterialId m);
+  /// Adds a triangle; all three vertices must carry material m.
+  int add_triangle(int a, int b, int c, MaterialId m);
+  /// Appends another mesh; with `reversed`, its triangles flip orientation and, if
+  /// `as_material` >= 0, vertices and triangles are relabelled to that material.
+  void append(const SurfaceMesh& other, bool reversed = false, MaterialId as_material = -1);
+  /// Removes every vertex and triangle of material m.
+  void remove_material(MaterialId m);
+
+  int vertex_count() const { return static_cast<int>(positions_.size()); }
+  int triangle_count() const { return static_cast<int>(triangles_.size()); }
+  const std::vector<Vec3>& positions() const { return positions_; }
+  /// Vertex positions may move freely (advection); connectivity may not change through this.
+  std::span<Vec3> mutable_positions() { return positions_; }
+  const std::vector<MaterialId>& vertex_materials() const { return vertex_materials_; }
+  const std::vector<Triangle>& triangles() const { return triangles_; }
+
+  /// Materials that own at least one triangle, ascending.
+  std::vector<MaterialId> materials() const;
+  /// The compact closed mesh of material m (empty if m has no triangles).
+  MaterialMesh material_mesh(MaterialId m) const;
+  Aabb bounds() const;
+
+ private:
+  std::vector<Vec3> positions_;
+  std::vector<MaterialId> vertex_materials_;
+  std::vector<Triangle> triangles_;
+};
+
+/// Signed enclosed volume of a set of triangles (paper Eq. 1).
+double enclosed_volume(std::span<const Vec3> positions, std::span<const std::array<int, 3>> tris);
+
+}  // namespace meniscus::tracker
