@@ -40,7 +40,7 @@ std::string format(double x) {
 
 std::string describe(const Range& r) {
   const bool lo = std::isfinite(r.lo), hi = std::isfinite(r.hi);
-  if (lo && hi) return "a number in [" + format(r.lo) + ", " + format(r.hi) + "]";
+  if (lo && hi) return std::string("a number in ") + (r.lo_open ? "(" : "[") + format(r.lo) + ", " + format(r.hi) + "]";
   if (lo) return std::string("a number ") + (r.lo_open ? "> " : ">= ") + format(r.lo);
   if (hi) return "a number <= " + format(r.hi);
   return "a finite number";
@@ -97,15 +97,15 @@ const Json* ObjectReader::take(const std::string& key) {
   return it == object_->end() ? nullptr : &*it;
 }
 
-std::optional<double> ObjectReader::to_number(const Json& v, const std::string& key, Range r) {
+std::optional<double> ObjectReader::to_number(const Json& v, const std::string& where, Range r) {
   if (!v.is_number()) {
-    error(key, "expected " + describe(r) + ", got " + type_name(v));
+    diag_.error(where, "expected " + describe(r) + ", got " + type_name(v));
     return std::nullopt;
   }
   const double x = v.get<double>();
   const bool below = r.lo_open ? !(x > r.lo) : !(x >= r.lo);
   if (!std::isfinite(x) || below || !(x <= r.hi)) {
-    error(key, "expected " + describe(r) + ", got " + format(x));
+    diag_.error(where, "expected " + describe(r) + ", got " + format(x));
     return std::nullopt;
   }
   return x;
@@ -114,7 +114,7 @@ std::optional<double> ObjectReader::to_number(const Json& v, const std::string& 
 double ObjectReader::number(const std::string& key, double fallback, Range range) {
   const Json* v = take(key);
   if (!v) return fallback;
-  return to_number(*v, key, range).value_or(fallback);
+  return to_number(*v, pointer_of(key), range).value_or(fallback);
 }
 
 std::optional<double> ObjectReader::required_number(const std::string& key, Range range) {
@@ -123,7 +123,7 @@ std::optional<double> ObjectReader::required_number(const std::string& key, Rang
     if (object_) error(key, "missing; expected " + describe(range));
     return std::nullopt;
   }
-  return to_number(*v, key, range);
+  return to_number(*v, pointer_of(key), range);
 }
 
 std::optional<int> ObjectReader::required_integer(const std::string& key, int lo, int hi) {
@@ -225,7 +225,7 @@ std::optional<std::vector<double>> ObjectReader::numbers(const std::string& key,
   }
   std::vector<double> out;
   for (size_t i = 0; i < v->size(); ++i) {
-    auto x = to_number((*v)[i], key + "/" + std::to_string(i), r);
+    auto x = to_number((*v)[i], pointer_of(key) + "/" + std::to_string(i), r);
     if (!x) return std::nullopt;
     out.push_back(*x);
   }
@@ -278,6 +278,10 @@ void ObjectReader::finish() {
 Json parse_json_text(const std::string& text, const std::string& source) {
   try {
     return Json::parse(text);
+  } catch (const Json::out_of_range& e) {
+    // nlohmann reports numbers beyond double range without a position.
+    std::string what = e.what();
+    throw InputError(source + ": invalid JSON: " + what.substr(what.find(']') + 2));
   } catch (const Json::parse_error& e) {
     // Translate the byte offset into line:column for a human.
     size_t line = 1, col = 1;

@@ -65,7 +65,7 @@ class ObjectReader {
 
  private:
   const Json* take(const std::string& key);
-  std::optional<double> to_number(const Json& v, const std::string& key, Range range);
+  std::optional<double> to_number(const Json& v, const std::string& where, Range range);
 
   const Json* object_ = nullptr;
   std::string pointer_;

@@ -97,7 +97,8 @@ int main(int argc, char** argv) {
     const SceneDesc scene = load_scene(scene_path);
     const RunResult r = run_scene(scene, run_opt);
     if (!run_opt.quiet) {
-      std::fprintf(stderr, "wrote %d frames to %s\n", r.frames_written, r.output_dir.c_str());
+      std::printf("wrote %d frames to %s (preview/, mesh/, stats.jsonl)\n", r.frames_written,
+                  r.output_dir.c_str());
     }
     return 0;
   } catch (const InputError& e) {

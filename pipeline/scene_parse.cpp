@@ -152,7 +152,7 @@ void parse_bodies(ObjectReader& top, SceneDesc& scene, Diagnostics& diag, const 
       b.scale = r.number("scale", 1.0, positive());
       b.translate = r.vec3("translate", Vec3::Zero());
     }
-    r.finish();
+    if (shape) r.finish();  // with an unknown shape, its keys would only add noise
     check_inside_domain(r, shape == "box" ? "max" : "center", bounds, scene.domain);
     scene.bodies.push_back(b);
   }
@@ -190,7 +190,7 @@ void parse_velocity(ObjectReader& top, SceneDesc& scene) {
     r.error("type", "\"fluid\" needs the multi-phase fluid solver, which this build does not have "
                     "yet; use \"rotation\", \"enright\" or \"curl_noise\"");
   }
-  r.finish();
+  if (type) r.finish();
 }
 
 void parse_time(ObjectReader& top, SceneDesc& scene) {

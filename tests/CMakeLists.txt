@@ -1,1 +1,28 @@
+include(GoogleTest)
 
+# One test executable per module; each test is discovered and run by ctest on its own.
+function(meniscus_tests name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main)
+  target_compile_definitions(${name} PRIVATE
+    MENISCUS_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    MENISCUS_EXE="$<TARGET_FILE:meniscus>")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+endfunction()
+
+meniscus_tests(tracker_tests
+  SOURCES tracker/primitive_meshes_test.cpp tracker/mesh_validate_test.cpp
+          tracker/advect_mesh_test.cpp tracker/winding_number_test.cpp
+  LIBS meniscus_tracker)
+meniscus_tests(fluid_tests
+  SOURCES fluid/analytic_fields_test.cpp
+  LIBS meniscus_fluid)
+meniscus_tests(render_tests
+  SOURCES render/preview_test.cpp render/image_test.cpp
+  LIBS meniscus_render)
+meniscus_tests(pipeline_tests
+  SOURCES pipeline/scene_parse_test.cpp pipeline/bad_scene_test.cpp pipeline/mesh_io_test.cpp
+          pipeline/initial_surfaces_test.cpp pipeline/output_files_test.cpp pipeline/cli_test.cpp
+  LIBS meniscus_pipeline)
+add_dependencies(pipeline_tests meniscus)

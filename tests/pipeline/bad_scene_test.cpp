@@ -1,0 +1,130 @@
+// Every bad scene gets located one-line errors that say what was expected; all are collected.
+#include <gtest/gtest.h>
+
+#include <functional>
+
+#include "scene_test_util.hpp"
+
+namespace meniscus::pipeline {
+namespace {
+
+using nlohmann::json;
+using testing::parse_errors;
+using testing::small_scene;
+
+struct BadCase {
+  const char* name;
+  std::function<void(json&)> edit;
+  const char* expected;
+};
+
+const BadCase kCases[] = {
+    {"misspelled key", [](json& j) { j["materials"][0]["densty"] = 900; },
+     R"(scene.json: /materials/0/densty: unknown key; did you mean "density"?)"},
+    {"misspelled top-level key", [](json& j) { j["resolutoin"] = 32; },
+     R"(/resolutoin: unknown key; did you mean "resolution"?)"},
+    {"missing materials", [](json& j) { j.erase("materials"); }, "/materials: missing; expected an array"},
+    {"resolution as string", [](json& j) { j["resolution"] = "64"; },
+     "/resolution: expected an integer in [8, 8192], got a string"},
+    {"resolution too small", [](json& j) { j["resolution"] = 4; },
+     "/resolution: expected an integer in [8, 8192], got 4"},
+    {"fractional resolution", [](json& j) { j["resolution"] = 64.5; }, "got 64.5"},
+    {"impossible resolution", [](json& j) { j["resolution"] = 8192; },
+     "/resolution: 8192 would need about"},
+    {"negative density", [](json& j) { j["materials"][0]["density"] = -5; },
+     "/materials/0/density: expected a number > 0, got -5"},
+    {"infinite radius", [](json& j) { j["bodies"][0]["radius"] = std::numeric_limits<double>::infinity(); },
+     "/bodies/0/radius: expected a number > 0"},
+    {"colour out of range", [](json& j) { j["materials"][1]["color"] = {1.5, 0, 0}; },
+     "/materials/1/color/0: expected a number in [0, 1], got 1.5"},
+    {"colour of two numbers", [](json& j) { j["materials"][1]["color"] = {1, 0}; },
+     "/materials/1/color: expected an array of 3 numbers, got an array of 2"},
+    {"unknown material", [](json& j) { j["bodies"][1]["material"] = "oli"; },
+     R"(/bodies/1/material: unknown material "oli"; did you mean "oil"?)"},
+    {"duplicate material", [](json& j) { j["materials"][1]["name"] = "water"; },
+     R"(/materials/1/name: duplicate material name "water")"},
+    {"two air materials", [](json& j) {
+       j["materials"].push_back({{"name", "a1"}, {"kind", "air"}});
+       j["materials"].push_back({{"name", "a2"}, {"kind", "air"}});
+     }, "/materials/3/kind: a second air material"},
+    {"misspelled kind", [](json& j) { j["materials"][0]["kind"] = "liqud"; },
+     R"(/materials/0/kind: "liqud" is not one of "liquid", "air", "solid"; did you mean "liquid"?)"},
+    {"inverted domain", [](json& j) { j["domain"]["max"] = {1, -1, 1}; },
+     "/domain/max: expected max > min on every axis"},
+    {"body outside domain", [](json& j) { j["bodies"][0]["center"] = {0.95, 0.5, 0.5}; },
+     "/bodies/0/center: body extends outside the domain"},
+    {"misspelled shape", [](json& j) { j["bodies"][0]["shape"] = "spere"; }, R"(did you mean "sphere"?)"},
+    {"box with max below min", [](json& j) {
+       j["bodies"][1] = {{"shape", "box"}, {"min", {0.5, 0.5, 0.5}}, {"max", {0.6, 0.4, 0.6}}, {"material", "oil"}};
+     }, "/bodies/1/max: expected max > min on every axis"},
+    {"layer above the domain", [](json& j) {
+       j["bodies"][1] = {{"shape", "layer"}, {"height", 2.0}, {"material", "oil"}};
+     }, "/bodies/1/height: expected a height inside the domain"},
+    {"misspelled velocity type", [](json& j) { j["velocity"]["type"] = "curl_nosie"; },
+     R"(/velocity/type: "curl_nosie" is not one of "rotation", "enright", "curl_noise", "fluid"; did you mean "curl_noise"?)"},
+    {"fluid not yet built", [](json& j) { j["velocity"] = {{"type", "fluid"}}; },
+     "/velocity/type: \"fluid\" needs the multi-phase fluid solver"},
+    {"rls not yet built", [](json& j) { j["bodies"][0]["representation"] = "rls"; },
+     "/bodies/0/representation: \"rls\" needs the regional level sets"},
+    {"zero fps", [](json& j) { j["time"]["fps"] = 0; }, "/time/fps: expected a number in (0, 10000], got 0"},
+    {"camera looking at itself", [](json& j) { j["camera"] = {{"position", {1, 1, 1}}, {"look_at", {1, 1, 1}}}; },
+     "/camera: position and look_at coincide"},
+    {"zero image width", [](json& j) { j["output"]["image_size"] = {0, 480}; },
+     "/output/image_size/0: expected a number in [16, 8192], got 0"},
+    {"scene name with a slash", [](json& j) { j["name"] = "../escape"; }, "/name: expected letters, digits"},
+    {"bodies not an array", [](json& j) { j["bodies"] = {{"shape", "sphere"}}; },
+     "/bodies: expected an array, got an object"},
+    {"boolean as string", [](json& j) { j["output"]["preview"] = "yes"; },
+     "/output/preview: expected true or false, got a string"},
+};
+
+TEST(BadScene, EachCaseGivesItsLocatedMessage) {
+  for (const BadCase& c : kCases) {
+    json j = small_scene();
+    c.edit(j);
+    const std::string errors = parse_errors(j.dump(2));
+    EXPECT_NE(errors.find(c.expected), std::string::npos)
+        << c.name << "\n  expected: " << c.expected << "\n  got: " << errors;
+    // Every line is located: "scene.json: /pointer: ...".
+    std::istringstream lines(errors);
+    for (std::string line; std::getline(lines, line);) {
+      EXPECT_EQ(line.rfind("scene.json: /", 0), 0u) << c.name << ": " << line;
+    }
+  }
+}
+
+TEST(BadScene, AllErrorsAreCollectedNotJustTheFirst) {
+  json j = small_scene();
+  j["materials"][0]["densty"] = 1;
+  j["resolution"] = -1;
+  j["bodies"][1]["material"] = "nope";
+  j["time"]["fps"] = -24;
+  const std::string errors = parse_errors(j.dump());
+  EXPECT_EQ(std::count(errors.begin(), errors.end(), '\n') + 1, 4) << errors;
+}
+
+TEST(BadScene, SyntaxErrorNamesLineAndColumn) {
+  const std::string errors = parse_errors("{\n  \"name\": \"x\",\n  \"resolution\": ,\n}");
+  EXPECT_EQ(errors.rfind("scene.json:3:17: invalid JSON", 0), 0u) << errors;
+}
+
+TEST(BadScene, NaNIsNotJson) {
+  const std::string errors = parse_errors("{\"name\": \"x\", \"resolution\": NaN}");
+  EXPECT_EQ(errors.rfind("scene.json:1:", 0), 0u) << errors;
+  EXPECT_NE(errors.find("invalid JSON"), std::string::npos);
+}
+
+TEST(BadScene, OverflowingNumberIsRejectedAsNotFinite) {
+  std::string text = small_scene().dump();
+  const std::string key = "\"radius\":0.15";
+  text.replace(text.find(key), key.size(), "\"radius\":1e999");
+  const std::string errors = parse_errors(text);
+  EXPECT_EQ(errors, "scene.json: invalid JSON: number overflow parsing '1e999'") << errors;
+}
+
+TEST(BadScene, RootMustBeAnObject) {
+  EXPECT_NE(parse_errors("[1, 2]").find("scene.json: /: expected an object, got an array"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace meniscus::pipeline

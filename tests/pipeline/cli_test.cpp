@@ -1,0 +1,119 @@
+// The meniscus executable end to end: exit codes, messages, and the output layout.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <fstream>
+
+#include "render/image.hpp"
+#include "scene_test_util.hpp"
+
+namespace meniscus::pipeline {
+namespace {
+
+struct Result {
+  int code;
+  std::string output;  // stdout and stderr together
+};
+
+Result run(const std::string& args) {
+  const std::string cmd = std::string(MENISCUS_EXE) + " " + args + " 2>&1";
+  Result r{-1, ""};
+  FILE* p = popen(cmd.c_str(), "r");
+  char buf[4096];
+  while (size_t n = fread(buf, 1, sizeof buf, p)) r.output.append(buf, n);
+  const int status = pclose(p);
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+TEST(Cli, VersionAndHelp) {
+  EXPECT_EQ(run("--version").code, 0);
+  const Result help = run("--help");
+  EXPECT_EQ(help.code, 0);
+  EXPECT_NE(help.output.find("run"), std::string::npos);
+  EXPECT_NE(help.output.find("validate"), std::string::npos);
+  EXPECT_EQ(run("").code, 2);                 // a subcommand is required
+  EXPECT_EQ(run("run").code, 2);              // SCENE is required
+  EXPECT_EQ(run("frobnicate x").code, 2);
+}
+
+TEST(Cli, ValidateGoodAndBadScenes) {
+  testing::TempDir dir;
+  const auto good = dir.write("good.json", testing::small_scene().dump());
+  const Result ok = run("validate " + good.string());
+  EXPECT_EQ(ok.code, 0) << ok.output;
+  EXPECT_NE(ok.output.find("scene small"), std::string::npos) << ok.output;
+
+  auto j = testing::small_scene();
+  j["materials"][0]["densty"] = 1;
+  j["bodies"][0]["shape"] = "spehre";
+  const auto bad = dir.write("bad.json", j.dump());
+  const Result r = run("validate " + bad.string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find("error: " + bad.string() + ": /materials/0/densty: unknown key; did you mean \"density\"?"),
+            std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("/bodies/0/shape"), std::string::npos) << r.output;
+  EXPECT_EQ(std::count(r.output.begin(), r.output.end(), '\n'), 2) << r.output;  // one line each
+  EXPECT_EQ(run("validate " + (dir.path() / "absent.json").string()).code, 2);
+}
+
+TEST(Cli, RunWritesTheOutputLayout) {
+  testing::TempDir dir;
+  const auto scene = dir.write("s.json", testing::small_scene().dump());
+  const auto out = dir.path() / "out";
+  const Result r = run("run " + scene.string() + " -q -o " + out.string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_TRUE(r.output.empty()) << r.output;  // -q
+  for (int f = 0; f < 3; ++f) {
+    const std::string n = std::to_string(f);
+    EXPECT_TRUE(std::filesystem::exists(out / "preview" / ("frame_000" + n + ".png")));
+    EXPECT_TRUE(std::filesystem::exists(out / "mesh" / ("water_000" + n + ".ply")));
+    EXPECT_TRUE(std::filesystem::exists(out / "mesh" / ("oil_000" + n + ".ply")));
+  }
+  std::ifstream png(out / "preview" / "frame_0002.png", std::ios::binary);
+  const std::vector<std::uint8_t> bytes{std::istreambuf_iterator<char>(png), {}};
+  const render::Image img = render::decode_png(bytes);
+  EXPECT_EQ(img.width, 96);
+  EXPECT_EQ(img.height, 72);
+  std::ifstream stats(out / "stats.jsonl");
+  int lines = 0;
+  for (std::string l; std::getline(stats, l); ++lines) {
+    const auto j = nlohmann::json::parse(l);
+    EXPECT_EQ(j["frame"], lines);
+    EXPECT_GT(j["materials"]["water"]["volume"].get<double>(), 0.0);
+    EXPECT_TRUE(j["seconds"].contains("preview"));
+  }
+  EXPECT_EQ(lines, 3);
+}
+
+TEST(Cli, FramesRangeAndBadArguments) {
+  testing::TempDir dir;
+  const auto scene = dir.write("s.json", testing::small_scene().dump());
+  const auto out = dir.path() / "o";
+  const Result r = run("run " + scene.string() + " --frames 1-2 -o " + out.string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_FALSE(std::filesystem::exists(out / "preview" / "frame_0000.png"));
+  EXPECT_TRUE(std::filesystem::exists(out / "preview" / "frame_0002.png"));
+  EXPECT_NE(r.output.find("wrote 2 frames"), std::string::npos) << r.output;
+
+  const Result range = run("run " + scene.string() + " --frames 2-9 -o " + out.string());
+  EXPECT_EQ(range.code, 2);
+  EXPECT_NE(range.output.find("--frames 2-9: expected a range inside 0-2"), std::string::npos) << range.output;
+  EXPECT_EQ(run("run " + scene.string() + " --frames x -o " + out.string()).code, 2);
+  EXPECT_EQ(run("run " + scene.string() + " --threads 0 -o " + out.string()).code, 2);
+
+  const auto blocker = dir.write("file", "x");
+  const Result unwritable = run("run " + scene.string() + " -o " + (blocker / "sub").string());
+  EXPECT_EQ(unwritable.code, 2);
+  EXPECT_NE(unwritable.output.find("cannot create output folder"), std::string::npos) << unwritable.output;
+}
+
+TEST(Cli, CheckFlagRunsClean) {
+  testing::TempDir dir;
+  const auto scene = dir.write("s.json", testing::small_scene().dump());
+  const Result r = run("run " + scene.string() + " --check -q --threads 1 -o " + (dir.path() / "c").string());
+  EXPECT_EQ(r.code, 0) << r.output;
+}
+
+}  // namespace
+}  // namespace meniscus::pipeline

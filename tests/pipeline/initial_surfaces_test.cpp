@@ -1,0 +1,141 @@
+// Bodies become closed per-material meshes; later bodies carve earlier ones exactly when
+// nested; partial overlaps are reported; mesh files are loaded, checked and placed.
+#include <gtest/gtest.h>
+
+#include <numbers>
+
+#include "pipeline/initial_surfaces.hpp"
+#include "scene_test_util.hpp"
+#include "tracker/mesh_validate.hpp"
+
+namespace meniscus::pipeline {
+namespace {
+
+using nlohmann::json;
+
+SceneDesc scene_with(const json& bodies, const std::filesystem::path& base = ".") {
+  json j = testing::small_scene();
+  j["resolution"] = 48;
+  j["materials"].push_back({{"name", "air"}, {"kind", "air"}});
+  j["materials"].push_back({{"name", "glass"}, {"kind", "solid"}});
+  j["bodies"] = bodies;
+  return parse_scene(j.dump(), "scene.json", base);
+}
+
+double sphere_volume(double r) { return 4.0 / 3.0 * std::numbers::pi * r * r * r; }
+
+TEST(InitialSurfaces, SeparateBodiesStayAsTheyAre) {
+  const InitialSurfaces s =
+      build_initial_surfaces(parse_scene(testing::small_scene().dump(), "scene.json", "."));
+  const auto rep = tracker::validate(s.liquids);
+  ASSERT_TRUE(rep.ok()) << rep.first_defect();
+  ASSERT_EQ(rep.materials.size(), 2u);
+  EXPECT_NEAR(rep.materials[0].volume, sphere_volume(0.15), 0.01 * sphere_volume(0.15));
+  EXPECT_NEAR(rep.materials[1].volume, sphere_volume(0.12), 0.01 * sphere_volume(0.12));
+  EXPECT_TRUE(s.warnings.empty());
+}
+
+TEST(InitialSurfaces, NestedBodyCarvesAnInnerShell) {
+  // An oil drop inside a water layer: water gains the drop's surface, reversed.
+  const SceneDesc scene = scene_with(json::parse(R"([
+    {"shape": "layer", "height": 0.6, "material": "water"},
+    {"shape": "sphere", "center": [0.5, 0.3, 0.5], "radius": 0.15, "material": "oil"}])"));
+  const InitialSurfaces s = build_initial_surfaces(scene);
+  const auto rep = tracker::validate(s.liquids);
+  ASSERT_TRUE(rep.ok()) << rep.first_defect();
+  const auto* water = rep.find(tracker::kFirstLiquid);
+  const auto* oil = rep.find(tracker::kFirstLiquid + 1);
+  ASSERT_TRUE(water && oil);
+  ASSERT_EQ(water->component_volumes.size(), 2u);
+  EXPECT_NEAR(water->component_volumes[0], 0.6, 1e-12);
+  EXPECT_NEAR(water->component_volumes[1], -oil->volume, 1e-12);  // the same surface, reversed
+  EXPECT_NEAR(water->volume + oil->volume, 0.6, 1e-12);          // no gap, no overlap
+  EXPECT_TRUE(s.warnings.empty());
+}
+
+TEST(InitialSurfaces, AirBubbleCarvesWithoutAMeshOfItsOwn) {
+  const SceneDesc scene = scene_with(json::parse(R"([
+    {"shape": "sphere", "center": [0.5, 0.5, 0.5], "radius": 0.3, "material": "water"},
+    {"shape": "sphere", "center": [0.5, 0.5, 0.5], "radius": 0.1, "material": "air"}])"));
+  const auto rep = tracker::validate(build_initial_surfaces(scene).liquids);
+  ASSERT_EQ(rep.materials.size(), 1u);
+  EXPECT_NEAR(rep.materials[0].volume, sphere_volume(0.3) - sphere_volume(0.1), 0.01 * sphere_volume(0.3));
+  EXPECT_EQ(rep.materials[0].component_volumes.size(), 2u);
+}
+
+TEST(InitialSurfaces, ThreeLevelsOfNesting) {
+  const SceneDesc scene = scene_with(json::parse(R"([
+    {"shape": "box", "min": [0.1, 0.1, 0.1], "max": [0.9, 0.9, 0.9], "material": "water"},
+    {"shape": "sphere", "center": [0.5, 0.5, 0.5], "radius": 0.3, "material": "oil"},
+    {"shape": "sphere", "center": [0.5, 0.5, 0.5], "radius": 0.1, "material": "water"}])"));
+  const auto rep = tracker::validate(build_initial_surfaces(scene).liquids);
+  ASSERT_TRUE(rep.ok()) << rep.first_defect();
+  const auto* water = rep.find(tracker::kFirstLiquid);
+  const auto* oil = rep.find(tracker::kFirstLiquid + 1);
+  EXPECT_EQ(water->component_volumes.size(), 3u);  // box, reversed oil sphere, inner drop
+  EXPECT_EQ(oil->component_volumes.size(), 2u);    // sphere, reversed inner drop
+  EXPECT_NEAR(water->volume + oil->volume, 0.8 * 0.8 * 0.8, 1e-12);
+}
+
+TEST(InitialSurfaces, SameMaterialInsideIsRedundantAndContainedBodiesVanish) {
+  const SceneDesc scene = scene_with(json::parse(R"([
+    {"shape": "sphere", "center": [0.5, 0.5, 0.5], "radius": 0.05, "material": "oil"},
+    {"shape": "sphere", "center": [0.5, 0.5, 0.5], "radius": 0.3, "material": "water"},
+    {"shape": "sphere", "center": [0.5, 0.55, 0.5], "radius": 0.1, "material": "water"}])"));
+  const auto rep = tracker::validate(build_initial_surfaces(scene).liquids);
+  ASSERT_EQ(rep.materials.size(), 1u);  // the oil drop was swallowed by the later water
+  EXPECT_EQ(rep.materials[0].component_volumes.size(), 1u);
+}
+
+TEST(InitialSurfaces, PartialOverlapIsReported) {
+  const SceneDesc scene = scene_with(json::parse(R"([
+    {"shape": "sphere", "center": [0.4, 0.5, 0.5], "radius": 0.2, "material": "water"},
+    {"shape": "sphere", "center": [0.6, 0.5, 0.5], "radius": 0.2, "material": "oil"}])"));
+  const InitialSurfaces s = build_initial_surfaces(scene);
+  ASSERT_EQ(s.warnings.size(), 1u);
+  EXPECT_EQ(s.warnings[0].rfind("/bodies/1 overlaps /bodies/0 partly", 0), 0u) << s.warnings[0];
+}
+
+TEST(InitialSurfaces, SolidsStandApart) {
+  const SceneDesc scene = scene_with(json::parse(R"([
+    {"shape": "box", "min": [0, 0, 0], "max": [1, 0.05, 1], "material": "glass"},
+    {"shape": "sphere", "center": [0.5, 0.5, 0.5], "radius": 0.2, "material": "water"}])"));
+  const InitialSurfaces s = build_initial_surfaces(scene);
+  ASSERT_EQ(s.solids.size(), 1u);
+  EXPECT_EQ(scene.materials[s.solids[0].material].name, "glass");
+  EXPECT_EQ(tracker::validate(s.liquids).materials.size(), 1u);
+}
+
+TEST(InitialSurfaces, MeshFileBodiesAreLoadedPlacedAndChecked) {
+  testing::TempDir dir;
+  // Unit tetrahedron, written inward-facing: the loader turns it outward.
+  dir.write("tet.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 2 3\nf 1 4 2\nf 1 3 4\nf 2 4 3\n");
+  dir.write("open.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
+  const SceneDesc ok = scene_with(json::parse(R"([
+    {"shape": "mesh", "file": "tet.obj", "scale": 0.5, "translate": [0.2, 0.2, 0.2], "material": "water"}])"),
+                                  dir.path());
+  const auto rep = tracker::validate(build_initial_surfaces(ok).liquids);
+  ASSERT_TRUE(rep.ok()) << rep.first_defect();
+  EXPECT_NEAR(rep.materials[0].volume, 0.125 / 6.0, 1e-7);
+
+  const SceneDesc bad = scene_with(json::parse(R"([
+    {"shape": "mesh", "file": "open.obj", "material": "water"},
+    {"shape": "mesh", "file": "missing.obj", "material": "oil"},
+    {"shape": "mesh", "file": "tet.obj", "scale": 3, "material": "oil"}])"),
+                                   dir.path());
+  try {
+    build_initial_surfaces(bad);
+    FAIL();
+  } catch (const InputError& e) {
+    ASSERT_EQ(e.messages().size(), 3u) << e.what();
+    EXPECT_NE(e.messages()[0].find("/bodies/0/file: "), std::string::npos);
+    EXPECT_NE(e.messages()[0].find("expected a closed manifold mesh, found"), std::string::npos);
+    EXPECT_NE(e.messages()[1].find("/bodies/1/file: "), std::string::npos);
+    EXPECT_NE(e.messages()[1].find("missing.obj: mesh file not found"), std::string::npos);
+    EXPECT_NE(e.messages()[2].find("/bodies/2: the transformed mesh extends outside the domain"),
+              std::string::npos);
+  }
+}
+
+}  // namespace
+}  // namespace meniscus::pipeline

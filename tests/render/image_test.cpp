@@ -1,0 +1,26 @@
+// PNG encode/decode round trip through libstb.
+#include <gtest/gtest.h>
+
+#include "render/image.hpp"
+
+namespace meniscus::render {
+namespace {
+
+TEST(Png, RoundTripIsLossless) {
+  Image img(7, 5);
+  for (size_t i = 0; i < img.rgb.size(); ++i) img.rgb[i] = static_cast<std::uint8_t>(i * 37 % 256);
+  const auto bytes = encode_png(img);
+  ASSERT_GT(bytes.size(), 8u);
+  EXPECT_EQ(bytes[1], 'P');
+  const Image back = decode_png(bytes);
+  EXPECT_EQ(back.width, 7);
+  EXPECT_EQ(back.height, 5);
+  EXPECT_EQ(back.rgb, img.rgb);
+}
+
+TEST(Png, GarbageIsRejected) {
+  EXPECT_THROW(decode_png({1, 2, 3, 4}), std::runtime_error);
+}
+
+}  // namespace
+}  // namespace meniscus::render
