@@ -4,6 +4,13 @@ add_library(meniscus_tracker STATIC
   mesh_validate.cpp
   primitive_meshes.cpp
   winding_number.cpp
+  rls_value.cpp
+  srg.cpp
+  marching_cubes.cpp
+  regional_level_set.cpp
+  advect_rls.cpp
+  rls_contour.cpp
+  region_rearrange.cpp
   advect_mesh.cpp
   surface_tracker.cpp)
 target_include_directories(meniscus_tracker PUBLIC ${PROJECT_SOURCE_DIR})

@@ -1,0 +1,110 @@
+// SRG: band refinement covers a sphere's interface and nothing far away; sampling is exact for
+// linear fields across levels; absent fine nodes fall back to coarser levels.
+#include <gtest/gtest.h>
+
+#include <random>
+#include <tuple>
+
+#include "tracker/regional_level_set.hpp"
+#include "tracker/srg.hpp"
+
+namespace meniscus::tracker {
+namespace {
+
+Aabb unit_box() {
+  Aabb b;
+  b.extend(Vec3::Zero());
+  b.extend(Vec3::Ones());
+  return b;
+}
+
+double sphere_sdf(const Vec3& x) { return (x - Vec3(0.5, 0.5, 0.5)).norm() - 0.25; }
+
+TEST(Srg, BandCoversTheSphereAndNothingFarFromIt) {
+  RegionalLevelSet rls(unit_box(), 1.0 / 64);
+  const int code = rls.add_region(kFirstLiquid);
+  rls.initialize({{code, sphere_sdf}});
+  const Srg& g = rls.grid();
+  EXPECT_EQ(g.cells()[0], 16);
+  int refined = 0;
+  for (int c = 0; c < g.cell_count(); ++c) {
+    const Ijk cc = g.cell_coord(c);
+    const Vec3 centre = g.origin() + g.spacing(0) * Vec3(cc[0] + 0.5, cc[1] + 0.5, cc[2] + 0.5);
+    const double dist = std::abs(sphere_sdf(centre));
+    const double half_diag = 0.5 * std::sqrt(3.0) * g.spacing(0);
+    if (dist < half_diag) {
+      EXPECT_EQ(g.cell_level(c), 2) << "interface cell not refined";
+    }
+    if (dist > 3 * g.h() + 2 * half_diag + std::sqrt(3.0) * g.spacing(0)) {
+      EXPECT_EQ(g.cell_level(c), 0) << "far cell refined";
+    }
+    refined += g.cell_level(c) == 2;
+  }
+  EXPECT_GT(refined, 50);
+  EXPECT_LT(refined, g.cell_count() / 2);
+  // Every h node near the interface exists.
+  for (double a = 0; a < 6.28; a += 0.1) {
+    const Vec3 p = Vec3(0.5, 0.5, 0.5) + 0.25 * Vec3(std::cos(a), std::sin(a), 0);
+    EXPECT_EQ(g.locate(p).level, 2);
+  }
+}
+
+TEST(Srg, TrilinearSamplingReproducesLinearFieldsAcrossLevels) {
+  Srg g(unit_box(), 1.0 / 32);
+  std::vector<std::uint8_t> level(g.cell_count(), 0);
+  for (int c = 0; c < g.cell_count(); ++c) level[c] = g.cell_coord(c)[0] % 3;  // stripes of 0, 1, 2
+  g.refine(level);
+  auto f = [](const Vec3& x) { return 0.3 + 2 * x.x() - 1.5 * x.y() + 0.25 * x.z(); };
+  std::array<std::vector<double>, Srg::kLevels> vals;
+  for (int l = 0; l < Srg::kLevels; ++l) {
+    for (int i = 0; i < g.node_count(l); ++i) vals[l].push_back(f(g.node_position(l, i)));
+  }
+  std::mt19937 rng(1);
+  std::uniform_real_distribution<double> u(0, 1);
+  std::array<int, 3> levels_seen{};
+  for (int i = 0; i < 2000; ++i) {
+    const Vec3 x(u(rng), u(rng), u(rng));
+    const Srg::Stencil s = g.locate(x);
+    double v = 0, wsum = 0;
+    for (int c = 0; c < 8; ++c) v += s.weights[c] * vals[s.level][s.nodes[c]], wsum += s.weights[c];
+    EXPECT_NEAR(wsum, 1.0, 1e-12);
+    EXPECT_NEAR(v, f(x), 1e-12);
+    ++levels_seen[s.level];
+  }
+  EXPECT_GT(levels_seen[0], 0);
+  EXPECT_GT(levels_seen[1], 0);
+  EXPECT_GT(levels_seen[2], 0);
+}
+
+TEST(Srg, AbsentFineNodesFallBackToTheCoarseLevel) {
+  Srg g(unit_box(), 1.0 / 32);
+  std::vector<std::uint8_t> level(g.cell_count(), 0);
+  level[g.cell_index({2, 2, 2})] = 2;
+  g.refine(level);
+  EXPECT_EQ(g.node_count(2), 5 * 5 * 5);
+  EXPECT_EQ(g.node_count(1), 3 * 3 * 3);
+  EXPECT_EQ(g.find_node(2, {0, 0, 0}), -1);
+  EXPECT_GE(g.find_node(2, {8, 8, 8}), 0);
+  // A point far from the refined cell is sampled at level 0; one inside it at level 2.
+  EXPECT_EQ(g.locate(Vec3(0.05, 0.9, 0.5)).level, 0);
+  EXPECT_EQ(g.locate(Vec3(2.5 / 8, 2.5 / 8, 2.5 / 8)).level, 2);
+  // Twins: the refined cell's corner exists at every level.
+  const int fine = g.find_node(2, {8, 8, 8});
+  EXPECT_EQ(g.coarser_twin(2, fine, 0), g.find_node(0, {2, 2, 2}));
+  EXPECT_EQ(g.coarser_twin(2, g.find_node(2, {9, 8, 8}), 1), -1);
+  // Node numbering is deterministic: (z, y, x) order.
+  for (int i = 1; i < g.node_count(2); ++i) {
+    const Ijk a = g.node_coord(2, i - 1), b = g.node_coord(2, i);
+    EXPECT_LT(std::tie(a[2], a[1], a[0]), std::tie(b[2], b[1], b[0]));
+  }
+}
+
+TEST(Srg, UsesFarLessMemoryThanADenseGrid) {
+  RegionalLevelSet rls(unit_box(), 1.0 / 128);
+  rls.initialize({{rls.add_region(kFirstLiquid), sphere_sdf}});
+  const size_t dense = size_t(129) * 129 * 129 * sizeof(RlsValue);
+  EXPECT_LT(rls.memory_bytes(), dense / 2);
+}
+
+}  // namespace
+}  // namespace meniscus::tracker

@@ -1,0 +1,13 @@
+// RLS region rearrangement (paper §7): a flood fill that gives each connected piece of a
+// region its own code, so that a region torn in two becomes two regions of the same material.
+#pragma once
+
+#include "tracker/regional_level_set.hpp"
+
+namespace meniscus::tracker {
+
+/// Relabels the nodes of every disconnected piece beyond the first of each region with a new
+/// code (same M_R and L_R). Returns how many regions were added.
+int rearrange_regions(RegionalLevelSet& rls);
+
+}  // namespace meniscus::tracker

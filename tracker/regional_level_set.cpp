@@ -1,0 +1,136 @@
+// RLS field on the SRG: initialisation from implicit regions, sampling, band refinement.
+#include "tracker/regional_level_set.hpp"
+
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "tracker/check.hpp"
+
+namespace meniscus::tracker {
+
+RegionalLevelSet::RegionalLevelSet(const Aabb& domain, double h, RlsBandOptions options)
+    : grid_(domain, h), options_(options) {
+  regions_.push_back({kAir, {}});  // the ether
+  for (int l = 0; l < Srg::kLevels; ++l) values_[l].assign(grid_.node_count(l), {0, 1e30});
+}
+
+int RegionalLevelSet::add_region(MaterialId m) {
+  regions_.push_back({m, {}});
+  return region_count() - 1;
+}
+
+void RegionalLevelSet::assign(Srg grid, LevelValues values) {
+  for (int l = 0; l < Srg::kLevels; ++l) {
+    MENISCUS_CHECK(static_cast<int>(values[l].size()) == grid.node_count(l), "values do not fit the grid");
+  }
+  grid_ = std::move(grid);
+  values_ = std::move(values);
+}
+
+namespace {
+
+RlsValue evaluate(const std::vector<ImplicitRegion>& shapes, const Vec3& x) {
+  RlsValue v{0, std::numeric_limits<double>::infinity()};
+  for (const auto& s : shapes) {
+    const double phi = s.sdf(x);
+    if (phi < 0) v.code = s.code;
+    v.d = std::min(v.d, std::abs(phi));
+  }
+  return v;
+}
+
+void fill_levels(const Srg& grid, const std::vector<ImplicitRegion>& shapes,
+                 RegionalLevelSet::LevelValues& values) {
+  for (int l = 0; l < Srg::kLevels; ++l) {
+    values[l].resize(grid.node_count(l));
+    tbb::parallel_for(0, grid.node_count(l), [&](int i) {
+      values[l][i] = evaluate(shapes, grid.node_position(l, i));
+    });
+  }
+}
+
+}  // namespace
+
+void RegionalLevelSet::initialize(const std::vector<ImplicitRegion>& shapes) {
+  for (const auto& s : shapes) MENISCUS_CHECK(s.code > 0 && s.code < region_count(), "unknown region code");
+  // Coarse values first, to find the band; then refine and evaluate every level exactly.
+  grid_.refine(std::vector<std::uint8_t>(grid_.cell_count(), 0));
+  fill_levels(grid_, shapes, values_);
+  grid_.refine(band_levels(grid_, values_, options_.band, 0));
+  fill_levels(grid_, shapes, values_);
+}
+
+RlsValue RegionalLevelSet::sample(const Srg& grid, const LevelValues& values, const Vec3& x) {
+  const Srg::Stencil s = grid.locate(x);
+  std::array<WeightedRls, 8> terms;
+  for (int c = 0; c < 8; ++c) terms[c] = {values[s.level][s.nodes[c]], s.weights[c]};
+  return weighted_sum(terms);
+}
+
+RlsValue RegionalLevelSet::sample(const Vec3& x) const { return sample(grid_, values_, x); }
+
+std::vector<std::uint8_t> RegionalLevelSet::band_levels(const Srg& grid, const LevelValues& values,
+                                                        double band_h, int margin) {
+  // A background cell is in the band when one of its corner nodes at its finest level lies
+  // within the band or its corners carry different codes. Sampling only the cell's own nodes
+  // keeps this local: no pass over fine nodes of unrefined space.
+  const Ijk n = grid.cells();
+  // Every point of a cube lies within half its diagonal of some corner, so a cell holds a
+  // point of the band only if a corner is within band + half diagonal.
+  const double H = grid.spacing(0), reach = band_h * grid.h() + 0.5 * std::sqrt(3.0) * H;
+  std::vector<std::uint8_t> seed(grid.cell_count(), 0);
+  tbb::parallel_for(0, grid.cell_count(), [&](int c) {
+    const Ijk cc = grid.cell_coord(c);
+    const int l = grid.cell_level(c), k = 1 << l;
+    int code = -1;
+    bool mixed = false, near = false;
+    for (int corner = 0; corner < 8; ++corner) {
+      const Ijk ijk = {(cc[0] + (corner & 1)) * k, (cc[1] + (corner >> 1 & 1)) * k, (cc[2] + (corner >> 2 & 1)) * k};
+      const RlsValue v = values[l][grid.find_node(l, ijk)];
+      if (code >= 0 && v.code != code) mixed = true;
+      code = v.code;
+      if (v.d < reach) near = true;
+    }
+    seed[c] = mixed || near;
+  });
+  // Dilate by `margin` cells for level 2, one more for level 1.
+  std::vector<std::uint8_t> level(grid.cell_count(), 0);
+  const int r2 = margin, r1 = margin + 1;
+  for (int c = 0; c < grid.cell_count(); ++c) {
+    if (!seed[c]) continue;
+    const Ijk cc = grid.cell_coord(c);
+    for (int dz = -r1; dz <= r1; ++dz) {
+      for (int dy = -r1; dy <= r1; ++dy) {
+        for (int dx = -r1; dx <= r1; ++dx) {
+          const Ijk q = {cc[0] + dx, cc[1] + dy, cc[2] + dz};
+          if (q[0] < 0 || q[1] < 0 || q[2] < 0 || q[0] >= n[0] || q[1] >= n[1] || q[2] >= n[2]) continue;
+          const int r = std::max({std::abs(dx), std::abs(dy), std::abs(dz)});
+          auto& lv = level[grid.cell_index(q)];
+          lv = std::max<std::uint8_t>(lv, r <= r2 ? 2 : 1);
+        }
+      }
+    }
+  }
+  return level;
+}
+
+void RegionalLevelSet::restrict_to_coarse(const Srg& grid, LevelValues& values) {
+  for (int fine = Srg::kFinest; fine > 0; --fine) {
+    for (int i = 0; i < grid.node_count(fine); ++i) {
+      for (int coarse = fine - 1; coarse >= 0; --coarse) {
+        const int j = grid.coarser_twin(fine, i, coarse);
+        if (j >= 0) values[coarse][j] = values[fine][i];
+      }
+    }
+  }
+}
+
+size_t RegionalLevelSet::memory_bytes() const {
+  size_t b = grid_.memory_bytes();
+  for (const auto& v : values_) b += v.capacity() * sizeof(RlsValue);
+  return b;
+}
+
+}  // namespace meniscus::tracker

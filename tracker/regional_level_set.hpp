@@ -1,0 +1,79 @@
+// The regional level set field of paper §3.3: on every node of the SRG a pair (r, d) of region
+// code and distance to the nearest RLS interface, with the region table M_R(k) (material of
+// region k) and L_R(k) (materials of non-RLS fluids next to region k, Eq. 5). Code 0 is the
+// "ether": everything that is not inside an RLS region.
+#pragma once
+
+#include <array>
+#include <functional>
+#include <vector>
+
+#include "tracker/rls_value.hpp"
+#include "tracker/srg.hpp"
+#include "tracker/surface_mesh.hpp"
+
+namespace meniscus::tracker {
+
+struct RegionInfo {
+  MaterialId material = kAir;          ///< M_R(k)
+  std::vector<MaterialId> adjacent;    ///< L_R(k), ascending
+};
+
+/// A region given by a signed distance function: negative inside, |value| ~ distance.
+struct ImplicitRegion {
+  int code;
+  std::function<double(const Vec3&)> sdf;
+};
+
+struct RlsBandOptions {
+  double band = 3.0;  ///< half-width of the h-level band around RLS interfaces, in units of h
+};
+
+class RegionalLevelSet {
+ public:
+  using LevelValues = std::array<std::vector<RlsValue>, Srg::kLevels>;
+
+  RegionalLevelSet() = default;
+  RegionalLevelSet(const Aabb& domain, double h, RlsBandOptions options = {});
+
+  /// Adds a region of material m; returns its code (1, 2, ...).
+  int add_region(MaterialId m);
+  int region_count() const { return static_cast<int>(regions_.size()); }  ///< including ether 0
+  const RegionInfo& region(int code) const { return regions_.at(code); }
+  RegionInfo& region(int code) { return regions_.at(code); }
+  const std::vector<RegionInfo>& regions() const { return regions_; }
+
+  /// Sets every node from implicit regions (a later region carves earlier ones): the code of
+  /// the last region whose sdf is negative, d = the smallest |sdf|. Refines the band first.
+  void initialize(const std::vector<ImplicitRegion>& shapes);
+
+  const Srg& grid() const { return grid_; }
+  const LevelValues& values() const { return values_; }
+  /// Replaces grid and values together (advection builds both for G_new).
+  void assign(Srg grid, LevelValues values);
+  const RlsBandOptions& options() const { return options_; }
+
+  /// phi at x: trilinear weights combined by Eq. 12-15.
+  RlsValue sample(const Vec3& x) const;
+  static RlsValue sample(const Srg& grid, const LevelValues& values, const Vec3& x);
+
+  /// Background-cell refinement for a band around the interfaces of `values` on `grid`,
+  /// grown by `margin` cells: level 2 in the band, level 1 one cell further out.
+  static std::vector<std::uint8_t> band_levels(const Srg& grid, const LevelValues& values,
+                                               double band_h, int margin);
+
+  /// Copies each finer node's value onto the coincident coarser nodes, so that every level
+  /// agrees where they share a point.
+  static void restrict_to_coarse(const Srg& grid, LevelValues& values);
+
+  /// Bytes of grid tables and values.
+  size_t memory_bytes() const;
+
+ private:
+  Srg grid_;
+  LevelValues values_;
+  std::vector<RegionInfo> regions_;
+  RlsBandOptions options_;
+};
+
+}  // namespace meniscus::tracker
