@@ -1,3 +1,6 @@
 # Benchmarks: run them by hand (they print figures); ctest does not run them.
 add_executable(bench_advect_mesh advect_mesh_bench.cpp)
 target_link_libraries(bench_advect_mesh PRIVATE meniscus_fluid benchmark::benchmark benchmark::benchmark_main)
+
+add_executable(rls_scenarios rls_scenarios.cpp)
+target_link_libraries(rls_scenarios PRIVATE meniscus_fluid meniscus_render)

@@ -8,7 +8,11 @@ function(meniscus_tests name)
   target_compile_definitions(${name} PRIVATE
     MENISCUS_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     MENISCUS_EXE="$<TARGET_FILE:meniscus>")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+  set(env "")
+  if(MENISCUS_SANITIZE)
+    set(env "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp:print_suppressions=0")
+  endif()
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 ENVIRONMENT "${env}")
 endfunction()
 
 meniscus_tests(tracker_tests

@@ -3,6 +3,7 @@
 
 #include <array>
 #include <cmath>
+#include <limits>
 
 #include "tracker/check.hpp"
 
@@ -22,35 +23,34 @@ RlsValue minus(RlsValue a, RlsValue b) {
 }
 
 RlsValue weighted_sum(std::span<const WeightedRls> terms) {
-  // Terms are put in a canonical order (code, then weighted distance) before summing, so
-  // that every permutation of the input gives bit-identical sums: the combination is
-  // order-independent exactly, not just up to round-off.
-  constexpr size_t kMaxTerms = 128;
-  MENISCUS_CHECK(terms.size() <= kMaxTerms, "too many terms in one RLS combination");
-  std::array<std::pair<int, double>, kMaxTerms> t;
-  const size_t n = terms.size();
-  for (size_t i = 0; i < n; ++i) t[i] = {terms[i].value.code, terms[i].weight * terms[i].value.d};
-  for (size_t i = 1; i < n; ++i) {  // insertion sort: stencils are small
-    for (size_t j = i; j > 0 && t[j] < t[j - 1]; --j) std::swap(t[j], t[j - 1]);
+  // Per-code sums first (Eq. 13), then largest minus second largest (Eq. 15). Grouping by code
+  // makes the result independent of the order of the terms (up to the round-off of each
+  // code's own sum); ties between codes go to the smaller code.
+  constexpr int kMaxCodes = 16;
+  std::array<int, kMaxCodes> codes;
+  std::array<double, kMaxCodes> sums;
+  int n = 0;
+  for (const WeightedRls& t : terms) {
+    int i = 0;
+    while (i < n && codes[i] != t.value.code) ++i;
+    if (i == n) {
+      MENISCUS_CHECK(n < kMaxCodes, "too many distinct codes in one RLS combination");
+      codes[n] = t.value.code;
+      sums[n++] = 0.0;
+    }
+    sums[i] += t.weight * t.value.d;
   }
   if (n == 0) return {};
-  int best_code = 0, codes = 0;
-  double best = 0.0, second = 0.0;
-  for (size_t i = 0; i < n;) {
-    const int code = t[i].first;
-    double sum = 0.0;
-    for (; i < n && t[i].first == code; ++i) sum += t[i].second;
-    // Codes arrive ascending, so ">" keeps the smaller code on a tie.
-    if (codes == 0 || sum > best) {
-      if (codes > 0) second = best;
-      best = sum, best_code = code;
-    } else if (codes == 1 || sum > second) {
-      second = sum;
-    }
-    ++codes;
+  int best = 0;
+  for (int i = 1; i < n; ++i) {
+    if (sums[i] > sums[best] || (sums[i] == sums[best] && codes[i] < codes[best])) best = i;
   }
-  // With a single code there is no competing region: its distance is the plain weighted sum.
-  return {best_code, codes > 1 ? best - second : best};
+  if (n == 1) return {codes[0], sums[0]};  // no competing region: the plain weighted sum
+  double second = -std::numeric_limits<double>::infinity();
+  for (int i = 0; i < n; ++i) {
+    if (i != best) second = std::max(second, sums[i]);
+  }
+  return {codes[best], sums[best] - second};
 }
 
 }  // namespace meniscus::tracker

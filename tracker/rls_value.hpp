@@ -28,8 +28,9 @@ struct WeightedRls {
 };
 
 /// Eq. 12-15: sum the weighted distances of each code, then the code with the largest sum
-/// wins with distance (largest - second largest). The result does not depend on the order
-/// of the terms. Ties between codes go to the smaller code, so the result is deterministic.
+/// wins with distance (largest - second largest). The code does not depend on the order of
+/// the terms, nor does the distance beyond the round-off of each code's sum. Ties between
+/// codes go to the smaller code, so the result is deterministic.
 RlsValue weighted_sum(std::span<const WeightedRls> terms);
 
 /// The value seen from `code`'s side as an ordinary signed distance: +d inside `code`,

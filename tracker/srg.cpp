@@ -33,6 +33,7 @@ Ijk Srg::cell_of(const Vec3& x) const {
 
 void Srg::refine(const std::vector<std::uint8_t>& level) {
   MENISCUS_CHECK(static_cast<int>(level.size()) == cell_count(), "one refinement level per cell");
+  if (level == cell_level_ && !nodes_[0].empty()) return;  // the band did not move: keep the tables
   cell_level_ = level;
   // Level 0: every lattice node, in (z, y, x) order.
   nodes_[0].clear();
@@ -45,10 +46,14 @@ void Srg::refine(const std::vector<std::uint8_t>& level) {
   // Refined levels: the nodes of every cell refined at least that far, deduplicated by key;
   // sorting the packed keys gives (z, y, x) order, so numbering is deterministic.
   for (int l = 1; l < kLevels; ++l) {
-    const int n = 1 << l;  // refined cells per background cell edge
-    std::vector<std::uint64_t> keys;
+    const int n = 1 << l, m = n + 1;  // refined cells per background cell edge, nodes per edge
+    std::vector<int> refined;
     for (int c = 0; c < cell_count(); ++c) {
-      if (cell_level_[c] < l) continue;
+      if (cell_level_[c] >= l) refined.push_back(c);
+    }
+    std::vector<std::uint64_t> keys;
+    keys.reserve(refined.size() * m * m * m);
+    for (int c : refined) {
       const Ijk cc = cell_coord(c);
       for (int k = 0; k <= n; ++k) {
         for (int j = 0; j <= n; ++j) {
@@ -56,15 +61,21 @@ void Srg::refine(const std::vector<std::uint8_t>& level) {
         }
       }
     }
-    std::sort(keys.begin(), keys.end());
-    keys.erase(std::unique(keys.begin(), keys.end()), keys.end());
-    nodes_[l].resize(keys.size());
-    index_[l].reserve(keys.size());
-    for (size_t i = 0; i < keys.size(); ++i) {
-      const std::uint64_t key = keys[i];
+    std::vector<std::uint64_t> unique = keys;
+    std::sort(unique.begin(), unique.end());
+    unique.erase(std::unique(unique.begin(), unique.end()), unique.end());
+    nodes_[l].resize(unique.size());
+    NodeHash index;
+    index.reserve(unique.size());
+    for (size_t i = 0; i < unique.size(); ++i) {
+      const std::uint64_t key = unique[i];
       nodes_[l][i] = {int(key & 0x1fffff), int((key >> 21) & 0x1fffff), int(key >> 42)};
-      index_[l].insert(key, static_cast<int>(i));
+      index.insert(key, static_cast<int>(i));
     }
+    cell_slot_[l].reserve(refined.size());
+    cell_nodes_[l].resize(keys.size());
+    for (size_t s = 0; s < refined.size(); ++s) cell_slot_[l].insert(std::uint64_t(refined[s]), static_cast<int>(s));
+    for (size_t i = 0; i < keys.size(); ++i) cell_nodes_[l][i] = index.find(keys[i]);
   }
 }
 
@@ -75,8 +86,27 @@ int Srg::find_node(int level, const Ijk& ijk) const {
     }
     return (ijk[2] * (cells_[1] + 1) + ijk[1]) * (cells_[0] + 1) + ijk[0];
   }
-  if (ijk[0] < 0 || ijk[1] < 0 || ijk[2] < 0) return -1;
-  return index_[level].find(pack(ijk));
+  // The node lies in up to eight cells (on faces and corners); any refined one knows it.
+  const int n = 1 << level;
+  Ijk c, r;
+  for (int a = 0; a < 3; ++a) {
+    if (ijk[a] < 0 || ijk[a] > cells_[a] * n) return -1;
+    c[a] = std::min(ijk[a] / n, cells_[a] - 1);
+    r[a] = ijk[a] - c[a] * n;
+  }
+  for (int alt = 0; alt < 8; ++alt) {
+    Ijk cc = c, rr = r;
+    bool ok = true;
+    for (int a = 0; a < 3 && ok; ++a) {
+      if (!(alt >> a & 1)) continue;
+      ok = rr[a] == 0 && cc[a] > 0;  // step into the neighbour that shares this face
+      --cc[a];
+      rr[a] = n;
+    }
+    if (!ok || cell_level_[cell_index(cc)] < level) continue;
+    return cell_node(level, cell_index(cc), rr[0], rr[1], rr[2]);
+  }
+  return -1;
 }
 
 int Srg::coarser_twin(int fine_level, int index, int coarse_level) const {
@@ -100,9 +130,11 @@ Srg::Stencil Srg::locate(const Vec3& x) const {
     base[a] = std::clamp(static_cast<int>(std::clamp(fl, -1.0, 1e9)), c[a] * n, c[a] * n + n - 1);
     frac[a] = std::clamp(std::isfinite(local[a]) ? local[a] - base[a] : 0.0, 0.0, 1.0);
   }
+  const int cell = cell_index(c);
   for (int corner = 0; corner < 8; ++corner) {
     const int dx = corner & 1, dy = (corner >> 1) & 1, dz = (corner >> 2) & 1;
-    s.nodes[corner] = find_node(s.level, {base[0] + dx, base[1] + dy, base[2] + dz});
+    const Ijk q = {base[0] + dx, base[1] + dy, base[2] + dz};
+    s.nodes[corner] = s.level == 0 ? find_node(0, q) : cell_node(s.level, cell, q[0] - c[0] * n, q[1] - c[1] * n, q[2] - c[2] * n);
     MENISCUS_DCHECK(s.nodes[corner] >= 0, "refined cell without its nodes");
     s.weights[corner] = (dx ? frac[0] : 1 - frac[0]) * (dy ? frac[1] : 1 - frac[1]) * (dz ? frac[2] : 1 - frac[2]);
   }
@@ -111,7 +143,9 @@ Srg::Stencil Srg::locate(const Vec3& x) const {
 
 size_t Srg::memory_bytes() const {
   size_t b = cell_level_.capacity();
-  for (int l = 0; l < kLevels; ++l) b += nodes_[l].capacity() * sizeof(Ijk) + index_[l].memory_bytes();
+  for (int l = 0; l < kLevels; ++l) {
+    b += nodes_[l].capacity() * sizeof(Ijk) + cell_slot_[l].memory_bytes() + cell_nodes_[l].capacity() * sizeof(int);
+  }
   return b;
 }
 

@@ -69,13 +69,23 @@ class Srg {
     return (std::uint64_t(std::uint32_t(ijk[2])) << 42) | (std::uint64_t(std::uint32_t(ijk[1])) << 21) |
            std::uint64_t(std::uint32_t(ijk[0]));
   }
+  /// Node of `level` at local coordinates (i, j, k) of refined background cell `cell`, or -1.
+  int cell_node(int level, int cell, int i, int j, int k) const {
+    const int slot = cell_slot_[level].find(std::uint64_t(cell));
+    if (slot < 0) return -1;
+    const int n = (1 << level) + 1;
+    return cell_nodes_[level][(size_t(slot) * n + k) * n * n + size_t(j) * n + i];
+  }
 
   double h_ = 0.0;
   Vec3 origin_ = Vec3::Zero();
   Ijk cells_{0, 0, 0};
   std::vector<std::uint8_t> cell_level_;
   std::array<std::vector<Ijk>, kLevels> nodes_;
-  std::array<NodeHash, kLevels> index_;  // level 0 is dense and does not use its table
+  // Refined levels: a hash table from background cell to its slot, and per slot the indices
+  // of the cell's (2^l + 1)^3 nodes, so a lookup costs one hash probe for all of a cell's nodes.
+  std::array<NodeHash, kLevels> cell_slot_;
+  std::array<std::vector<int>, kLevels> cell_nodes_;
 };
 
 }  // namespace meniscus::tracker
