@@ -3,10 +3,12 @@
 
 #include <functional>
 
+#include "pipeline/body_shapes.hpp"
 #include "pipeline/input_error.hpp"
 #include "pipeline/mesh_io.hpp"
 #include "tracker/mesh_validate.hpp"
 #include "tracker/primitive_meshes.hpp"
+#include "tracker/rls_contour.hpp"
 #include "tracker/winding_number.hpp"
 
 namespace meniscus::pipeline {
@@ -46,12 +48,26 @@ InitialSurfaces build_initial_surfaces(const SceneDesc& scene) {
   Diagnostics diag(scene.source.empty() ? scene.name : scene.source.string());
   InitialSurfaces out;
   std::vector<Body> bodies;
+  std::vector<std::pair<MaterialId, std::function<double(const Vec3&)>>> rls_bodies;
   const Aabb& dom = scene.domain;
   for (const BodyDesc& d : scene.bodies) {
     const MaterialDesc& mat = scene.materials.at(d.material);
     const double edge = d.edge_length > 0 ? d.edge_length : scene.h();
+    if (d.representation == Representation::rls) {
+      rls_bodies.emplace_back(mat.id, body_sdf(d, dom));
+      continue;
+    }
     Body b{&d, &mat, {}, {}, {}, {}, true};
     switch (d.shape) {
+      case BodyShape::slotted_sphere: {
+        // No direct construction: contour the shape at the body's edge length.
+        const auto sdf = body_sdf(d, dom);
+        tracker::RegionalLevelSet shape(dom, edge);
+        shape.initialize({{shape.add_region(mat.id), sdf}});
+        b.mesh.append(tracker::contour_regions(shape).at(0).mesh);
+        b.inside = [sdf](const Vec3& p) { return sdf(p) < 0; };
+        break;
+      }
       case BodyShape::sphere: {
         b.mesh = tracker::make_icosphere(d.center, d.radius, edge, mat.id);
         const Vec3 c = d.center;
@@ -137,6 +153,13 @@ InitialSurfaces build_initial_surfaces(const SceneDesc& scene) {
       out.warnings.push_back(n.desc->pointer + " overlaps " + bodies[-2 - owner].desc->pointer +
                              " partly; the overlap is kept as it is until the topology pass resolves it");
     }
+  }
+
+  if (!rls_bodies.empty()) {
+    out.rls.emplace(dom, scene.h(), scene.tracker.rls_band);
+    std::vector<tracker::ImplicitRegion> shapes;
+    for (const auto& [material, sdf] : rls_bodies) shapes.push_back({out.rls->add_region(material), sdf});
+    out.rls->initialize(shapes);
   }
 
   for (const Body& b : bodies) {

@@ -4,10 +4,12 @@
 // reported and left for the tracker's topology pass.
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "pipeline/scene_desc.hpp"
+#include "tracker/regional_level_set.hpp"
 #include "tracker/surface_mesh.hpp"
 
 namespace meniscus::pipeline {
@@ -19,6 +21,9 @@ struct SolidMesh {
 
 struct InitialSurfaces {
   tracker::SurfaceMesh liquids;  ///< closed per-material meshes of every liquid, for the tracker
+  /// RLS regions of the bodies with "representation": "rls" (none: empty). As in the paper,
+  /// an RLS region inside a mesh liquid does not carve it: M_R decides inside the region.
+  std::optional<tracker::RegionalLevelSet> rls;
   std::vector<SolidMesh> solids; ///< static containers and obstacles
   std::vector<std::string> warnings;  ///< one line each, located by JSON pointer
 };

@@ -29,8 +29,8 @@ void print_summary(const SceneDesc& s, const InitialSurfaces& init) {
     const char* kind = m.kind == MaterialKind::air ? "air" : m.kind == MaterialKind::solid ? "solid" : "liquid";
     std::printf(" %s (%s, id %d)", m.name.c_str(), kind, m.id);
   }
-  std::printf("\n  %zu bodies, %d liquid triangles, %zu solid meshes\n", s.bodies.size(),
-              init.liquids.triangle_count(), init.solids.size());
+  std::printf("\n  %zu bodies: %d liquid mesh triangles, %d RLS regions, %zu solid meshes\n", s.bodies.size(),
+              init.liquids.triangle_count(), init.rls ? init.rls->region_count() - 1 : 0, init.solids.size());
   std::printf("  %d frames at %g fps; grids need about %.1f MiB\n", s.time.frames, s.time.fps,
               estimate_grid_bytes(s.domain, s.resolution) / 1048576.0);
   for (const auto& w : init.warnings) std::printf("  warning: %s\n", w.c_str());

@@ -42,12 +42,10 @@ void check_mesh(const tracker::SurfaceMesh& mesh, const std::string& when) {
 }
 
 // Substeps for one frame: fixed, or enough that the fastest vertex moves at most cfl * h.
-int substeps_for_frame(const SceneDesc& scene, const tracker::SurfaceMesh& mesh,
+int substeps_for_frame(const SceneDesc& scene, const tracker::SurfaceTracker& tracker,
                        const tracker::VelocityField& u, double t) {
   if (scene.time.cfl <= 0) return scene.time.substeps;
-  double vmax = 0.0;
-  for (const auto& p : mesh.positions()) vmax = std::max(vmax, u.at(p, t).norm());
-  const double travel = vmax / scene.time.fps;
+  const double travel = tracker.max_speed(u, t) / scene.time.fps;
   const int n = static_cast<int>(std::ceil(travel / (scene.time.cfl * scene.h())));
   return std::max(scene.time.substeps, n);
 }
@@ -72,7 +70,7 @@ RunResult run_scene(const SceneDesc& scene, const RunOptions& opt) {
   for (const auto& w : init.warnings) progress.message("warning: " + w);
   if (opt.check) check_mesh(init.liquids, "building the bodies");
 
-  tracker::SurfaceTracker tracker(std::move(init.liquids));
+  tracker::SurfaceTracker tracker(std::move(init.liquids), std::move(init.rls), scene.tracker.options);
   const auto velocity = make_velocity_field(scene);
   std::optional<render::Preview> preview;
   if (scene.output.preview) preview.emplace(scene.output.preview_options);
@@ -118,12 +116,13 @@ RunResult run_scene(const SceneDesc& scene, const RunOptions& opt) {
     if (frame == last_frame) break;
     // Advance one frame interval.
     Stopwatch watch;
-    substeps = substeps_for_frame(scene, tracker.mesh(), *velocity, t);
+    substeps = substeps_for_frame(scene, tracker, *velocity, t);
     const double dt = frame_dt / substeps;
     for (int s = 0; s < substeps; ++s) {
       tracker.advance(*velocity, t, dt);
       t = (frame + double(s + 1) / substeps) * frame_dt;
     }
+    tracker.improve_and_convert();
     advect_seconds = watch.lap();
     if (opt.check) check_mesh(tracker.mesh(), "advection to frame " + std::to_string(frame + 1));
   }

@@ -10,6 +10,7 @@
 #include "render/render_scene.hpp"
 #include "tracker/fluid/analytic_fields.hpp"
 #include "tracker/surface_mesh.hpp"
+#include "tracker/surface_tracker.hpp"
 
 namespace meniscus::pipeline {
 
@@ -28,7 +29,7 @@ struct MaterialDesc {
   MaterialId id = tracker::kAir;  ///< tracker id: 0 solid, 1 air, 2.. liquids in file order
 };
 
-enum class BodyShape { sphere, box, layer, mesh };
+enum class BodyShape { sphere, box, layer, mesh, slotted_sphere };
 enum class Representation { mesh, rls };
 
 struct BodyDesc {
@@ -36,8 +37,10 @@ struct BodyDesc {
   BodyShape shape = BodyShape::sphere;
   int material = 0;  ///< index into SceneDesc::materials
   Representation representation = Representation::mesh;
-  Vec3 center = Vec3::Zero();  ///< sphere
-  double radius = 0.0;         ///< sphere
+  Vec3 center = Vec3::Zero();  ///< sphere, slotted_sphere
+  double radius = 0.0;         ///< sphere, slotted_sphere
+  double slot_width = 0.0;     ///< slotted_sphere: slot across x, centred on the centre
+  double slot_depth = 0.0;     ///< slotted_sphere: from the bottom (lowest y) upwards
   Vec3 min = Vec3::Zero(), max = Vec3::Zero();  ///< box
   double height = 0.0;                          ///< layer: fill of the domain below this y
   std::filesystem::path file;                   ///< mesh, resolved against the scene's folder
@@ -63,6 +66,11 @@ struct TimeDesc {
   double cfl = 0.0;   ///< > 0: substeps so that no vertex moves more than cfl * h per substep
 };
 
+struct TrackerDesc {
+  tracker::TrackerOptions options;
+  tracker::RlsBandOptions rls_band;
+};
+
 struct OutputDesc {
   bool preview = true;
   bool meshes = true;
@@ -78,6 +86,7 @@ struct SceneDesc {
   std::vector<BodyDesc> bodies;
   VelocityDesc velocity;
   TimeDesc time;
+  TrackerDesc tracker;
   render::Camera camera;
   render::Environment environment;
   OutputDesc output;

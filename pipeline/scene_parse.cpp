@@ -99,9 +99,11 @@ void parse_bodies(ObjectReader& top, SceneDesc& scene, Diagnostics& diag, const 
     if (!r.valid()) continue;
     BodyDesc b;
     b.pointer = ptr;
-    const auto shape = r.required_choice("shape", {"sphere", "box", "layer", "mesh"});
+    const auto shape = r.required_choice("shape", {"sphere", "box", "layer", "mesh", "slotted_sphere"});
+    const MaterialDesc* body_material = nullptr;
     if (auto name = r.required_string("material")) {
       const MaterialDesc* m = scene.find_material(*name);
+      body_material = m;
       if (!m) {
         const std::string guess = suggest(*name, material_names(scene));
         r.error("material", "unknown material \"" + *name + "\"" +
@@ -111,16 +113,27 @@ void parse_bodies(ObjectReader& top, SceneDesc& scene, Diagnostics& diag, const 
       }
     }
     if (r.choice("representation", {"mesh", "rls"}, "mesh") == "rls") {
-      r.error("representation",
-              "\"rls\" needs the regional level sets, which this build does not have yet; "
-              "use \"mesh\"");
+      b.representation = Representation::rls;
+      if (shape == "layer" || shape == "mesh") {
+        r.error("representation", "\"rls\" is for bodies inside the domain (sphere, box, slotted_sphere); "
+                                  "a " + *shape + " body needs \"mesh\"");
+      } else if (body_material && body_material->kind != MaterialKind::liquid) {
+        r.error("representation", "\"rls\" regions are liquids; material \"" + body_material->name + "\" is not");
+      }
     }
     b.edge_length = r.number("edge_length", 0.0, non_negative());
     Aabb bounds;
-    if (shape == "sphere") {
-      b.shape = BodyShape::sphere;
+    if (shape == "sphere" || shape == "slotted_sphere") {
+      b.shape = shape == "sphere" ? BodyShape::sphere : BodyShape::slotted_sphere;
       b.center = r.required_vec3("center").value_or(Vec3::Zero());
       b.radius = r.required_number("radius", positive()).value_or(0.0);
+      if (b.shape == BodyShape::slotted_sphere) {
+        b.slot_width = r.required_number("slot_width", positive()).value_or(0.0);
+        b.slot_depth = r.required_number("slot_depth", positive()).value_or(0.0);
+        if (b.radius > 0 && (b.slot_width >= 2 * b.radius || b.slot_depth >= 2 * b.radius)) {
+          r.error("slot_depth", "expected slot_width and slot_depth below the diameter");
+        }
+      }
       if (b.radius > 0) {
         bounds.extend(b.center - Vec3::Constant(b.radius));
         bounds.extend(b.center + Vec3::Constant(b.radius));
@@ -200,6 +213,17 @@ void parse_time(ObjectReader& top, SceneDesc& scene) {
   t.frames = r.integer("frames", t.frames, 1, 1000000);
   t.substeps = r.integer("substeps", t.substeps, 1, 100000);
   t.cfl = r.number("cfl", 0.0, non_negative());
+  r.finish();
+}
+
+void parse_tracker(ObjectReader& top, SceneDesc& scene) {
+  ObjectReader r = top.object("tracker");
+  TrackerDesc& t = scene.tracker;
+  const std::string scheme = r.choice("rls_scheme", {"bfecc", "sl_linear", "sl_cubic"}, "bfecc");
+  t.options.rls_advection.scheme = scheme == "sl_linear" ? tracker::RlsScheme::sl_linear
+                                   : scheme == "sl_cubic" ? tracker::RlsScheme::sl_cubic
+                                                          : tracker::RlsScheme::bfecc;
+  t.rls_band.band = r.number("rls_band", t.rls_band.band, {1.0, 16.0, false});
   r.finish();
 }
 
@@ -304,6 +328,7 @@ SceneDesc parse_scene(const std::string& text, const std::string& source,
   parse_bodies(top, scene, diag, base_dir);
   parse_velocity(top, scene);
   parse_time(top, scene);
+  parse_tracker(top, scene);
   parse_camera(top, scene);
   parse_environment(top, scene);
   parse_output(top, scene);

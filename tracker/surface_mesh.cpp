@@ -35,6 +35,12 @@ void SurfaceMesh::append(const SurfaceMesh& other, bool reversed, MaterialId as_
   }
 }
 
+void SurfaceMesh::append(const MaterialMesh& m) {
+  const int base = vertex_count();
+  for (const Vec3& p : m.positions) add_vertex(p, m.material);
+  for (const auto& t : m.triangles) add_triangle(base + t[0], base + t[1], base + t[2], m.material);
+}
+
 void SurfaceMesh::remove_material(MaterialId m) {
   std::vector<int> remap(positions_.size(), -1);
   int kept = 0;

@@ -37,6 +37,8 @@ class SurfaceMesh {
   /// Appends another mesh; with `reversed`, its triangles flip orientation and, if
   /// `as_material` >= 0, vertices and triangles are relabelled to that material.
   void append(const SurfaceMesh& other, bool reversed = false, MaterialId as_material = -1);
+  /// Appends a compact per-material mesh with its material label.
+  void append(const MaterialMesh& m);
   /// Removes every vertex and triangle of material m.
   void remove_material(MaterialId m);
 

@@ -1,20 +1,56 @@
-// Tracker driver: advection of S per substep and per-frame extraction of material meshes.
+// Tracker driver: advection of S and of the RLS per substep, per-frame events, extraction.
 #include "tracker/surface_tracker.hpp"
 
+#include <algorithm>
+#include <map>
+
 #include "tracker/advect_mesh.hpp"
+#include "tracker/region_rearrange.hpp"
+#include "tracker/rls_contour.hpp"
 
 namespace meniscus::tracker {
 
-SurfaceTracker::SurfaceTracker(SurfaceMesh initial) : mesh_(std::move(initial)) {}
+SurfaceTracker::SurfaceTracker(SurfaceMesh initial, std::optional<RegionalLevelSet> rls, TrackerOptions options)
+    : mesh_(std::move(initial)), rls_(std::move(rls)), options_(options) {}
 
 void SurfaceTracker::advance(const VelocityField& u, double t, double dt) {
   advect_mesh(mesh_, u, t, dt);
+  if (rls_ && rls_->region_count() > 1) advect_rls(*rls_, u, t, dt, options_.rls_advection);
+}
+
+void SurfaceTracker::improve_and_convert() {
+  if (rls_ && rls_->region_count() > 1) rearrange_regions(*rls_);
 }
 
 FrameSurfaces SurfaceTracker::extract() const {
+  std::map<MaterialId, MaterialMesh> by_material;
+  for (MaterialId m : mesh_.materials()) by_material[m] = mesh_.material_mesh(m);
+  if (rls_ && rls_->region_count() > 1) {
+    for (const RegionMesh& r : contour_regions(*rls_)) {
+      if (r.mesh.triangles.empty()) continue;
+      MaterialMesh& dst = by_material[r.mesh.material];
+      dst.material = r.mesh.material;
+      const int base = static_cast<int>(dst.positions.size());
+      dst.positions.insert(dst.positions.end(), r.mesh.positions.begin(), r.mesh.positions.end());
+      for (const auto& tri : r.mesh.triangles) dst.triangles.push_back({tri[0] + base, tri[1] + base, tri[2] + base});
+    }
+  }
   FrameSurfaces out;
-  for (MaterialId m : mesh_.materials()) out.materials.push_back(mesh_.material_mesh(m));
+  for (auto& [m, mesh] : by_material) out.materials.push_back(std::move(mesh));
   return out;
+}
+
+double SurfaceTracker::max_speed(const VelocityField& u, double t) const {
+  double v = 0.0;
+  for (const Vec3& p : mesh_.positions()) v = std::max(v, u.at(p, t).norm());
+  if (rls_ && rls_->region_count() > 1) {
+    const Srg& g = rls_->grid();
+    const auto& vals = rls_->values()[Srg::kFinest];
+    for (int i = 0; i < g.node_count(Srg::kFinest); ++i) {
+      if (vals[i].d < 2 * g.h()) v = std::max(v, u.at(g.node_position(Srg::kFinest, i), t).norm());
+    }
+  }
+  return v;
 }
 
 }  // namespace meniscus::tracker

@@ -1,30 +1,49 @@
-// The tracker's step and frame driver (paper Alg. 1). This first version advects the explicit
-// surface S only; the topology pass (§5, §6) and the quality pass (§7) join it later.
+// The tracker's step and frame driver (paper Alg. 1): the explicit surface S advected by RK3
+// and the regional level sets advected on the SRG. The topology pass (§5, §6) and the quality
+// pass (§7) join it later; of §7 it already runs the RLS region rearrangement.
 #pragma once
 
+#include <optional>
 #include <vector>
 
+#include "tracker/advect_rls.hpp"
+#include "tracker/regional_level_set.hpp"
 #include "tracker/surface_mesh.hpp"
 #include "tracker/velocity_field.hpp"
 
 namespace meniscus::tracker {
 
-/// What one frame hands to renderers and exporters: one closed mesh per material present.
+/// What one frame hands to renderers and exporters: one closed mesh per material present,
+/// S with the contoured RLS regions (S+) appended.
 struct FrameSurfaces {
   std::vector<MaterialMesh> materials;  ///< ascending material id
 };
 
+struct TrackerOptions {
+  AdvectRlsOptions rls_advection;
+};
+
 class SurfaceTracker {
  public:
-  explicit SurfaceTracker(SurfaceMesh initial);
+  /// `rls` may be empty (no RLS regions) or hold initialised regions.
+  SurfaceTracker(SurfaceMesh initial, std::optional<RegionalLevelSet> rls = std::nullopt,
+                 TrackerOptions options = {});
 
-  /// Moves the surface by the velocity u from time t to t + dt (RK3, §4).
+  /// Moves the surface by the velocity u from time t to t + dt (§4).
   void advance(const VelocityField& u, double t, double dt);
+  /// Per-frame events of §7 that run after the topology pass: RLS region rearrangement.
+  void improve_and_convert();
   FrameSurfaces extract() const;
+
+  /// Fastest speed of u over mesh vertices and RLS interface nodes at time t (for CFL).
+  double max_speed(const VelocityField& u, double t) const;
   const SurfaceMesh& mesh() const { return mesh_; }
+  const std::optional<RegionalLevelSet>& rls() const { return rls_; }
 
  private:
   SurfaceMesh mesh_;
+  std::optional<RegionalLevelSet> rls_;
+  TrackerOptions options_;
 };
 
 }  // namespace meniscus::tracker

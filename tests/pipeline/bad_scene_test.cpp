@@ -64,8 +64,17 @@ const BadCase kCases[] = {
      R"(/velocity/type: "curl_nosie" is not one of "rotation", "enright", "curl_noise", "fluid"; did you mean "curl_noise"?)"},
     {"fluid not yet built", [](json& j) { j["velocity"] = {{"type", "fluid"}}; },
      "/velocity/type: \"fluid\" needs the multi-phase fluid solver"},
-    {"rls not yet built", [](json& j) { j["bodies"][0]["representation"] = "rls"; },
-     "/bodies/0/representation: \"rls\" needs the regional level sets"},
+    {"rls layer", [](json& j) {
+       j["bodies"][1] = {{"shape", "layer"}, {"height", 0.2}, {"material", "oil"}, {"representation", "rls"}};
+     }, "/bodies/1/representation: \"rls\" is for bodies inside the domain"},
+    {"misspelled representation", [](json& j) { j["bodies"][0]["representation"] = "rsl"; },
+     R"(/bodies/0/representation: "rsl" is not one of "mesh", "rls"; did you mean "rls"?)"},
+    {"slot deeper than the sphere", [](json& j) {
+       j["bodies"][0] = {{"shape", "slotted_sphere"}, {"center", {0.5, 0.5, 0.5}}, {"radius", 0.2},
+                         {"slot_width", 0.05}, {"slot_depth", 0.5}, {"material", "water"}};
+     }, "/bodies/0/slot_depth: expected slot_width and slot_depth below the diameter"},
+    {"misspelled rls scheme", [](json& j) { j["tracker"] = {{"rls_scheme", "bfec"}}; },
+     R"(/tracker/rls_scheme: "bfec" is not one of "bfecc", "sl_linear", "sl_cubic"; did you mean "bfecc"?)"},
     {"zero fps", [](json& j) { j["time"]["fps"] = 0; }, "/time/fps: expected a number in (0, 10000], got 0"},
     {"camera looking at itself", [](json& j) { j["camera"] = {{"position", {1, 1, 1}}, {"look_at", {1, 1, 1}}}; },
      "/camera: position and look_at coincide"},

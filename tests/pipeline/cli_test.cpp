@@ -108,6 +108,23 @@ TEST(Cli, FramesRangeAndBadArguments) {
   EXPECT_NE(unwritable.output.find("cannot create output folder"), std::string::npos) << unwritable.output;
 }
 
+TEST(Cli, RlsBodiesAppearInTheMeshOutput) {
+  testing::TempDir dir;
+  auto j = testing::small_scene();
+  j["bodies"][1]["representation"] = "rls";
+  const auto scene = dir.write("s.json", j.dump());
+  const auto out = dir.path() / "r";
+  const Result r = run("run " + scene.string() + " -q -o " + out.string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_TRUE(std::filesystem::exists(out / "mesh" / "oil_0002.ply"));
+  std::ifstream stats(out / "stats.jsonl");
+  std::string line;
+  std::getline(stats, line);
+  const double v = nlohmann::json::parse(line)["materials"]["oil"]["volume"].get<double>();
+  const double exact = 4.0 / 3.0 * M_PI * 0.12 * 0.12 * 0.12;
+  EXPECT_NEAR(v, exact, 0.06 * exact);  // marching cubes at r = 3.8 h
+}
+
 TEST(Cli, CheckFlagRunsClean) {
   testing::TempDir dir;
   const auto scene = dir.write("s.json", testing::small_scene().dump());

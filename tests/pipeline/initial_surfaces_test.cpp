@@ -96,6 +96,31 @@ TEST(InitialSurfaces, PartialOverlapIsReported) {
   EXPECT_EQ(s.warnings[0].rfind("/bodies/1 overlaps /bodies/0 partly", 0), 0u) << s.warnings[0];
 }
 
+TEST(InitialSurfaces, RlsBodiesBecomeRegionsAndDoNotCarveMeshes) {
+  const SceneDesc scene = scene_with(json::parse(R"([
+    {"shape": "box", "min": [0.1, 0.1, 0.1], "max": [0.9, 0.9, 0.9], "material": "water"},
+    {"shape": "sphere", "center": [0.5, 0.5, 0.5], "radius": 0.2, "material": "oil", "representation": "rls"}])"));
+  const InitialSurfaces s = build_initial_surfaces(scene);
+  ASSERT_TRUE(s.rls.has_value());
+  ASSERT_EQ(s.rls->region_count(), 2);
+  EXPECT_EQ(s.rls->region(1).material, tracker::kFirstLiquid + 1);
+  EXPECT_EQ(s.rls->sample(Vec3(0.5, 0.5, 0.5)).code, 1);
+  const auto rep = tracker::validate(s.liquids);
+  ASSERT_EQ(rep.materials.size(), 1u);  // only the water box is a mesh, with no pocket
+  EXPECT_EQ(rep.materials[0].component_volumes.size(), 1u);
+}
+
+TEST(InitialSurfaces, SlottedSphereMeshIsContouredClosed) {
+  const SceneDesc scene = scene_with(json::parse(R"([
+    {"shape": "slotted_sphere", "center": [0.5, 0.5, 0.5], "radius": 0.3, "slot_width": 0.1,
+     "slot_depth": 0.25, "material": "water"}])"));
+  const auto rep = tracker::validate(build_initial_surfaces(scene).liquids);
+  ASSERT_TRUE(rep.ok()) << rep.first_defect();
+  // Sphere minus the slot's part inside it: about 4/3 pi r^3 - 0.1 * 0.25 * 2 * 0.27.
+  const double expected = sphere_volume(0.3) - 0.1 * 0.25 * 2 * 0.27;
+  EXPECT_NEAR(rep.materials[0].volume, expected, 0.03 * expected);
+}
+
 TEST(InitialSurfaces, SolidsStandApart) {
   const SceneDesc scene = scene_with(json::parse(R"([
     {"shape": "box", "min": [0, 0, 0], "max": [1, 0.05, 1], "material": "glass"},

@@ -1,0 +1,42 @@
+// Signed distances of analytic bodies; CSG by min/max (exact outside the slot's corners).
+#include "pipeline/body_shapes.hpp"
+
+#include <cmath>
+
+#include "tracker/check.hpp"
+
+namespace meniscus::pipeline {
+namespace {
+
+double box_sdf(const Vec3& x, const Vec3& lo, const Vec3& hi) {
+  const Vec3 c = 0.5 * (lo + hi), half = 0.5 * (hi - lo);
+  const Vec3 q = (x - c).cwiseAbs() - half;
+  return q.cwiseMax(0.0).norm() + std::min(q.maxCoeff(), 0.0);
+}
+
+}  // namespace
+
+std::function<double(const Vec3&)> body_sdf(const BodyDesc& b, const Aabb& domain) {
+  switch (b.shape) {
+    case BodyShape::sphere:
+      return [c = b.center, r = b.radius](const Vec3& x) { return (x - c).norm() - r; };
+    case BodyShape::box:
+      return [lo = b.min, hi = b.max](const Vec3& x) { return box_sdf(x, lo, hi); };
+    case BodyShape::layer:
+      return [y = b.height](const Vec3& x) { return x.y() - y; };
+    case BodyShape::slotted_sphere: {
+      // The slot runs through the sphere along z, from its lowest point up by slot_depth.
+      const double reach = 4 * (b.radius + domain.size().maxCoeff());
+      const Vec3 lo(b.center.x() - 0.5 * b.slot_width, b.center.y() - b.radius - reach, b.center.z() - reach);
+      const Vec3 hi(b.center.x() + 0.5 * b.slot_width, b.center.y() - b.radius + b.slot_depth, b.center.z() + reach);
+      return [c = b.center, r = b.radius, lo, hi](const Vec3& x) {
+        return std::max((x - c).norm() - r, -box_sdf(x, lo, hi));
+      };
+    }
+    case BodyShape::mesh:
+      break;
+  }
+  MENISCUS_CHECK(false, "body has no signed distance function");
+}
+
+}  // namespace meniscus::pipeline

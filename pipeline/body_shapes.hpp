@@ -1,0 +1,14 @@
+// Signed distance functions of scene bodies (negative inside), for RLS initialisation and for
+// meshing shapes that have no direct mesh construction (the slotted sphere).
+#pragma once
+
+#include <functional>
+
+#include "pipeline/scene_desc.hpp"
+
+namespace meniscus::pipeline {
+
+/// Sphere, box, layer and slotted sphere; not mesh files.
+std::function<double(const Vec3&)> body_sdf(const BodyDesc& body, const Aabb& domain);
+
+}  // namespace meniscus::pipeline
