@@ -65,7 +65,7 @@ RlsValue sample_cubic(const Srg& grid, const LevelValues& values, const Vec3& x)
   const Srg::Stencil s = grid.locate(x);
   const int l = s.level;
   const Vec3 local = (x - grid.origin()) / grid.spacing(l);
-  const Ijk& b = grid.node_coord(l, s.nodes[0]);
+  const Ijk b = grid.node_coord(l, s.nodes[0]);
   const Vec3 t(local[0] - b[0], local[1] - b[1], local[2] - b[2]);
   std::array<std::array<double, 4>, 3> w;
   for (int a = 0; a < 3; ++a) {

@@ -32,13 +32,14 @@ void RegionalLevelSet::assign(Srg grid, LevelValues values) {
 namespace {
 
 RlsValue evaluate(const std::vector<ImplicitRegion>& shapes, const Vec3& x) {
-  RlsValue v{0, std::numeric_limits<double>::infinity()};
+  int code = 0;
+  double d = std::numeric_limits<double>::infinity();
   for (const auto& s : shapes) {
     const double phi = s.sdf(x);
-    if (phi < 0) v.code = s.code;
-    v.d = std::min(v.d, std::abs(phi));
+    if (phi < 0) code = s.code;
+    d = std::min(d, std::abs(phi));
   }
-  return v;
+  return {code, d};
 }
 
 void fill_levels(const Srg& grid, const std::vector<ImplicitRegion>& shapes,

@@ -9,8 +9,11 @@
 namespace meniscus::tracker {
 
 struct RlsValue {
+  constexpr RlsValue() = default;
+  constexpr RlsValue(int c, double dist) : code(c), d(static_cast<float>(dist)) {}
+
   int code = 0;     ///< region code r (or a material id m in §5.2)
-  double d = 0.0;   ///< distance to the nearest interface, >= 0
+  float d = 0.0f;   ///< distance to the nearest interface, >= 0 (float: half the bytes, ample precision)
   bool operator==(const RlsValue&) const = default;
 };
 

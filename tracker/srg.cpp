@@ -33,16 +33,10 @@ Ijk Srg::cell_of(const Vec3& x) const {
 
 void Srg::refine(const std::vector<std::uint8_t>& level) {
   MENISCUS_CHECK(static_cast<int>(level.size()) == cell_count(), "one refinement level per cell");
-  if (level == cell_level_ && !nodes_[0].empty()) return;  // the band did not move: keep the tables
+  if (level == cell_level_ && built_) return;  // the band did not move: keep the tables
   cell_level_ = level;
-  // Level 0: every lattice node, in (z, y, x) order.
-  nodes_[0].clear();
-  nodes_[0].reserve(size_t(cells_[0] + 1) * (cells_[1] + 1) * (cells_[2] + 1));
-  for (int k = 0; k <= cells_[2]; ++k) {
-    for (int j = 0; j <= cells_[1]; ++j) {
-      for (int i = 0; i <= cells_[0]; ++i) nodes_[0].push_back({i, j, k});
-    }
-  }
+  built_ = true;
+  // Level 0 is every lattice node in (z, y, x) order and needs no table.
   // Refined levels: the nodes of every cell refined at least that far, deduplicated by key;
   // sorting the packed keys gives (z, y, x) order, so numbering is deterministic.
   for (int l = 1; l < kLevels; ++l) {
@@ -61,17 +55,14 @@ void Srg::refine(const std::vector<std::uint8_t>& level) {
         }
       }
     }
-    std::vector<std::uint64_t> unique = keys;
+    std::vector<std::uint64_t>& unique = keys_[l];
+    unique = keys;
     std::sort(unique.begin(), unique.end());
     unique.erase(std::unique(unique.begin(), unique.end()), unique.end());
-    nodes_[l].resize(unique.size());
+    unique.shrink_to_fit();
     NodeHash index;
     index.reserve(unique.size());
-    for (size_t i = 0; i < unique.size(); ++i) {
-      const std::uint64_t key = unique[i];
-      nodes_[l][i] = {int(key & 0x1fffff), int((key >> 21) & 0x1fffff), int(key >> 42)};
-      index.insert(key, static_cast<int>(i));
-    }
+    for (size_t i = 0; i < unique.size(); ++i) index.insert(unique[i], static_cast<int>(i));
     cell_slot_[l].reserve(refined.size());
     cell_nodes_[l].resize(keys.size());
     for (size_t s = 0; s < refined.size(); ++s) cell_slot_[l].insert(std::uint64_t(refined[s]), static_cast<int>(s));
@@ -111,7 +102,7 @@ int Srg::find_node(int level, const Ijk& ijk) const {
 
 int Srg::coarser_twin(int fine_level, int index, int coarse_level) const {
   const int shift = fine_level - coarse_level;
-  const Ijk& f = nodes_[fine_level][index];
+  const Ijk f = node_coord(fine_level, index);
   const int mask = (1 << shift) - 1;
   if ((f[0] & mask) || (f[1] & mask) || (f[2] & mask)) return -1;
   return find_node(coarse_level, {f[0] >> shift, f[1] >> shift, f[2] >> shift});
@@ -144,7 +135,7 @@ Srg::Stencil Srg::locate(const Vec3& x) const {
 size_t Srg::memory_bytes() const {
   size_t b = cell_level_.capacity();
   for (int l = 0; l < kLevels; ++l) {
-    b += nodes_[l].capacity() * sizeof(Ijk) + cell_slot_[l].memory_bytes() + cell_nodes_[l].capacity() * sizeof(int);
+    b += keys_[l].capacity() * sizeof(std::uint64_t) + cell_slot_[l].memory_bytes() + cell_nodes_[l].capacity() * sizeof(int);
   }
   return b;
 }

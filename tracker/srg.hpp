@@ -42,9 +42,17 @@ class Srg {
   Ijk cell_of(const Vec3& x) const;
 
   /// Nodes of a level, numbered densely in (z, y, x) order of their coordinates.
-  int node_count(int level) const { return static_cast<int>(nodes_[level].size()); }
-  const Ijk& node_coord(int level, int index) const { return nodes_[level][index]; }
-  Vec3 node_position(int level, int index) const { return position(level, nodes_[level][index]); }
+  int node_count(int level) const {
+    return level == 0 ? (cells_[0] + 1) * (cells_[1] + 1) * (cells_[2] + 1) : static_cast<int>(keys_[level].size());
+  }
+  Ijk node_coord(int level, int index) const {
+    if (level == 0) {
+      const int nx = cells_[0] + 1, ny = cells_[1] + 1;
+      return {index % nx, (index / nx) % ny, index / (nx * ny)};
+    }
+    return unpack(keys_[level][index]);
+  }
+  Vec3 node_position(int level, int index) const { return position(level, node_coord(level, index)); }
   Vec3 position(int level, const Ijk& ijk) const {
     return origin_ + spacing(level) * Vec3(ijk[0], ijk[1], ijk[2]);
   }
@@ -69,6 +77,9 @@ class Srg {
     return (std::uint64_t(std::uint32_t(ijk[2])) << 42) | (std::uint64_t(std::uint32_t(ijk[1])) << 21) |
            std::uint64_t(std::uint32_t(ijk[0]));
   }
+  static Ijk unpack(std::uint64_t key) {
+    return {int(key & 0x1fffff), int((key >> 21) & 0x1fffff), int(key >> 42)};
+  }
   /// Node of `level` at local coordinates (i, j, k) of refined background cell `cell`, or -1.
   int cell_node(int level, int cell, int i, int j, int k) const {
     const int slot = cell_slot_[level].find(std::uint64_t(cell));
@@ -81,7 +92,8 @@ class Srg {
   Vec3 origin_ = Vec3::Zero();
   Ijk cells_{0, 0, 0};
   std::vector<std::uint8_t> cell_level_;
-  std::array<std::vector<Ijk>, kLevels> nodes_;
+  bool built_ = false;
+  std::array<std::vector<std::uint64_t>, kLevels> keys_;  // packed coordinates of refined-level nodes
   // Refined levels: a hash table from background cell to its slot, and per slot the indices
   // of the cell's (2^l + 1)^3 nodes, so a lookup costs one hash probe for all of a cell's nodes.
   std::array<NodeHash, kLevels> cell_slot_;

@@ -85,7 +85,7 @@ TEST(Rls, TouchingRegionsShareACoincidentInterface) {
       bool on = true;
       for (int i = 0; i < 3; ++i) {
         const Vec3& p = m.positions[t[flip ? 2 - i : i]];
-        on &= std::abs(p.x() - c) < 1e-12;
+        on &= std::abs(p.x() - c) < 1e-6;  // distances are floats
         tri[i] = {p.x(), p.y(), p.z()};
       }
       std::rotate(tri.begin(), std::min_element(tri.begin(), tri.end()), tri.end());

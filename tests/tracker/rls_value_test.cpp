@@ -12,7 +12,7 @@ namespace {
 TEST(RlsValue, PlusFollowsEquation8AndCommutes) {
   EXPECT_EQ(plus({1, 0.3}, {1, 0.2}), (RlsValue{1, 0.5}));
   EXPECT_EQ(plus({1, 0.3}, {2, 0.2}).code, 1);
-  EXPECT_NEAR(plus({1, 0.3}, {2, 0.2}).d, 0.1, 1e-15);
+  EXPECT_NEAR(plus({1, 0.3}, {2, 0.2}).d, 0.1, 1e-7);  // distances are stored as float
   EXPECT_EQ(plus({1, 0.2}, {2, 0.3}).code, 2);
   EXPECT_EQ(scale(0.5, {3, 0.8}), (RlsValue{3, 0.4}));
   std::mt19937 rng(5);
@@ -49,7 +49,7 @@ TEST(RlsValue, WeightedSumIsIndependentOfOrder) {
       std::shuffle(terms.begin(), terms.end(), rng);
       const RlsValue r = weighted_sum(terms);
       EXPECT_EQ(r.code, ref.code);
-      EXPECT_NEAR(r.d, ref.d, 1e-14);  // per-code sums in another order: round-off only
+      EXPECT_NEAR(r.d, ref.d, 1e-7);  // per-code sums in another order: round-off only
     }
   }
 }
@@ -69,7 +69,7 @@ TEST(RlsValue, TwoCodesReduceToSignedDistanceInterpolation) {
       signed_sum += t.weight * signed_towards(t.value, 5);
     }
     const RlsValue r = weighted_sum(terms);
-    EXPECT_NEAR(signed_towards(r, 5), signed_sum, 1e-12);
+    EXPECT_NEAR(signed_towards(r, 5), signed_sum, 1e-7);  // float storage of the result
   }
 }
 

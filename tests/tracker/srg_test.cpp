@@ -2,6 +2,7 @@
 // linear fields across levels; absent fine nodes fall back to coarser levels.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <random>
 #include <tuple>
 
@@ -100,10 +101,17 @@ TEST(Srg, AbsentFineNodesFallBackToTheCoarseLevel) {
 }
 
 TEST(Srg, UsesFarLessMemoryThanADenseGrid) {
-  RegionalLevelSet rls(unit_box(), 1.0 / 128);
-  rls.initialize({{rls.add_region(kFirstLiquid), sphere_sdf}});
-  const size_t dense = size_t(129) * 129 * 129 * sizeof(RlsValue);
-  EXPECT_LT(rls.memory_bytes(), dense / 2);
+  // The band's share of the domain shrinks as 1/N, so the saving grows with resolution.
+  double previous = 0;
+  for (int n : {64, 128, 256}) {
+    RegionalLevelSet rls(unit_box(), 1.0 / n);
+    rls.initialize({{rls.add_region(kFirstLiquid), sphere_sdf}});
+    const double dense = std::pow(n + 1.0, 3) * sizeof(RlsValue);
+    const double ratio = dense / rls.memory_bytes();
+    EXPECT_GT(ratio, 1.5 * previous) << n;
+    previous = ratio;
+    if (n == 256) EXPECT_GT(ratio, 3.5);
+  }
 }
 
 }  // namespace
