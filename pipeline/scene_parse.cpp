@@ -224,6 +224,7 @@ void parse_tracker(ObjectReader& top, SceneDesc& scene) {
                                    : scheme == "sl_cubic" ? tracker::RlsScheme::sl_cubic
                                                           : tracker::RlsScheme::bfecc;
   t.rls_band.band = r.number("rls_band", t.rls_band.band, {1.0, 16.0, false});
+  t.options.rls_redistance = r.boolean("rls_redistance", t.options.rls_redistance);
   r.finish();
 }
 

@@ -11,6 +11,9 @@ add_library(meniscus_tracker STATIC
   advect_rls.cpp
   rls_contour.cpp
   region_rearrange.cpp
+  point_triangle.cpp
+  triangle_grid.cpp
+  redistance_rls.cpp
   advect_mesh.cpp
   surface_tracker.cpp)
 target_include_directories(meniscus_tracker PUBLIC ${PROJECT_SOURCE_DIR})

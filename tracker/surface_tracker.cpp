@@ -5,6 +5,7 @@
 #include <map>
 
 #include "tracker/advect_mesh.hpp"
+#include "tracker/redistance_rls.hpp"
 #include "tracker/region_rearrange.hpp"
 #include "tracker/rls_contour.hpp"
 
@@ -19,7 +20,9 @@ void SurfaceTracker::advance(const VelocityField& u, double t, double dt) {
 }
 
 void SurfaceTracker::improve_and_convert() {
-  if (rls_ && rls_->region_count() > 1) rearrange_regions(*rls_);
+  if (!rls_ || rls_->region_count() <= 1) return;
+  if (options_.rls_redistance) redistance_rls(*rls_);
+  rearrange_regions(*rls_);
 }
 
 FrameSurfaces SurfaceTracker::extract() const {

@@ -21,6 +21,7 @@ struct FrameSurfaces {
 
 struct TrackerOptions {
   AdvectRlsOptions rls_advection;
+  bool rls_redistance = true;  ///< restore d to a distance once per frame
 };
 
 class SurfaceTracker {
@@ -31,7 +32,8 @@ class SurfaceTracker {
 
   /// Moves the surface by the velocity u from time t to t + dt (§4).
   void advance(const VelocityField& u, double t, double dt);
-  /// Per-frame events of §7 that run after the topology pass: RLS region rearrangement.
+  /// Per-frame events of §7 that run after the topology pass: RLS redistancing and region
+  /// rearrangement.
   void improve_and_convert();
   FrameSurfaces extract() const;
 

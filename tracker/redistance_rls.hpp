@@ -1,0 +1,14 @@
+// Keeps the RLS distance d a distance inside the band (§3.3, §4): advection distorts it where
+// the flow stretches. Every h-level node gets the exact distance to the contoured interfaces
+// (the same marching-cubes surface that frames show); codes are not touched.
+#pragma once
+
+#include "tracker/regional_level_set.hpp"
+
+namespace meniscus::tracker {
+
+/// Recomputes d at every h-level node within `band` h of an interface (farther nodes are set
+/// to at least that), then restricts to the coarser levels.
+void redistance_rls(RegionalLevelSet& rls);
+
+}  // namespace meniscus::tracker

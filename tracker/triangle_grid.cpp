@@ -1,0 +1,73 @@
+// Triangle bins in CSR form (two passes: count, then fill), queried bin by bin.
+#include "tracker/triangle_grid.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "tracker/point_triangle.hpp"
+
+namespace meniscus::tracker {
+
+TriangleGrid::TriangleGrid(std::span<const Vec3> positions, std::span<const std::array<int, 3>> triangles,
+                           double cell)
+    : positions_(positions), triangles_(triangles), cell_(cell) {
+  Aabb box;
+  for (const auto& t : triangles) {
+    for (int v : t) box.extend(positions[v]);
+  }
+  if (box.empty()) return;
+  origin_ = box.min;
+  for (int a = 0; a < 3; ++a) dims_[a] = std::max(1, static_cast<int>(std::ceil(box.size()[a] / cell)) + 1);
+  auto range = [&](const std::array<int, 3>& t, int a) {
+    double lo = positions[t[0]][a], hi = lo;
+    for (int v : t) lo = std::min(lo, positions[v][a]), hi = std::max(hi, positions[v][a]);
+    return std::array<int, 2>{std::clamp(int((lo - origin_[a]) / cell), 0, dims_[a] - 1),
+                              std::clamp(int((hi - origin_[a]) / cell), 0, dims_[a] - 1)};
+  };
+  const size_t bins = size_t(dims_[0]) * dims_[1] * dims_[2];
+  start_.assign(bins + 1, 0);
+  for (int pass = 0; pass < 2; ++pass) {
+    std::vector<int> fill(start_.begin(), start_.end() - 1);
+    if (pass == 1) items_.resize(start_.back());
+    for (size_t i = 0; i < triangles.size(); ++i) {
+      const auto rx = range(triangles[i], 0), ry = range(triangles[i], 1), rz = range(triangles[i], 2);
+      for (int z = rz[0]; z <= rz[1]; ++z) {
+        for (int y = ry[0]; y <= ry[1]; ++y) {
+          for (int x = rx[0]; x <= rx[1]; ++x) {
+            const size_t b = (size_t(z) * dims_[1] + y) * dims_[0] + x;
+            if (pass == 0) ++start_[b + 1];
+            else items_[fill[b]++] = static_cast<int>(i);
+          }
+        }
+      }
+    }
+    if (pass == 0) {
+      for (size_t b = 0; b < bins; ++b) start_[b + 1] += start_[b];
+    }
+  }
+}
+
+double TriangleGrid::distance(const Vec3& p, double radius) const {
+  if (items_.empty()) return radius;
+  double best = radius;
+  std::array<int, 3> lo, hi;
+  for (int a = 0; a < 3; ++a) {
+    lo[a] = std::max(0, static_cast<int>(std::floor((p[a] - radius - origin_[a]) / cell_)));
+    hi[a] = std::min(dims_[a] - 1, static_cast<int>(std::floor((p[a] + radius - origin_[a]) / cell_)));
+    if (lo[a] > hi[a]) return radius;
+  }
+  for (int z = lo[2]; z <= hi[2]; ++z) {
+    for (int y = lo[1]; y <= hi[1]; ++y) {
+      for (int x = lo[0]; x <= hi[0]; ++x) {
+        const size_t b = (size_t(z) * dims_[1] + y) * dims_[0] + x;
+        for (int k = start_[b]; k < start_[b + 1]; ++k) {
+          const auto& t = triangles_[items_[k]];
+          best = std::min(best, point_triangle_distance(p, positions_[t[0]], positions_[t[1]], positions_[t[2]]));
+        }
+      }
+    }
+  }
+  return best;
+}
+
+}  // namespace meniscus::tracker

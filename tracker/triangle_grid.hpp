@@ -1,0 +1,31 @@
+// A uniform bin grid over triangles for nearest-triangle queries within a radius (d_S at grid
+// nodes near the surface, RLS redistancing).
+#pragma once
+
+#include <array>
+#include <span>
+#include <vector>
+
+#include "tracker/vec.hpp"
+
+namespace meniscus::tracker {
+
+class TriangleGrid {
+ public:
+  /// Bins every triangle into the cells of edge `cell` that its bounding box touches.
+  TriangleGrid(std::span<const Vec3> positions, std::span<const std::array<int, 3>> triangles, double cell);
+
+  /// Distance from p to the nearest triangle, if one lies within `radius`; otherwise `radius`.
+  double distance(const Vec3& p, double radius) const;
+
+ private:
+  std::span<const Vec3> positions_;
+  std::span<const std::array<int, 3>> triangles_;
+  double cell_;
+  Vec3 origin_;
+  std::array<int, 3> dims_{0, 0, 0};
+  std::vector<int> start_;  // CSR: triangles of bin b are items_[start_[b] .. start_[b+1])
+  std::vector<int> items_;
+};
+
+}  // namespace meniscus::tracker
