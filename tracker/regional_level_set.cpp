@@ -128,6 +128,31 @@ void RegionalLevelSet::restrict_to_coarse(const Srg& grid, LevelValues& values) 
   }
 }
 
+void RegionalLevelSet::update_adjacent_materials(const std::function<MaterialId(int, int)>& ether_material) {
+  std::vector<std::vector<MaterialId>> adj(regions_.size());
+  // Neighbours at eps = one grid step of the node's level, along the six axis directions.
+  for (int l = 0; l < Srg::kLevels; ++l) {
+    for (int i = 0; i < grid_.node_count(l); ++i) {
+      const int k = values_[l][i].code;
+      if (k <= 0) continue;
+      const Ijk p = grid_.node_coord(l, i);
+      for (int a = 0; a < 3; ++a) {
+        for (int s : {-1, 1}) {
+          Ijk q = p;
+          q[a] += s;
+          const int j = grid_.find_node(l, q);
+          if (j >= 0 && values_[l][j].code == 0) adj[k].push_back(ether_material(l, j));
+        }
+      }
+    }
+  }
+  for (size_t k = 0; k < regions_.size(); ++k) {
+    std::sort(adj[k].begin(), adj[k].end());
+    adj[k].erase(std::unique(adj[k].begin(), adj[k].end()), adj[k].end());
+    regions_[k].adjacent = std::move(adj[k]);
+  }
+}
+
 size_t RegionalLevelSet::memory_bytes() const {
   size_t b = grid_.memory_bytes();
   for (const auto& v : values_) b += v.capacity() * sizeof(RlsValue);

@@ -66,6 +66,11 @@ class RegionalLevelSet {
   /// agrees where they share a point.
   static void restrict_to_coarse(const Srg& grid, LevelValues& values);
 
+  /// Recomputes L_R(k) of Eq. 5 for every region: the materials of ether (code 0) nodes that
+  /// are grid neighbours of region k's nodes. `ether_material(level, node)` says what fills
+  /// the ether there (the voxelized mesh material; air where no mesh is).
+  void update_adjacent_materials(const std::function<MaterialId(int, int)>& ether_material);
+
   /// Bytes of grid tables and values.
   size_t memory_bytes() const;
 

@@ -23,6 +23,8 @@ void SurfaceTracker::improve_and_convert() {
   if (!rls_ || rls_->region_count() <= 1) return;
   if (options_.rls_redistance) redistance_rls(*rls_);
   rearrange_regions(*rls_);
+  // Until voxelization gives the ether a material from S, the ether is air.
+  rls_->update_adjacent_materials([](int, int) { return kAir; });
 }
 
 FrameSurfaces SurfaceTracker::extract() const {

@@ -146,6 +146,18 @@ TEST(Rls, BfeccIsClearlyMoreAccurateThanSemiLagrangian) {
       << "SL " << error[RlsScheme::sl_linear] << " BFECC " << error[RlsScheme::bfecc];
 }
 
+TEST(Rls, AdjacentMaterialsFollowEquation5) {
+  RegionalLevelSet rls(unit_box(), 1.0 / 32);
+  const int outer = rls.add_region(kFirstLiquid), inner = rls.add_region(kFirstLiquid + 1);
+  rls.initialize({{outer, sphere({0.5, 0.5, 0.5}, 0.3)}, {inner, sphere({0.5, 0.5, 0.5}, 0.1)}});
+  // Pretend the ether is water (material 5) above y = 0.5 and air below.
+  rls.update_adjacent_materials([&](int level, int node) {
+    return rls.grid().node_position(level, node).y() > 0.5 ? 5 : kAir;
+  });
+  EXPECT_EQ(rls.region(outer).adjacent, (std::vector<MaterialId>{kAir, 5}));
+  EXPECT_TRUE(rls.region(inner).adjacent.empty());  // wholly inside another region
+}
+
 TEST(Rls, CutDumbbellBecomesTwoRegionsOfTheSameMaterial) {
   RegionalLevelSet rls(unit_box(), 1.0 / 48);
   const int k = rls.add_region(kFirstLiquid + 1);
