@@ -14,6 +14,7 @@ add_library(meniscus_tracker STATIC
   point_triangle.cpp
   triangle_grid.cpp
   redistance_rls.cpp
+  voxelize.cpp
   advect_mesh.cpp
   surface_tracker.cpp)
 target_include_directories(meniscus_tracker PUBLIC ${PROJECT_SOURCE_DIR})
