@@ -42,6 +42,39 @@ Relation relate(const Body& n, const Body& e) {
   return Relation::partial;
 }
 
+// A mesh-file body: loaded, placed, turned outward, checked closed and inside the domain.
+std::optional<SurfaceMesh> load_body_mesh(const BodyDesc& d, const MaterialDesc& mat, const Aabb& domain,
+                                          Diagnostics& diag) {
+  SurfaceMesh mesh;
+  try {
+    mesh = load_mesh_file(d.file, mat.id);
+  } catch (const InputError& e) {
+    diag.error(d.pointer + "/file", e.messages().front());
+    return std::nullopt;
+  }
+  for (Vec3& p : mesh.mutable_positions()) p = d.scale * p + d.translate;
+  const Aabb bounds = mesh.bounds();
+  const double tol = 1e-9 * d.scale;
+  if ((bounds.min.array() < domain.min.array() - tol).any() || (bounds.max.array() > domain.max.array() + tol).any()) {
+    diag.error(d.pointer, "the transformed mesh extends outside the domain; adjust scale or translate");
+    return std::nullopt;
+  }
+  const auto report = tracker::validate(mesh);
+  const auto* r = report.find(mat.id);
+  if (r && r->volume < 0) {  // inward-facing file: turn it outward
+    SurfaceMesh flipped;
+    flipped.append(mesh, true);
+    mesh = std::move(flipped);
+  }
+  // Orientation is fixed above, so only the topology decides.
+  const std::string defect = report.first_defect();
+  if (!defect.empty() && !defect.ends_with("is not positive")) {
+    diag.error(d.pointer + "/file", d.file.string() + ": expected a closed manifold mesh, found " + defect);
+    return std::nullopt;
+  }
+  return mesh;
+}
+
 }  // namespace
 
 InitialSurfaces build_initial_surfaces(const SceneDesc& scene) {
@@ -49,12 +82,17 @@ InitialSurfaces build_initial_surfaces(const SceneDesc& scene) {
   InitialSurfaces out;
   std::vector<Body> bodies;
   std::vector<std::pair<MaterialId, std::function<double(const Vec3&)>>> rls_bodies;
+  std::vector<std::pair<MaterialId, tracker::MaterialMesh>> rls_meshes;
   const Aabb& dom = scene.domain;
   for (const BodyDesc& d : scene.bodies) {
     const MaterialDesc& mat = scene.materials.at(d.material);
     const double edge = d.edge_length > 0 ? d.edge_length : scene.h();
     if (d.representation == Representation::rls) {
-      rls_bodies.emplace_back(mat.id, body_sdf(d, dom));
+      if (d.shape == BodyShape::mesh) {
+        if (auto mesh = load_body_mesh(d, mat, dom, diag)) rls_meshes.emplace_back(mat.id, mesh->material_mesh(mat.id));
+      } else {
+        rls_bodies.emplace_back(mat.id, body_sdf(d, dom));
+      }
       continue;
     }
     Body b{&d, &mat, {}, {}, {}, {}, true};
@@ -86,41 +124,15 @@ InitialSurfaces build_initial_surfaces(const SceneDesc& scene) {
         break;
       }
       case BodyShape::mesh: {
-        try {
-          b.mesh = load_mesh_file(d.file, mat.id);
-        } catch (const InputError& e) {
-          diag.error(d.pointer + "/file", e.messages().front());
-          continue;
-        }
-        for (Vec3& p : b.mesh.mutable_positions()) p = d.scale * p + d.translate;
-        const auto report = tracker::validate(b.mesh);
-        const auto* r = report.find(mat.id);
-        if (r && r->volume < 0) {  // inward-facing file: turn it outward
-          SurfaceMesh flipped;
-          flipped.append(b.mesh, true);
-          b.mesh = std::move(flipped);
-        }
-        // Orientation is fixed above, so only the topology decides.
-        std::string defect = report.first_defect();
-        if (!defect.empty() && !defect.ends_with("is not positive")) {
-          diag.error(d.pointer + "/file", d.file.string() +
-                                              ": expected a closed manifold mesh, found " + defect);
-          continue;
-        }
+        auto mesh = load_body_mesh(d, mat, dom, diag);
+        if (!mesh) continue;
+        b.mesh = std::move(*mesh);
         const tracker::MaterialMesh mm = b.mesh.material_mesh(mat.id);
         b.inside = [mm](const Vec3& p) { return tracker::winding_number(mm.positions, mm.triangles, p) > 0.5; };
         break;
       }
     }
     b.bounds = b.mesh.bounds();
-    const double tol = 1e-9 * dom.size().maxCoeff();
-    if ((b.bounds.min.array() < dom.min.array() - tol).any() ||
-        (b.bounds.max.array() > dom.max.array() + tol).any()) {
-      if (d.shape == BodyShape::mesh) {
-        diag.error(d.pointer, "the transformed mesh extends outside the domain; adjust scale or translate");
-        continue;
-      }
-    }
     bodies.push_back(std::move(b));
   }
   diag.throw_if_any();
@@ -155,11 +167,13 @@ InitialSurfaces build_initial_surfaces(const SceneDesc& scene) {
     }
   }
 
-  if (!rls_bodies.empty()) {
+  if (!rls_bodies.empty() || !rls_meshes.empty()) {
     out.rls.emplace(dom, scene.h(), scene.tracker.rls_band);
     std::vector<tracker::ImplicitRegion> shapes;
+    std::vector<tracker::MeshRegion> meshes;
     for (const auto& [material, sdf] : rls_bodies) shapes.push_back({out.rls->add_region(material), sdf});
-    out.rls->initialize(shapes);
+    for (auto& [material, mesh] : rls_meshes) meshes.push_back({out.rls->add_region(material), std::move(mesh)});
+    out.rls->initialize(shapes, meshes);
   }
 
   for (const Body& b : bodies) {

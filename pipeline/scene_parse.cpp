@@ -114,9 +114,9 @@ void parse_bodies(ObjectReader& top, SceneDesc& scene, Diagnostics& diag, const 
     }
     if (r.choice("representation", {"mesh", "rls"}, "mesh") == "rls") {
       b.representation = Representation::rls;
-      if (shape == "layer" || shape == "mesh") {
-        r.error("representation", "\"rls\" is for bodies inside the domain (sphere, box, slotted_sphere); "
-                                  "a " + *shape + " body needs \"mesh\"");
+      if (shape == "layer") {
+        r.error("representation", "\"rls\" is for bodies inside the domain (sphere, box, slotted_sphere, "
+                                  "mesh); a layer body needs \"mesh\"");
       } else if (body_material && body_material->kind != MaterialKind::liquid) {
         r.error("representation", "\"rls\" regions are liquids; material \"" + body_material->name + "\" is not");
       }

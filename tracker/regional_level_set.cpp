@@ -7,6 +7,8 @@
 #include <cmath>
 
 #include "tracker/check.hpp"
+#include "tracker/triangle_grid.hpp"
+#include "tracker/voxelize.hpp"
 
 namespace meniscus::tracker {
 
@@ -54,13 +56,53 @@ void fill_levels(const Srg& grid, const std::vector<ImplicitRegion>& shapes,
 
 }  // namespace
 
-void RegionalLevelSet::initialize(const std::vector<ImplicitRegion>& shapes) {
+void RegionalLevelSet::initialize(const std::vector<ImplicitRegion>& shapes) { initialize(shapes, {}); }
+
+void RegionalLevelSet::initialize(const std::vector<ImplicitRegion>& shapes, const std::vector<MeshRegion>& meshes) {
   for (const auto& s : shapes) MENISCUS_CHECK(s.code > 0 && s.code < region_count(), "unknown region code");
+  for (const auto& m : meshes) MENISCUS_CHECK(m.code > 0 && m.code < region_count(), "unknown region code");
   // Coarse values first, to find the band; then refine and evaluate every level exactly.
   grid_.refine(std::vector<std::uint8_t>(grid_.cell_count(), 0));
   fill_levels(grid_, shapes, values_);
-  grid_.refine(band_levels(grid_, values_, options_.band, 0));
+  std::vector<std::uint8_t> seed = band_seed(grid_, values_, options_.band);
+  const double H = grid_.spacing(0), reach = options_.band * grid_.h() + 0.5 * std::sqrt(3.0) * H;
+  for (const auto& m : meshes) {
+    for (const auto& t : m.mesh.triangles) {  // cells that a triangle's band touches
+      Aabb b;
+      for (int v : t) b.extend(m.mesh.positions[v]);
+      const Ijk lo = grid_.cell_of(b.min - Vec3::Constant(reach)), hi = grid_.cell_of(b.max + Vec3::Constant(reach));
+      for (int z = lo[2]; z <= hi[2]; ++z) {
+        for (int y = lo[1]; y <= hi[1]; ++y) {
+          for (int x = lo[0]; x <= hi[0]; ++x) seed[grid_.cell_index({x, y, z})] = 1;
+        }
+      }
+    }
+  }
+  grid_.refine(dilate(grid_, seed, 0));
   fill_levels(grid_, shapes, values_);
+  // Mesh distances are exact within `radius`, beyond the band test's reach (so the band found
+  // from these values is the true one); farther they are only "at least radius".
+  const double radius = reach + H;
+  if (!meshes.empty()) {
+    for (auto& level : values_) {
+      for (RlsValue& v : level) v.d = std::min(v.d, static_cast<float>(radius));
+    }
+  }
+  for (const auto& m : meshes) {
+    SurfaceMesh s;
+    MaterialMesh labelled = m.mesh;
+    labelled.material = kFirstLiquid;
+    s.append(labelled);
+    const Voxelization vox = voxelize(s, grid_);
+    const TriangleGrid bins(m.mesh.positions, m.mesh.triangles, 2 * grid_.h());
+    for (int l = 0; l < Srg::kLevels; ++l) {
+      tbb::parallel_for(0, grid_.node_count(l), [&](int i) {
+        RlsValue& v = values_[l][i];
+        if (vox.states[l][i].kind == NodeState::Kind::inside) v.code = m.code;
+        v.d = std::min(v.d, static_cast<float>(bins.distance(grid_.node_position(l, i), radius)));
+      });
+    }
+  }
 }
 
 RlsValue RegionalLevelSet::sample(const Srg& grid, const LevelValues& values, const Vec3& x) {
@@ -74,10 +116,13 @@ RlsValue RegionalLevelSet::sample(const Vec3& x) const { return sample(grid_, va
 
 std::vector<std::uint8_t> RegionalLevelSet::band_levels(const Srg& grid, const LevelValues& values,
                                                         double band_h, int margin) {
+  return dilate(grid, band_seed(grid, values, band_h), margin);
+}
+
+std::vector<std::uint8_t> RegionalLevelSet::band_seed(const Srg& grid, const LevelValues& values, double band_h) {
   // A background cell is in the band when one of its corner nodes at its finest level lies
   // within the band or its corners carry different codes. Sampling only the cell's own nodes
   // keeps this local: no pass over fine nodes of unrefined space.
-  const Ijk n = grid.cells();
   // Every point of a cube lies within half its diagonal of some corner, so a cell holds a
   // point of the band only if a corner is within band + half diagonal.
   const double H = grid.spacing(0), reach = band_h * grid.h() + 0.5 * std::sqrt(3.0) * H;
@@ -96,7 +141,12 @@ std::vector<std::uint8_t> RegionalLevelSet::band_levels(const Srg& grid, const L
     }
     seed[c] = mixed || near;
   });
-  // Dilate by `margin` cells for level 2, one more for level 1.
+  return seed;
+}
+
+std::vector<std::uint8_t> RegionalLevelSet::dilate(const Srg& grid, const std::vector<std::uint8_t>& seed, int margin) {
+  // Level 2 within `margin` cells of a seed, level 1 one cell further.
+  const Ijk n = grid.cells();
   std::vector<std::uint8_t> level(grid.cell_count(), 0);
   const int r2 = margin, r1 = margin + 1;
   for (int c = 0; c < grid.cell_count(); ++c) {

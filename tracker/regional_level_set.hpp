@@ -25,6 +25,12 @@ struct ImplicitRegion {
   std::function<double(const Vec3&)> sdf;
 };
 
+/// A region given by a closed, outward-oriented mesh.
+struct MeshRegion {
+  int code;
+  MaterialMesh mesh;
+};
+
 struct RlsBandOptions {
   double band = 3.0;  ///< half-width of the h-level band around RLS interfaces, in units of h
 };
@@ -46,6 +52,9 @@ class RegionalLevelSet {
   /// Sets every node from implicit regions (a later region carves earlier ones): the code of
   /// the last region whose sdf is negative, d = the smallest |sdf|. Refines the band first.
   void initialize(const std::vector<ImplicitRegion>& shapes);
+  /// Sets every node from closed meshes (applied after `shapes`, so they carve them): inside
+  /// by voxelization (§5.1), d the exact distance to the nearest mesh within the band.
+  void initialize(const std::vector<ImplicitRegion>& shapes, const std::vector<MeshRegion>& meshes);
 
   const Srg& grid() const { return grid_; }
   const LevelValues& values() const { return values_; }
@@ -61,6 +70,10 @@ class RegionalLevelSet {
   /// grown by `margin` cells: level 2 in the band, level 1 one cell further out.
   static std::vector<std::uint8_t> band_levels(const Srg& grid, const LevelValues& values,
                                                double band_h, int margin);
+
+  /// Background cells in the band (interface nearby), and their dilation into levels.
+  static std::vector<std::uint8_t> band_seed(const Srg& grid, const LevelValues& values, double band_h);
+  static std::vector<std::uint8_t> dilate(const Srg& grid, const std::vector<std::uint8_t>& seed, int margin);
 
   /// Copies each finer node's value onto the coincident coarser nodes, so that every level
   /// agrees where they share a point.

@@ -143,6 +143,16 @@ TEST(InitialSurfaces, MeshFileBodiesAreLoadedPlacedAndChecked) {
   ASSERT_TRUE(rep.ok()) << rep.first_defect();
   EXPECT_NEAR(rep.materials[0].volume, 0.125 / 6.0, 1e-7);
 
+  // The same file as an RLS region: inside by voxelization, distance to the mesh.
+  const SceneDesc as_rls = scene_with(json::parse(R"([
+    {"shape": "mesh", "file": "tet.obj", "scale": 0.5, "translate": [0.2, 0.2, 0.2], "material": "water",
+     "representation": "rls"}])"), dir.path());
+  const InitialSurfaces r = build_initial_surfaces(as_rls);
+  ASSERT_TRUE(r.rls.has_value());
+  EXPECT_EQ(r.rls->sample(Vec3(0.25, 0.25, 0.25)).code, 1);
+  EXPECT_EQ(r.rls->sample(Vec3(0.6, 0.6, 0.6)).code, 0);
+  EXPECT_EQ(r.liquids.triangle_count(), 0);
+
   const SceneDesc bad = scene_with(json::parse(R"([
     {"shape": "mesh", "file": "open.obj", "material": "water"},
     {"shape": "mesh", "file": "missing.obj", "material": "oil"},

@@ -10,6 +10,7 @@
 
 #include "tracker/advect_rls.hpp"
 #include "tracker/mesh_validate.hpp"
+#include "tracker/primitive_meshes.hpp"
 #include "tracker/region_rearrange.hpp"
 #include "tracker/rls_contour.hpp"
 
@@ -180,6 +181,26 @@ TEST(Rls, CutDumbbellBecomesTwoRegionsOfTheSameMaterial) {
   EXPECT_EQ(std::min(left, right), 1);
   EXPECT_EQ(std::max(left, right), 2);
   EXPECT_NEAR(region_volume(rls, 1), region_volume(rls, 2), 0.01 * region_volume(rls, 1));
+}
+
+}  // namespace
+}  // namespace meniscus::tracker
+
+namespace meniscus::tracker {
+namespace {
+
+TEST(Rls, InitialisedFromAClosedMesh) {
+  RegionalLevelSet rls(unit_box(), 1.0 / 48);
+  const int k = rls.add_region(kFirstLiquid + 2);
+  const SurfaceMesh ball = make_icosphere({0.45, 0.5, 0.55}, 0.25, 0.01, kFirstLiquid + 2);
+  rls.initialize({}, {{k, ball.material_mesh(kFirstLiquid + 2)}});
+  EXPECT_EQ(rls.sample(Vec3(0.45, 0.5, 0.55)).code, k);
+  EXPECT_EQ(rls.sample(Vec3(0.9, 0.9, 0.9)).code, 0);
+  EXPECT_NEAR(rls.sample(Vec3(0.45, 0.5, 0.85)).d, 0.05, 0.003);  // distance to the mesh
+  EXPECT_NEAR(rls.sample(Vec3(0.45, 0.5, 0.75)).d, 0.05, 0.003);
+  const double v = region_volume(rls, k), exact = sphere_volume(0.25);
+  EXPECT_NEAR(v, exact, 0.02 * exact);
+  EXPECT_GT(rls.grid().node_count(Srg::kFinest), 1000);
 }
 
 }  // namespace
