@@ -15,6 +15,7 @@
 #include "render/preview.hpp"
 #include "tracker/advect_rls.hpp"
 #include "tracker/fluid/analytic_fields.hpp"
+#include "tracker/redistance_rls.hpp"
 #include "tracker/rls_contour.hpp"
 
 namespace {
@@ -108,11 +109,13 @@ void zalesak(bool quick) {
 
 // Enright et al. 2002: sphere r = 0.15 at (0.35, 0.35, 0.35) in the unit cube, T = 3.
 void enright(bool quick) {
-  std::printf("\nEnright deformation (T = 3), BFECC, CFL 1 at the field's peak speed\n");
-  std::printf("%-10s %8s %12s %12s %12s %12s %10s %10s\n", "resolution", "steps", "vol% T/2", "vol% T",
-              "band nodes", "SRG MB peak", "dense MB", "s/step");
+  std::printf("\nEnright deformation (T = 3), BFECC, CFL 1 at the field's peak speed; redistancing off, or every\n"
+              "T/30 (once per frame of scenes/enright_rls.json)\n");
+  std::printf("%-10s %-9s %8s %12s %12s %12s %12s %10s %10s\n", "resolution", "redist", "steps", "vol% T/2",
+              "vol% T", "band nodes", "SRG MB peak", "dense MB", "s/step");
   const fluid::EnrightField u(box(0, 1), 3.0);
-  for (int res : quick ? std::vector<int>{64} : std::vector<int>{64, 128}) {
+  for (int res : quick ? std::vector<int>{64} : std::vector<int>{64, 128})
+  for (bool redist : {false, true}) {
     const double h = 1.0 / res;
     tracker::RegionalLevelSet rls(box(0, 1), h);
     const int k = rls.add_region(tracker::kFirstLiquid);
@@ -123,20 +126,23 @@ void enright(bool quick) {
     size_t peak = 0;
     double half = 0;
     const auto t0 = std::chrono::steady_clock::now();
+    const int every = std::max(1, steps / 30);
+    const std::string tag = std::to_string(res) + (redist ? "_redist" : "");
     for (int i = 0; i < steps; ++i) {
       tracker::advect_rls(rls, u, i * dt, dt, {RlsScheme::bfecc});
+      if (redist && (i + 1) % every == 0) tracker::redistance_rls(rls);
       peak = std::max(peak, rls.memory_bytes());
       if (i + 1 == steps / 2) {
         half = volume(rls, k);
-        write_preview(rls, "out/bench/enright_rls_" + std::to_string(res) + "_half.png", Vec3(1.9, 1.4, 2.3), Vec3(0.5, 0.5, 0.5));
+        write_preview(rls, "out/bench/enright_rls_" + tag + "_half.png", Vec3(1.9, 1.4, 2.3), Vec3(0.5, 0.5, 0.5));
       }
     }
     const double secs = seconds_since(t0) / steps;
     const double dense = std::pow(res + 1.0, 3) * sizeof(tracker::RlsValue) / 1048576.0;
-    std::printf("%-10d %8d %12.2f %12.2f %12d %12.1f %10.1f %10.3f\n", res, steps, 100 * half / v0,
+    std::printf("%-10d %-9s %8d %12.2f %12.2f %12d %12.1f %10.1f %10.3f\n", res, redist ? "yes" : "no", steps, 100 * half / v0,
                 100 * volume(rls, k) / v0, band_nodes(rls), peak / 1048576.0, dense, secs);
     std::fflush(stdout);
-    write_preview(rls, "out/bench/enright_rls_" + std::to_string(res) + "_end.png", Vec3(1.9, 1.4, 2.3), Vec3(0.5, 0.5, 0.5));
+    write_preview(rls, "out/bench/enright_rls_" + tag + "_end.png", Vec3(1.9, 1.4, 2.3), Vec3(0.5, 0.5, 0.5));
   }
 }
 

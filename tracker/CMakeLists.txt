@@ -15,6 +15,9 @@ add_library(meniscus_tracker STATIC
   triangle_grid.cpp
   redistance_rls.cpp
   voxelize.cpp
+  mesh_distance.cpp
+  material_estimate.cpp
+  cell_test.cpp
   advect_mesh.cpp
   surface_tracker.cpp)
 target_include_directories(meniscus_tracker PUBLIC ${PROJECT_SOURCE_DIR})

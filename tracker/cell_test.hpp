@@ -1,0 +1,36 @@
+// Cell test without RLS (paper §5.3): on the 2h cells of the SRG, ridging edges (an invalid
+// end node, or surfaces of two materials overlapping along the edge) make their cells
+// complex; ditching edges (a gap between two materials, as at a contact) do not. A flood fill
+// then grows the marked cells until every face bounding a region is topologically simple: no
+// ridging edge and no edge crossed twice by one material.
+#pragma once
+
+#include <vector>
+
+#include "tracker/srg.hpp"
+#include "tracker/voxelize.hpp"
+
+namespace meniscus::tracker {
+
+struct EdgeClass {
+  bool ridging = false;
+  bool ditching = false;
+  bool multi_crossed = false;  ///< crossed more than once by one material's surface
+};
+
+/// Classifies the 2h edge from level-1 node `node` to its +axis neighbour `next`.
+EdgeClass classify_edge(const Voxelization& vox, int node, int next, int axis);
+
+struct CellTestResult {
+  std::vector<Ijk> complex_cells;         ///< level-1 cells (min corner) marked by ridging edges
+  std::vector<std::vector<Ijk>> regions;  ///< after the flood fill: connected marked cells
+  int ridging_edges = 0;
+  int ditching_edges = 0;
+  int multi_crossed_edges = 0;
+  int blocked_by_band = 0;  ///< times the fill needed a cell outside the refined band
+  int cells_tested = 0;
+};
+
+CellTestResult cell_test(const Srg& grid, const Voxelization& vox);
+
+}  // namespace meniscus::tracker

@@ -1,0 +1,28 @@
+// The node sample f = (m, r, d) of paper Eq. 3-4 for the mesh part: at every SRG node the
+// material m from voxelization and d_S, the distance to the surface of that material's mesh
+// (for air nodes, to the nearest mesh), exact within a band around S. Also the SRG refinement
+// around S itself.
+#pragma once
+
+#include <array>
+#include <vector>
+
+#include "tracker/regional_level_set.hpp"
+#include "tracker/srg.hpp"
+#include "tracker/surface_mesh.hpp"
+#include "tracker/voxelize.hpp"
+
+namespace meniscus::tracker {
+
+/// Background-cell levels for a band of `band_h` h around every triangle of S: level 1 (the
+/// 2h mesh level) in the band, merged with `levels` (e.g. the RLS band) by taking the maximum.
+std::vector<std::uint8_t> mesh_band_levels(const SurfaceMesh& mesh, const Srg& grid, double band_h,
+                                           std::vector<std::uint8_t> levels);
+
+/// (m, d_S) per node and level. Nodes in valid states take their material (air when empty);
+/// invalid nodes keep material -1 until material estimation decides (§5.2). d_S is exact
+/// within `radius` and `radius` beyond it.
+using MaterialField = RegionalLevelSet::LevelValues;
+MaterialField material_field(const SurfaceMesh& mesh, const Srg& grid, const Voxelization& vox, double radius);
+
+}  // namespace meniscus::tracker
