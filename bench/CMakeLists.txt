@@ -4,3 +4,6 @@ target_link_libraries(bench_advect_mesh PRIVATE meniscus_fluid benchmark::benchm
 
 add_executable(rls_scenarios rls_scenarios.cpp)
 target_link_libraries(rls_scenarios PRIVATE meniscus_fluid meniscus_render)
+
+add_executable(bench_voxelize voxelize_bench.cpp)
+target_link_libraries(bench_voxelize PRIVATE meniscus_tracker benchmark::benchmark benchmark::benchmark_main)
