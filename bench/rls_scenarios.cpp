@@ -17,6 +17,7 @@
 #include "tracker/fluid/analytic_fields.hpp"
 #include "tracker/redistance_rls.hpp"
 #include "tracker/rls_contour.hpp"
+#include "tracker/winding_number.hpp"
 
 namespace {
 
@@ -146,17 +147,6 @@ void enright(bool quick) {
   }
 }
 
-// Winding number of a closed mesh (for the overlap estimate below).
-double winding(const tracker::MaterialMesh& m, const Vec3& p) {
-  double sum = 0.0;
-  for (const auto& t : m.triangles) {
-    const Vec3 a = m.positions[t[0]] - p, b = m.positions[t[1]] - p, c = m.positions[t[2]] - p;
-    const double la = a.norm(), lb = b.norm(), lc = c.norm();
-    sum += 2.0 * std::atan2(a.dot(b.cross(c)), la * lb * lc + a.dot(b) * lc + b.dot(c) * la + c.dot(a) * lb);
-  }
-  return sum / (4 * std::numbers::pi);
-}
-
 // Three touching spheres of three regions in a curl-noise flow: per-region volume, and how
 // many sample points two region meshes claim at once, or no mesh claims where the RLS says a
 // region is.
@@ -186,7 +176,7 @@ void regions(bool quick) {
   for (int s = 0; s < samples; ++s) {
     const Vec3 p(uni(rng), uni(rng), uni(rng));
     int inside = 0;
-    for (const auto& m : meshes) inside += winding(m.mesh, p) > 0.5;
+    for (const auto& m : meshes) inside += tracker::winding_number(m.mesh.positions, m.mesh.triangles, p) > 0.5;
     claimed_twice += inside > 1;
     unclaimed += inside == 0 && rls.sample(p).code > 0 && rls.sample(p).d > 1.0 / 64;
   }

@@ -2,6 +2,8 @@
 // without moving the interface.
 #include <gtest/gtest.h>
 
+#include "test_util.hpp"
+
 #include "tracker/point_triangle.hpp"
 #include "tracker/redistance_rls.hpp"
 #include "tracker/rls_contour.hpp"
@@ -19,11 +21,8 @@ TEST(PointTriangle, VertexEdgeAndFaceRegions) {
 }
 
 TEST(Redistance, DistortedDistanceBecomesADistance) {
-  Aabb box;
-  box.extend(Vec3::Zero());
-  box.extend(Vec3::Ones());
   const double h = 1.0 / 64;
-  RegionalLevelSet rls(box, h);
+  RegionalLevelSet rls(testing::unit_box(), h);
   const int k = rls.add_region(kFirstLiquid);
   // Three times the true distance: the same interface, a badly scaled d.
   rls.initialize({{k, [](const Vec3& x) { return 3.0 * ((x - Vec3(0.5, 0.5, 0.5)).norm() - 0.3); }}});

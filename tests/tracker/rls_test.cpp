@@ -3,6 +3,8 @@
 // rearrangement.
 #include <gtest/gtest.h>
 
+#include "test_util.hpp"
+
 #include <algorithm>
 #include <map>
 #include <set>
@@ -17,12 +19,7 @@
 namespace meniscus::tracker {
 namespace {
 
-Aabb unit_box() {
-  Aabb b;
-  b.extend(Vec3::Zero());
-  b.extend(Vec3::Ones());
-  return b;
-}
+using testing::unit_box;
 
 std::function<double(const Vec3&)> sphere(Vec3 c, double r) {
   return [c, r](const Vec3& x) { return (x - c).norm() - r; };

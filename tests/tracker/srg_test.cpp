@@ -2,6 +2,8 @@
 // linear fields across levels; absent fine nodes fall back to coarser levels.
 #include <gtest/gtest.h>
 
+#include "test_util.hpp"
+
 #include <cmath>
 #include <random>
 #include <tuple>
@@ -12,12 +14,7 @@
 namespace meniscus::tracker {
 namespace {
 
-Aabb unit_box() {
-  Aabb b;
-  b.extend(Vec3::Zero());
-  b.extend(Vec3::Ones());
-  return b;
-}
+using testing::unit_box;
 
 double sphere_sdf(const Vec3& x) { return (x - Vec3(0.5, 0.5, 0.5)).norm() - 0.25; }
 
