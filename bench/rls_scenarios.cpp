@@ -2,9 +2,10 @@
 // test on the SRG with SL-linear, SL-cubic and BFECC; a three-region variant; memory against a
 // dense grid; time per step and per band node against resolution. Prints one table each and
 // writes preview images to out/bench/.
-//   build/bench/rls_scenarios [zalesak|enright|regions|scaling|all] [--quick]
+//   build/bench/rls_scenarios [zalesak|enright|regions|scaling|all] [--quick | --res N]
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -109,7 +110,7 @@ void zalesak(bool quick) {
 }
 
 // Enright et al. 2002: sphere r = 0.15 at (0.35, 0.35, 0.35) in the unit cube, T = 3.
-void enright(bool quick) {
+void enright(bool quick, int only_res) {
   std::printf("\nEnright deformation (T = 3), BFECC, CFL 1 at the field's peak speed; redistancing off, or every\n"
               "T/30 (once per frame of scenes/enright_rls.json)\n");
   std::printf("%-10s %-9s %8s %12s %12s %12s %12s %10s %10s\n", "resolution", "redist", "steps", "vol% T/2",
@@ -117,6 +118,7 @@ void enright(bool quick) {
   const fluid::EnrightField u(box(0, 1), 3.0);
   for (int res : quick ? std::vector<int>{64} : std::vector<int>{64, 128})
   for (bool redist : {false, true}) {
+    if (only_res && res != only_res) continue;
     const double h = 1.0 / res;
     tracker::RegionalLevelSet rls(box(0, 1), h);
     const int k = rls.add_region(tracker::kFirstLiquid);
@@ -213,8 +215,9 @@ void scaling(bool quick) {
 int main(int argc, char** argv) {
   const std::string what = argc > 1 ? argv[1] : "all";
   const bool quick = argc > 2 && std::string(argv[2]) == "--quick";
+  const int only_res = argc > 3 && std::string(argv[2]) == "--res" ? std::atoi(argv[3]) : 0;
   if (what == "zalesak" || what == "all") zalesak(quick);
-  if (what == "enright" || what == "all") enright(quick);
+  if (what == "enright" || what == "all") enright(quick, only_res);
   if (what == "regions" || what == "all") regions(quick);
   if (what == "scaling" || what == "all") scaling(quick);
   return 0;

@@ -4,6 +4,7 @@
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
+#include <cmath>
 
 #include "tracker/rls_contour.hpp"
 #include "tracker/triangle_grid.hpp"
@@ -22,7 +23,9 @@ void redistance_rls(RegionalLevelSet& rls) {
   }
   if (triangles.empty()) return;
   const Srg& g = rls.grid();
-  const double radius = rls.options().band * g.h() + g.h();
+  // Exact out to beyond the reach of the band test (band + half a background cell's
+  // diagonal), so that clamped far nodes never look like band nodes and grow the band.
+  const double radius = rls.options().band * g.h() + (0.5 * std::sqrt(3.0) + 1.0) * g.spacing(0);
   const TriangleGrid bins(positions, triangles, 2 * g.h());
   RegionalLevelSet::LevelValues values = rls.values();
   auto& fine = values[Srg::kFinest];

@@ -7,8 +7,8 @@
 
 namespace meniscus::tracker {
 
-/// Recomputes d at every h-level node within `band` h of an interface (farther nodes are set
-/// to at least that), then restricts to the coarser levels.
+/// Recomputes d at every h-level node near an interface (out to beyond the band; farther nodes
+/// are set to at least that distance), then restricts to the coarser levels.
 void redistance_rls(RegionalLevelSet& rls);
 
 }  // namespace meniscus::tracker
