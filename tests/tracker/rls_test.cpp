@@ -13,6 +13,7 @@
 #include "tracker/advect_rls.hpp"
 #include "tracker/mesh_validate.hpp"
 #include "tracker/primitive_meshes.hpp"
+#include "tracker/redistance_rls.hpp"
 #include "tracker/region_rearrange.hpp"
 #include "tracker/rls_contour.hpp"
 
@@ -198,6 +199,37 @@ TEST(Rls, InitialisedFromAClosedMesh) {
   const double v = region_volume(rls, k), exact = sphere_volume(0.25);
   EXPECT_NEAR(v, exact, 0.02 * exact);
   EXPECT_GT(rls.grid().node_count(Srg::kFinest), 1000);
+}
+
+}  // namespace
+}  // namespace meniscus::tracker
+
+#include <tbb/global_control.h>
+
+namespace meniscus::tracker {
+namespace {
+
+TEST(Rls, AdvectionDoesNotDependOnTheThreadCount) {
+  auto run = [](int threads) {
+    tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
+    RegionalLevelSet rls(unit_box(), 1.0 / 40);
+    const int k = rls.add_region(kFirstLiquid);
+    rls.initialize({{k, sphere({0.45, 0.5, 0.5}, 0.2)}});
+    class Swirl final : public VelocityField {
+     public:
+      Vec3 at(const Vec3& x, double t) const override {
+        return Vec3(std::sin(6 * x.y() + t), std::cos(5 * x.z()), std::sin(4 * x.x())) * 0.3;
+      }
+    } u;
+    for (int i = 0; i < 6; ++i) advect_rls(rls, u, i * 0.02, 0.02, {RlsScheme::bfecc});
+    redistance_rls(rls);
+    return rls.values();
+  };
+  const auto one = run(1), two = run(2);
+  for (int l = 0; l < Srg::kLevels; ++l) {
+    ASSERT_EQ(one[l].size(), two[l].size());
+    for (size_t i = 0; i < one[l].size(); ++i) ASSERT_EQ(one[l][i], two[l][i]) << "level " << l << " node " << i;
+  }
 }
 
 }  // namespace
