@@ -26,7 +26,7 @@ meniscus_tests(fluid_tests
   SOURCES fluid/analytic_fields_test.cpp
   LIBS meniscus_fluid)
 meniscus_tests(render_tests
-  SOURCES render/preview_test.cpp render/image_test.cpp
+  SOURCES render/preview_test.cpp render/image_test.cpp render/path_tracer_test.cpp
   LIBS meniscus_render)
 meniscus_tests(pipeline_tests
   SOURCES pipeline/scene_parse_test.cpp pipeline/bad_scene_test.cpp pipeline/mesh_io_test.cpp
