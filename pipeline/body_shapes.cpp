@@ -33,6 +33,13 @@ std::function<double(const Vec3&)> body_sdf(const BodyDesc& b, const Aabb& domai
         return std::max((x - c).norm() - r, -box_sdf(x, lo, hi));
       };
     }
+    case BodyShape::cylinder:
+      return [c = b.center, r = b.radius, h = b.height](const Vec3& x) {
+        const double dr = std::hypot(x.x() - c.x(), x.z() - c.z()) - r;
+        const double dy = std::abs(x.y() - (c.y() + 0.5 * h)) - 0.5 * h;
+        return std::hypot(std::max(dr, 0.0), std::max(dy, 0.0)) + std::min(std::max(dr, dy), 0.0);
+      };
+    case BodyShape::glass:
     case BodyShape::mesh:
       break;
   }

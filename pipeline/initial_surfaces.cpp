@@ -123,6 +123,22 @@ InitialSurfaces build_initial_surfaces(const SceneDesc& scene) {
         };
         break;
       }
+      case BodyShape::cylinder:
+      case BodyShape::glass: {
+        const double r = d.radius, h = d.height, w = d.wall, bt = d.base;
+        const int segments = std::clamp(static_cast<int>(std::ceil(2 * 3.14159265358979 * r / edge)), 12, 1024);
+        const std::vector<std::array<double, 2>> profile =
+            d.shape == BodyShape::cylinder
+                ? std::vector<std::array<double, 2>>{{0, 0}, {r, 0}, {r, h}, {0, h}}
+                : std::vector<std::array<double, 2>>{{0, 0}, {r, 0}, {r, h}, {r - w, h}, {r - w, bt}, {0, bt}};
+        b.mesh = tracker::make_lathe(d.center, profile, segments, mat.id);
+        if (d.shape == BodyShape::cylinder) {
+          b.inside = [sdf = body_sdf(d, dom)](const Vec3& p) { return sdf(p) < 0; };
+        } else {
+          b.inside = [](const Vec3&) { return false; };  // a glass is a solid: it never carves
+        }
+        break;
+      }
       case BodyShape::mesh: {
         auto mesh = load_body_mesh(d, mat, dom, diag);
         if (!mesh) continue;

@@ -38,6 +38,12 @@ render::RenderScene to_render_scene(const SceneDesc& scene, const tracker::Frame
     rm.name = m.name;
     rm.color = m.color.cast<float>();
     rm.ior = static_cast<float>(m.ior);
+    rm.kind = m.surface;
+    rm.albedo = m.albedo.cast<float>();
+    rm.attenuation_color = m.attenuation_color.cast<float>();
+    rm.attenuation_distance = m.attenuation_distance > 0 ? static_cast<float>(m.attenuation_distance)
+                                                         : std::numeric_limits<float>::infinity();
+    rm.priority = m.priority;
     r.materials.push_back(rm);
   }
   for (const auto& s : solids) r.meshes.push_back(to_render_mesh(s.mesh, s.material));

@@ -13,6 +13,7 @@
 #include "pipeline/progress.hpp"
 #include "pipeline/render_bridge.hpp"
 #include "pipeline/velocity_source.hpp"
+#include "render/path_tracer.hpp"
 #include "render/preview.hpp"
 #include "tracker/check.hpp"
 #include "tracker/mesh_validate.hpp"
@@ -64,6 +65,7 @@ RunResult run_scene(const SceneDesc& scene, const RunOptions& opt) {
   prepare_output_folder(out);
   if (scene.output.preview) prepare_output_folder(out / "preview");
   if (scene.output.meshes) prepare_output_folder(out / "mesh");
+  if (scene.output.render) prepare_output_folder(out / "render");
 
   Progress progress(last_frame - opt.first_frame + 1, opt.quiet);
   InitialSurfaces init = build_initial_surfaces(scene);
@@ -100,6 +102,12 @@ RunResult run_scene(const SceneDesc& scene, const RunOptions& opt) {
         write_file_atomic(out / "preview" / frame_file_name("frame_", frame, ".png"),
                           render::encode_png(image));
         st.seconds.emplace_back("preview", watch.lap());
+      }
+      if (scene.output.render) {
+        const render::PathTracer tracer(to_render_scene(scene, surfaces, init.solids), scene.output.render_options);
+        const auto image = render::tone_map(tracer.render(), scene.output.render_options.exposure);
+        write_file_atomic(out / "render" / frame_file_name("frame_", frame, ".png"), render::encode_png(image));
+        st.seconds.emplace_back("render", watch.lap());
       }
       if (scene.output.meshes) {
         for (const auto& m : surfaces.materials) {

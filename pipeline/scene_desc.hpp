@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "render/path_tracer.hpp"
 #include "render/preview.hpp"
 #include "render/render_scene.hpp"
 #include "tracker/fluid/analytic_fields.hpp"
@@ -27,9 +28,15 @@ struct MaterialDesc {
   Vec3 color{0.3, 0.5, 0.9};
   double ior = 1.33;
   MaterialId id = tracker::kAir;  ///< tracker id: 0 solid, 1 air, 2.. liquids in file order
+  // Path tracer.
+  render::SurfaceKind surface = render::SurfaceKind::dielectric;
+  Vec3 albedo{0.8, 0.8, 0.8};
+  Vec3 attenuation_color{1, 1, 1};
+  double attenuation_distance = 0;  ///< 0: no absorption
+  int priority = 0;
 };
 
-enum class BodyShape { sphere, box, layer, mesh, slotted_sphere };
+enum class BodyShape { sphere, box, layer, mesh, slotted_sphere, cylinder, glass };
 enum class Representation { mesh, rls };
 
 struct BodyDesc {
@@ -41,8 +48,9 @@ struct BodyDesc {
   double radius = 0.0;         ///< sphere, slotted_sphere
   double slot_width = 0.0;     ///< slotted_sphere: slot across x, centred on the centre
   double slot_depth = 0.0;     ///< slotted_sphere: from the bottom (lowest y) upwards
+  double wall = 0.0, base = 0.0;  ///< glass: wall and bottom thickness
   Vec3 min = Vec3::Zero(), max = Vec3::Zero();  ///< box
-  double height = 0.0;                          ///< layer: fill of the domain below this y
+  double height = 0.0;  ///< layer: fill of the domain below this y; cylinder, glass: extent up from `center`
   std::filesystem::path file;                   ///< mesh, resolved against the scene's folder
   double scale = 1.0;                           ///< mesh
   Vec3 translate = Vec3::Zero();                ///< mesh
@@ -75,6 +83,8 @@ struct OutputDesc {
   bool preview = true;
   bool meshes = true;
   render::PreviewOptions preview_options;
+  bool render = false;  ///< path-traced frames in render/
+  render::PathTracerOptions render_options;
 };
 
 struct SceneDesc {

@@ -49,7 +49,17 @@ void parse_materials(ObjectReader& top, SceneDesc& scene, Diagnostics& diag) {
     const double default_density = m.kind == MaterialKind::air ? 1.2 : m.kind == MaterialKind::solid ? 2500.0 : 1000.0;
     m.density = r.number("density", default_density, positive());
     m.color = r.vec3("color", m.color, unit_interval());
-    m.ior = r.number("ior", m.kind == MaterialKind::air ? 1.0 : 1.33, {1.0, 4.0, false});
+    m.ior = r.number("ior", m.kind == MaterialKind::air ? 1.0 : m.kind == MaterialKind::solid ? 1.5 : 1.33,
+                     {1.0, 4.0, false});
+    const std::string surface =
+        r.choice("surface", {"dielectric", "diffuse"}, m.kind == MaterialKind::solid ? "diffuse" : "dielectric");
+    m.surface = surface == "diffuse" ? render::SurfaceKind::diffuse : render::SurfaceKind::dielectric;
+    m.albedo = r.vec3("albedo", m.color, unit_interval());
+    m.attenuation_color = r.vec3("attenuation_color", m.attenuation_color, {1e-4, 1.0, false});
+    m.attenuation_distance = r.number("attenuation_distance", 0.0, non_negative());
+    // Solids win overlaps with liquids (a liquid mesh touching a glass wall), then later liquids.
+    m.priority = r.integer("priority", m.kind == MaterialKind::solid ? 100 : static_cast<int>(scene.materials.size()) + 1,
+                           -1000, 1000);
     r.finish();
     if (!m.name.empty() && scene.find_material(m.name)) {
       r.error("name", "duplicate material name \"" + m.name + "\"");
@@ -99,7 +109,8 @@ void parse_bodies(ObjectReader& top, SceneDesc& scene, Diagnostics& diag, const 
     if (!r.valid()) continue;
     BodyDesc b;
     b.pointer = ptr;
-    const auto shape = r.required_choice("shape", {"sphere", "box", "layer", "mesh", "slotted_sphere"});
+    const auto shape =
+        r.required_choice("shape", {"sphere", "box", "layer", "mesh", "slotted_sphere", "cylinder", "glass"});
     const MaterialDesc* body_material = nullptr;
     if (auto name = r.required_string("material")) {
       const MaterialDesc* m = scene.find_material(*name);
@@ -159,6 +170,22 @@ void parse_bodies(ObjectReader& top, SceneDesc& scene, Diagnostics& diag, const 
         }
         b.height = *y;
       }
+    } else if (shape == "cylinder" || shape == "glass") {
+      b.shape = shape == "cylinder" ? BodyShape::cylinder : BodyShape::glass;
+      b.center = r.required_vec3("center").value_or(Vec3::Zero());
+      b.radius = r.required_number("radius", positive()).value_or(0.0);
+      b.height = r.required_number("height", positive()).value_or(0.0);
+      if (b.shape == BodyShape::glass) {
+        b.wall = r.required_number("wall", positive()).value_or(0.0);
+        b.base = r.required_number("base", positive()).value_or(0.0);
+        if (b.radius > 0 && (b.wall >= b.radius || b.base >= b.height)) {
+          r.error("wall", "expected wall < radius and base < height");
+        }
+      }
+      if (b.radius > 0 && b.height > 0) {
+        bounds.extend(b.center - Vec3(b.radius, 0, b.radius));
+        bounds.extend(b.center + Vec3(b.radius, b.height, b.radius));
+      }
     } else if (shape == "mesh") {
       b.shape = BodyShape::mesh;
       if (auto f = r.required_string("file")) b.file = (base / *f).lexically_normal();
@@ -166,6 +193,9 @@ void parse_bodies(ObjectReader& top, SceneDesc& scene, Diagnostics& diag, const 
       b.translate = r.vec3("translate", Vec3::Zero());
     }
     if (shape) r.finish();  // with an unknown shape, its keys would only add noise
+    if (b.shape == BodyShape::glass && b.representation == Representation::rls) {
+      r.error("representation", "\"rls\" is for liquid bodies; a glass needs \"mesh\"");
+    }
     check_inside_domain(r, shape == "box" ? "max" : "center", bounds, scene.domain);
     scene.bodies.push_back(b);
   }
@@ -255,6 +285,18 @@ void parse_environment(ObjectReader& top, SceneDesc& scene) {
   e.background = r.vec3("background", e.background.cast<double>(), unit_interval()).cast<float>();
   e.light_direction = r.vec3("light_direction", e.light_direction.cast<double>()).cast<float>();
   if (e.light_direction.norm() == 0.0f) r.error("light_direction", "expected a non-zero direction");
+  e.uniform = r.choice("sky", {"analytic", "uniform"}, "analytic") == "uniform";
+  e.uniform_radiance = r.vec3("uniform_radiance", e.uniform_radiance.cast<double>(), non_negative()).cast<float>();
+  e.sky_intensity = static_cast<float>(r.number("sky_intensity", e.sky_intensity, non_negative()));
+  e.sun_radiance = r.vec3("sun_radiance", e.sun_radiance.cast<double>(), non_negative()).cast<float>();
+  e.sun_angle_deg = static_cast<float>(r.number("sun_angle", e.sun_angle_deg, {0.01, 30.0, false}));
+  ObjectReader g = r.object("ground");
+  if (g.valid()) {
+    e.ground = true;
+    e.ground_height = static_cast<float>(g.number("height", 0.0));
+    e.ground_albedo = g.vec3("albedo", e.ground_albedo.cast<double>(), unit_interval()).cast<float>();
+    g.finish();
+  }
   r.finish();
 }
 
@@ -273,6 +315,20 @@ void parse_output(ObjectReader& top, SceneDesc& scene) {
   }
   o.preview_options.samples = r.integer("samples", o.preview_options.samples, 1, 16);
   o.preview_options.wireframe = r.boolean("wireframe", o.preview_options.wireframe);
+  ObjectReader pt = r.object("render");
+  if (pt.valid()) {
+    auto& p = o.render_options;
+    o.render = pt.boolean("enabled", true);
+    p.width = o.preview_options.width, p.height = o.preview_options.height;
+    if (auto size = pt.numbers("image_size", 2, {16.0, 8192.0, false})) {
+      p.width = static_cast<int>((*size)[0]), p.height = static_cast<int>((*size)[1]);
+    }
+    p.spp = pt.integer("spp", p.spp, 1, 1 << 20);
+    p.max_depth = pt.integer("max_depth", p.max_depth, 1, 1024);
+    p.seed = static_cast<std::uint64_t>(pt.integer("seed", 1, 0, std::numeric_limits<int>::max()));
+    p.exposure = static_cast<float>(pt.number("exposure", p.exposure, positive()));
+    pt.finish();
+  }
   r.finish();
 }
 

@@ -93,4 +93,35 @@ SurfaceMesh make_box(const Vec3& min, const Vec3& max, double target_edge, Mater
   return mesh;
 }
 
+SurfaceMesh make_lathe(const Vec3& base, const std::vector<std::array<double, 2>>& profile, int segments,
+                       MaterialId m) {
+  MENISCUS_CHECK(profile.size() >= 3 && segments >= 3, "lathe needs a closed profile and segments");
+  SurfaceMesh mesh;
+  const double two_pi = 2.0 * std::acos(-1.0);
+  std::vector<std::vector<int>> ring(profile.size());
+  for (size_t i = 0; i < profile.size(); ++i) {
+    const double r = profile[i][0], y = profile[i][1];
+    const int n = r > 0 ? segments : 1;
+    for (int j = 0; j < n; ++j) {
+      const double a = two_pi * j / segments;
+      ring[i].push_back(mesh.add_vertex(base + Vec3(r * std::cos(a), y, -r * std::sin(a)), m));
+    }
+  }
+  auto at = [&](size_t i, int j) { return ring[i].size() == 1 ? ring[i][0] : ring[i][j % segments]; };
+  for (size_t i = 0; i < profile.size(); ++i) {
+    const size_t k = (i + 1) % profile.size();
+    if (ring[i].size() == 1 && ring[k].size() == 1) continue;  // along the axis: no surface
+    for (int j = 0; j < segments; ++j) {
+      if (ring[i].size() > 1) mesh.add_triangle(at(i, j), at(i, j + 1), at(k, j), m);
+      if (ring[k].size() > 1) mesh.add_triangle(at(i, j + 1), at(k, j + 1), at(k, j), m);
+    }
+  }
+  if (enclosed_volume(mesh.positions(), mesh.material_mesh(m).triangles) < 0) {
+    SurfaceMesh flipped;
+    flipped.append(mesh, true);
+    return flipped;
+  }
+  return mesh;
+}
+
 }  // namespace meniscus::tracker

@@ -14,4 +14,10 @@ SurfaceMesh make_icosphere(const Vec3& center, double radius, double target_edge
 /// per side), two triangles per quad.
 SurfaceMesh make_box(const Vec3& min, const Vec3& max, double target_edge, MaterialId m);
 
+/// Surface of revolution about the vertical line through `base` (y up): the closed profile
+/// polyline of (radius, height) points, counter-clockwise in the (r, y) half-plane; points with
+/// radius 0 become poles. `segments` around the axis. Oriented outward.
+SurfaceMesh make_lathe(const Vec3& base, const std::vector<std::array<double, 2>>& profile, int segments,
+                       MaterialId m);
+
 }  // namespace meniscus::tracker

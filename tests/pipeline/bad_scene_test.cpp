@@ -73,6 +73,16 @@ const BadCase kCases[] = {
        j["bodies"][0] = {{"shape", "slotted_sphere"}, {"center", {0.5, 0.5, 0.5}}, {"radius", 0.2},
                          {"slot_width", 0.05}, {"slot_depth", 0.5}, {"material", "water"}};
      }, "/bodies/0/slot_depth: expected slot_width and slot_depth below the diameter"},
+    {"misspelled surface", [](json& j) { j["materials"][0]["surface"] = "difuse"; },
+     R"(/materials/0/surface: "difuse" is not one of "dielectric", "diffuse"; did you mean "diffuse"?)"},
+    {"glass wall too thick", [](json& j) {
+       j["bodies"][0] = {{"shape", "glass"}, {"center", {0.5, 0.1, 0.5}}, {"radius", 0.2}, {"height", 0.5},
+                         {"wall", 0.3}, {"base", 0.05}, {"material", "water"}};
+     }, "/bodies/0/wall: expected wall < radius and base < height"},
+    {"zero spp", [](json& j) { j["output"]["render"] = {{"spp", 0}}; },
+     "/output/render/spp: expected an integer in [1, 1048576], got 0"},
+    {"misspelled ground key", [](json& j) { j["environment"] = {{"ground", {{"hieght", 0.1}}}}; },
+     R"(/environment/ground/hieght: unknown key; did you mean "height"?)"},
     {"misspelled rls scheme", [](json& j) { j["tracker"] = {{"rls_scheme", "bfec"}}; },
      R"(/tracker/rls_scheme: "bfec" is not one of "bfecc", "sl_linear", "sl_cubic"; did you mean "bfecc"?)"},
     {"zero fps", [](json& j) { j["time"]["fps"] = 0; }, "/time/fps: expected a number in (0, 10000], got 0"},

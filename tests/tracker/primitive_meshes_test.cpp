@@ -54,3 +54,24 @@ TEST(Box, ClosedManifoldExactVolume) {
 
 }  // namespace
 }  // namespace meniscus::tracker
+
+namespace meniscus::tracker {
+namespace {
+
+TEST(Lathe, CylinderAndTumblerAreClosedWithTheirVolumes) {
+  const SurfaceMesh cyl = make_lathe({0.5, 0.1, 0.5}, {{0, 0}, {0.2, 0}, {0.2, 0.5}, {0, 0.5}}, 96, kFirstLiquid);
+  MeshReport r = validate(cyl);
+  ASSERT_TRUE(r.ok()) << r.first_defect();
+  const double poly = 0.5 * 96 * std::sin(2 * std::numbers::pi / 96) * 0.04 * 0.5;  // inscribed prism
+  EXPECT_NEAR(r.materials[0].volume, poly, 1e-12);
+  // A glass: outer radius 0.3, height 0.6, wall 0.02, base 0.05.
+  const SurfaceMesh glass = make_lathe({0.5, 0, 0.5}, {{0, 0}, {0.3, 0}, {0.3, 0.6}, {0.28, 0.6}, {0.28, 0.05}, {0, 0.05}},
+                                       128, kSolid);
+  r = validate(glass);
+  ASSERT_TRUE(r.ok()) << r.first_defect();
+  const double k = 0.5 * 128 * std::sin(2 * std::numbers::pi / 128);
+  EXPECT_NEAR(r.materials[0].volume, k * (0.09 * 0.6 - 0.0784 * 0.55), 1e-9);
+}
+
+}  // namespace
+}  // namespace meniscus::tracker
