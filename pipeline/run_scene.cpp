@@ -13,6 +13,7 @@
 #include "pipeline/progress.hpp"
 #include "pipeline/render_bridge.hpp"
 #include "pipeline/velocity_source.hpp"
+#include "render/camera.hpp"
 #include "render/path_tracer.hpp"
 #include "render/preview.hpp"
 #include "tracker/check.hpp"
@@ -66,6 +67,7 @@ RunResult run_scene(const SceneDesc& scene, const RunOptions& opt) {
   if (scene.output.preview) prepare_output_folder(out / "preview");
   if (scene.output.meshes) prepare_output_folder(out / "mesh");
   if (scene.output.render) prepare_output_folder(out / "render");
+  if (scene.output.turntable_frames > 0) prepare_output_folder(out / "turntable");
 
   Progress progress(last_frame - opt.first_frame + 1, opt.quiet);
   InitialSurfaces init = build_initial_surfaces(scene);
@@ -108,6 +110,19 @@ RunResult run_scene(const SceneDesc& scene, const RunOptions& opt) {
         const auto image = render::tone_map(tracer.render(), scene.output.render_options.exposure);
         write_file_atomic(out / "render" / frame_file_name("frame_", frame, ".png"), render::encode_png(image));
         st.seconds.emplace_back("render", watch.lap());
+      }
+      if (scene.output.turntable_frames > 0 && frame == scene.output.turntable_frame) {
+        const render::RenderScene rs = to_render_scene(scene, surfaces, init.solids);
+        std::optional<render::PathTracer> tracer;
+        if (scene.output.turntable_path_traced) tracer.emplace(rs, scene.output.render_options);
+        if (!preview && !tracer) preview.emplace(scene.output.preview_options);
+        for (int k = 0; k < scene.output.turntable_frames; ++k) {
+          const render::Camera cam = render::orbit(scene.camera, 360.0f * k / scene.output.turntable_frames);
+          const auto image = tracer ? render::tone_map(tracer->render(cam), scene.output.render_options.exposure)
+                                    : preview->render(rs, cam);
+          write_file_atomic(out / "turntable" / frame_file_name("frame_", k, ".png"), render::encode_png(image));
+        }
+        st.seconds.emplace_back("turntable", watch.lap());
       }
       if (scene.output.meshes) {
         for (const auto& m : surfaces.materials) {

@@ -85,6 +85,10 @@ struct OutputDesc {
   render::PreviewOptions preview_options;
   bool render = false;  ///< path-traced frames in render/
   render::PathTracerOptions render_options;
+  /// Turntable of one frame's surfaces in turntable/: the camera orbits its look_at point.
+  int turntable_frames = 0;  ///< 0: none
+  int turntable_frame = 0;   ///< which simulation frame
+  bool turntable_path_traced = false;  ///< path tracer instead of the preview
 };
 
 struct SceneDesc {

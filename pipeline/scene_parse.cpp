@@ -315,6 +315,13 @@ void parse_output(ObjectReader& top, SceneDesc& scene) {
   }
   o.preview_options.samples = r.integer("samples", o.preview_options.samples, 1, 16);
   o.preview_options.wireframe = r.boolean("wireframe", o.preview_options.wireframe);
+  ObjectReader tt = r.object("turntable");
+  if (tt.valid()) {
+    o.turntable_frames = tt.integer("frames", 36, 1, 100000);
+    o.turntable_frame = tt.integer("frame", 0, 0, std::max(0, scene.time.frames - 1));
+    o.turntable_path_traced = tt.choice("renderer", {"preview", "render"}, "preview") == "render";
+    tt.finish();
+  }
   ObjectReader pt = r.object("render");
   if (pt.valid()) {
     auto& p = o.render_options;

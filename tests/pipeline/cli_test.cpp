@@ -125,6 +125,27 @@ TEST(Cli, RlsBodiesAppearInTheMeshOutput) {
   EXPECT_NEAR(v, exact, 0.06 * exact);  // marching cubes at r = 3.8 h
 }
 
+TEST(Cli, TurntablesOrbitTheCameraWithEitherRenderer) {
+  testing::TempDir dir;
+  for (const char* renderer : {"preview", "render"}) {
+    auto j = testing::small_scene();
+    j["output"]["turntable"] = {{"frames", 4}, {"frame", 1}, {"renderer", renderer}};
+    j["output"]["render"] = {{"enabled", false}, {"spp", 2}, {"image_size", {32, 24}}};
+    const auto scene = dir.write(std::string(renderer) + ".json", j.dump());
+    const auto out = dir.path() / renderer;
+    const Result r = run("run " + scene.string() + " -q -o " + out.string());
+    ASSERT_EQ(r.code, 0) << r.output;
+    std::vector<std::vector<std::uint8_t>> frames;
+    for (int k = 0; k < 4; ++k) {
+      std::ifstream in(out / "turntable" / ("frame_000" + std::to_string(k) + ".png"), std::ios::binary);
+      frames.emplace_back(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+      EXPECT_GT(frames.back().size(), 8u) << renderer << " " << k;
+    }
+    EXPECT_NE(frames[0], frames[1]) << renderer;  // the camera moved
+    EXPECT_FALSE(std::filesystem::exists(out / "render" / "frame_0000.png"));
+  }
+}
+
 TEST(Cli, CheckFlagRunsClean) {
   testing::TempDir dir;
   const auto scene = dir.write("s.json", testing::small_scene().dump());
