@@ -7,3 +7,6 @@ target_link_libraries(rls_scenarios PRIVATE meniscus_fluid meniscus_render)
 
 add_executable(bench_voxelize voxelize_bench.cpp)
 target_link_libraries(bench_voxelize PRIVATE meniscus_tracker benchmark::benchmark benchmark::benchmark_main)
+
+add_executable(render_bench render_bench.cpp)
+target_link_libraries(render_bench PRIVATE meniscus_pipeline embree)

@@ -8,6 +8,7 @@
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
@@ -84,7 +85,10 @@ struct PathTracer::Impl {
     Vec3f n;        // outward (for the ground: up)
   };
 
+  static thread_local std::uint64_t rays_traced;
+
   Hit trace(const Vec3f& org, const Vec3f& dir, float tfar) const {
+    ++rays_traced;
     RTCIntersectContext ctx;
     rtcInitIntersectContext(&ctx);
     RTCRayHit rh;
@@ -243,6 +247,8 @@ struct PathTracer::Impl {
   }
 };
 
+thread_local std::uint64_t PathTracer::Impl::rays_traced = 0;
+
 PathTracer::PathTracer(const RenderScene& scene, const PathTracerOptions& options) : impl_(std::make_unique<Impl>()) {
   Impl& im = *impl_;
   im.scene = scene;
@@ -298,7 +304,9 @@ RadianceImage PathTracer::render(const Camera& camera) const {
   const Vec3f f = (camera.look_at - camera.position).normalized();
   const Vec3f s = f.cross(camera.up).normalized(), u = s.cross(f);
   const float tan_half = std::tan(0.5f * camera.fov_deg * kPi / 180.0f), aspect = float(w) / float(h);
+  std::atomic<std::uint64_t> rays{0};
   tbb::parallel_for(tbb::blocked_range2d<int>(0, h, 16, 0, w, 16), [&](const tbb::blocked_range2d<int>& r) {
+    const std::uint64_t before = Impl::rays_traced;
     for (int y = r.rows().begin(); y != r.rows().end(); ++y) {
       for (int x = r.cols().begin(); x != r.cols().end(); ++x) {
         const std::uint64_t pixel = std::uint64_t(y) * w + x;
@@ -312,7 +320,9 @@ RadianceImage PathTracer::render(const Camera& camera) const {
         out.pixels[pixel] = sum / float(im.options.spp);
       }
     }
+    rays += Impl::rays_traced - before;
   });
+  out.rays = rays;
   return out;
 }
 

@@ -27,6 +27,7 @@ struct PathTracerOptions {
 struct RadianceImage {
   int width = 0, height = 0;
   std::vector<Vec3f> pixels;
+  std::uint64_t rays = 0;  ///< closest-hit rays traced, shadow rays included
   Vec3f mean() const;
 };
 
