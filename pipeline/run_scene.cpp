@@ -99,20 +99,22 @@ RunResult run_scene(const SceneDesc& scene, const RunOptions& opt) {
       }
       st.seconds.emplace_back("advect", advect_seconds);
       watch.lap();
+      const bool draws = preview || scene.output.render ||
+                         (scene.output.turntable_frames > 0 && frame == scene.output.turntable_frame);
+      const render::RenderScene rs = draws ? to_render_scene(scene, surfaces, init.solids) : render::RenderScene{};
       if (preview) {
-        const auto image = preview->render(to_render_scene(scene, surfaces, init.solids));
+        const auto image = preview->render(rs);
         write_file_atomic(out / "preview" / frame_file_name("frame_", frame, ".png"),
                           render::encode_png(image));
         st.seconds.emplace_back("preview", watch.lap());
       }
       if (scene.output.render) {
-        const render::PathTracer tracer(to_render_scene(scene, surfaces, init.solids), scene.output.render_options);
+        const render::PathTracer tracer(rs, scene.output.render_options);
         const auto image = render::tone_map(tracer.render(), scene.output.render_options.exposure);
         write_file_atomic(out / "render" / frame_file_name("frame_", frame, ".png"), render::encode_png(image));
         st.seconds.emplace_back("render", watch.lap());
       }
       if (scene.output.turntable_frames > 0 && frame == scene.output.turntable_frame) {
-        const render::RenderScene rs = to_render_scene(scene, surfaces, init.solids);
         std::optional<render::PathTracer> tracer;
         if (scene.output.turntable_path_traced) tracer.emplace(rs, scene.output.render_options);
         if (!preview && !tracer) preview.emplace(scene.output.preview_options);
