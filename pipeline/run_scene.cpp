@@ -110,8 +110,12 @@ RunResult run_scene(const SceneDesc& scene, const RunOptions& opt) {
       }
       if (scene.output.render) {
         const render::PathTracer tracer(rs, scene.output.render_options);
-        const auto image = render::tone_map(tracer.render(), scene.output.render_options.exposure);
+        const render::RadianceImage radiance = tracer.render();
+        const auto image = render::tone_map(radiance, scene.output.render_options.exposure);
         write_file_atomic(out / "render" / frame_file_name("frame_", frame, ".png"), render::encode_png(image));
+        if (scene.output.render_hdr) {
+          write_file_atomic(out / "render" / frame_file_name("frame_", frame, ".hdr"), render::encode_hdr(radiance));
+        }
         st.seconds.emplace_back("render", watch.lap());
       }
       if (scene.output.turntable_frames > 0 && frame == scene.output.turntable_frame) {

@@ -334,6 +334,7 @@ void parse_output(ObjectReader& top, SceneDesc& scene) {
     p.max_depth = pt.integer("max_depth", p.max_depth, 1, 1024);
     p.seed = static_cast<std::uint64_t>(pt.integer("seed", 1, 0, std::numeric_limits<int>::max()));
     p.exposure = static_cast<float>(pt.number("exposure", p.exposure, positive()));
+    o.render_hdr = pt.boolean("hdr", false);
     pt.finish();
   }
   r.finish();

@@ -1,6 +1,7 @@
 // 8-bit RGB images, top row first, and their PNG encoding (stb).
 #pragma once
 
+#include <Eigen/Core>
 #include <array>
 #include <cstdint>
 #include <string>
@@ -19,6 +20,19 @@ struct Image {
     return {rgb[i], rgb[i + 1], rgb[i + 2]};
   }
 };
+
+/// Linear radiance, rows top to bottom (the path tracer's output).
+struct RadianceImage {
+  int width = 0, height = 0;
+  std::vector<Eigen::Vector3f> pixels;
+  std::uint64_t rays = 0;  ///< closest-hit rays traced, shadow rays included
+  Eigen::Vector3f mean() const;
+};
+
+/// Radiance HDR (RGBE) bytes of a linear image, for compositing outside meniscus.
+std::vector<std::uint8_t> encode_hdr(const RadianceImage& image);
+/// Decodes Radiance HDR bytes; throws std::runtime_error on failure.
+RadianceImage decode_hdr(const std::vector<std::uint8_t>& bytes);
 
 /// PNG bytes of the image (write them with an atomic file write).
 std::vector<std::uint8_t> encode_png(const Image& image);

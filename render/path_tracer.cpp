@@ -62,12 +62,6 @@ void frame(const Vec3f& n, Vec3f& t, Vec3f& b) {
 
 }  // namespace
 
-Vec3f RadianceImage::mean() const {
-  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
-  for (const auto& p : pixels) sum += p.cast<double>();
-  return (sum / std::max<size_t>(1, pixels.size())).cast<float>();
-}
-
 struct PathTracer::Impl {
   RenderScene scene;
   PathTracerOptions options;

@@ -23,14 +23,6 @@ struct PathTracerOptions {
   float exposure = 1.0f;
 };
 
-/// Linear radiance, rows top to bottom.
-struct RadianceImage {
-  int width = 0, height = 0;
-  std::vector<Vec3f> pixels;
-  std::uint64_t rays = 0;  ///< closest-hit rays traced, shadow rays included
-  Vec3f mean() const;
-};
-
 class PathTracer {
  public:
   /// Builds the BVH of every mesh of the scene.

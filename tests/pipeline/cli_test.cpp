@@ -146,6 +146,22 @@ TEST(Cli, TurntablesOrbitTheCameraWithEitherRenderer) {
   }
 }
 
+TEST(Cli, PathTracedFramesAsPngAndHdr) {
+  testing::TempDir dir;
+  auto j = testing::small_scene();
+  j["output"]["render"] = {{"spp", 2}, {"image_size", {40, 30}}, {"hdr", true}};
+  const auto scene = dir.write("s.json", j.dump());
+  const auto out = dir.path() / "pt";
+  const Result r = run("run " + scene.string() + " -q --frames 2 -o " + out.string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  std::ifstream png(out / "render" / "frame_0002.png", std::ios::binary), hdr(out / "render" / "frame_0002.hdr", std::ios::binary);
+  const render::Image img = render::decode_png({std::istreambuf_iterator<char>(png), {}});
+  EXPECT_EQ(img.width, 40);
+  const render::RadianceImage rad = render::decode_hdr({std::istreambuf_iterator<char>(hdr), {}});
+  EXPECT_EQ(rad.height, 30);
+  EXPECT_GT(rad.mean().maxCoeff(), 0.0f);
+}
+
 TEST(Cli, CheckFlagRunsClean) {
   testing::TempDir dir;
   const auto scene = dir.write("s.json", testing::small_scene().dump());

@@ -18,6 +18,20 @@ TEST(Png, RoundTripIsLossless) {
   EXPECT_EQ(back.rgb, img.rgb);
 }
 
+TEST(Hdr, RoundTripKeepsRadianceWithinRgbePrecision) {
+  RadianceImage img{3, 2, {}, 0};
+  for (int i = 0; i < 6; ++i) img.pixels.push_back({0.01f * (i + 1), 2.5f * i, 1000.0f});
+  const RadianceImage back = decode_hdr(encode_hdr(img));
+  ASSERT_EQ(back.width, 3);
+  ASSERT_EQ(back.height, 2);
+  for (int i = 0; i < 6; ++i) {
+    for (int c = 0; c < 3; ++c) {
+      // RGBE keeps 8 mantissa bits relative to the largest channel of a pixel.
+      EXPECT_NEAR(back.pixels[i][c], img.pixels[i][c], 0.01f * img.pixels[i].maxCoeff()) << i << " " << c;
+    }
+  }
+}
+
 TEST(Png, GarbageIsRejected) {
   EXPECT_THROW(decode_png({1, 2, 3, 4}), std::runtime_error);
 }
