@@ -279,7 +279,7 @@ void parse_camera(ObjectReader& top, SceneDesc& scene) {
   }
 }
 
-void parse_environment(ObjectReader& top, SceneDesc& scene) {
+void parse_environment(ObjectReader& top, SceneDesc& scene, const std::filesystem::path& base) {
   ObjectReader r = top.object("environment");
   auto& e = scene.environment;
   e.background = r.vec3("background", e.background.cast<double>(), unit_interval()).cast<float>();
@@ -290,6 +290,25 @@ void parse_environment(ObjectReader& top, SceneDesc& scene) {
   e.sky_intensity = static_cast<float>(r.number("sky_intensity", e.sky_intensity, non_negative()));
   e.sun_radiance = r.vec3("sun_radiance", e.sun_radiance.cast<double>(), non_negative()).cast<float>();
   e.sun_angle_deg = static_cast<float>(r.number("sun_angle", e.sun_angle_deg, {0.01, 30.0, false}));
+  if (r.has("map")) {
+    if (auto file = r.required_string("map")) {
+      const std::filesystem::path path = (base / *file).lexically_normal();
+      std::ifstream in(path, std::ios::binary);
+      if (!in || !std::filesystem::is_regular_file(path)) {
+        r.error("map", path.string() + ": environment map not found");
+      } else {
+        try {
+          e.map = std::make_shared<const render::RadianceImage>(
+              render::decode_hdr({std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()}));
+        } catch (const std::exception& ex) {
+          r.error("map", path.string() + ": " + ex.what());
+        }
+      }
+    }
+  } else {
+    r.string("map", "");  // known key
+  }
+  e.map_intensity = static_cast<float>(r.number("map_intensity", e.map_intensity, non_negative()));
   ObjectReader g = r.object("ground");
   if (g.valid()) {
     e.ground = true;
@@ -395,7 +414,7 @@ SceneDesc parse_scene(const std::string& text, const std::string& source,
   parse_time(top, scene);
   parse_tracker(top, scene);
   parse_camera(top, scene);
-  parse_environment(top, scene);
+  parse_environment(top, scene, base_dir);
   parse_output(top, scene);
   top.finish();
   diag.throw_if_any();

@@ -115,6 +115,21 @@ struct PathTracer::Impl {
   Vec3f environment(const Vec3f& d, bool with_sun) const {
     const Environment& env = scene.environment;
     if (env.uniform) return env.uniform_radiance;
+    if (env.map) {  // bilinear lookup in the equirectangular map
+      const RadianceImage& m = *env.map;
+      const float u = (std::atan2(d.x(), -d.z()) / (2 * kPi) + 0.5f) * m.width - 0.5f;
+      const float v = std::acos(std::clamp(d.y(), -1.0f, 1.0f)) / kPi * m.height - 0.5f;
+      const int x0 = static_cast<int>(std::floor(u)), y0 = static_cast<int>(std::floor(v));
+      const float fx = u - x0, fy = v - y0;
+      auto at = [&](int x, int y) {
+        x = ((x % m.width) + m.width) % m.width;
+        y = std::clamp(y, 0, m.height - 1);
+        return m.pixels[size_t(y) * m.width + x];
+      };
+      const Vec3f c = (1 - fy) * ((1 - fx) * at(x0, y0) + fx * at(x0 + 1, y0)) +
+                      fy * ((1 - fx) * at(x0, y0 + 1) + fx * at(x0 + 1, y0 + 1));
+      return env.map_intensity * c;
+    }
     Vec3f c = d.y() > 0 ? Vec3f(env.sky_horizon + (env.sky_zenith - env.sky_horizon) * std::sqrt(d.y()))
                         : env.ground_color;
     c *= env.sky_intensity;
@@ -157,7 +172,7 @@ struct PathTracer::Impl {
         const Vec3f n = h.n.dot(dir) < 0 ? h.n : Vec3f(-h.n);
         const Vec3f o = p + eps * n;
         sun_seen_by_nee = false;
-        if (!scene.environment.uniform && sun_solid_angle > 0 && n.dot(sun_dir) > 0) {
+        if (!scene.environment.uniform && !scene.environment.map && sun_solid_angle > 0 && n.dot(sun_dir) > 0) {
           // Next-event estimation of the sun: its radiance over its solid angle.
           Vec3f t, b;
           frame(sun_dir, t, b);

@@ -7,8 +7,11 @@
 #include <array>
 #include <cstdint>
 #include <limits>
+#include <memory>
 #include <string>
 #include <vector>
+
+#include "render/image.hpp"
 
 namespace meniscus::render {
 
@@ -59,6 +62,10 @@ struct Environment {
   // sun disk; or, when `uniform` is set, a uniform environment of that radiance.
   bool uniform = false;
   Vec3f uniform_radiance{1.0f, 1.0f, 1.0f};
+  /// An equirectangular radiance map (e.g. an .hdr), used instead of the analytic sky when set:
+  /// +y up, the map's centre column looking along -z.
+  std::shared_ptr<const RadianceImage> map;
+  float map_intensity = 1.0f;
   Vec3f sky_zenith{0.25f, 0.45f, 0.95f}, sky_horizon{0.9f, 0.95f, 1.0f}, ground_color{0.3f, 0.28f, 0.25f};
   float sky_intensity = 1.0f;
   Vec3f sun_radiance{3000.0f, 2800.0f, 2500.0f};

@@ -83,6 +83,8 @@ const BadCase kCases[] = {
      "/output/render/spp: expected an integer in [1, 1048576], got 0"},
     {"misspelled ground key", [](json& j) { j["environment"] = {{"ground", {{"hieght", 0.1}}}}; },
      R"(/environment/ground/hieght: unknown key; did you mean "height"?)"},
+    {"missing environment map", [](json& j) { j["environment"] = {{"map", "no_such_sky.hdr"}}; },
+     "no_such_sky.hdr: environment map not found"},
     {"misspelled rls scheme", [](json& j) { j["tracker"] = {{"rls_scheme", "bfec"}}; },
      R"(/tracker/rls_scheme: "bfec" is not one of "bfecc", "sl_linear", "sl_cubic"; did you mean "bfecc"?)"},
     {"zero fps", [](json& j) { j["time"]["fps"] = 0; }, "/time/fps: expected a number in (0, 10000], got 0"},

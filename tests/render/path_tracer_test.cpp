@@ -176,6 +176,36 @@ TEST(PathTracer, NestedDielectricsMatchExactInterfaces) {
   EXPECT_LT(diff, 0.01 * level) << "mean |a - b| " << diff << " of mean radiance " << level;
 }
 
+TEST(PathTracer, EquirectangularMapLightsTheSceneAndShowsWhereItShould) {
+  // Left half of the map red, right half blue; with radiance 1 per channel summed over both,
+  // a diffuse sphere of albedo 1 sees on average 1/2 in red and blue.
+  auto map = std::make_shared<RadianceImage>();
+  map->width = 8, map->height = 4;
+  for (int y = 0; y < 4; ++y) {
+    for (int x = 0; x < 8; ++x) map->pixels.push_back(x < 4 ? Vec3f(1, 0, 0) : Vec3f(0, 0, 1));
+  }
+  RenderScene s;
+  s.environment.map = map;
+  s.camera.position = {0, 0, 0};
+  s.camera.look_at = {0, 0, -1};
+  s.camera.fov_deg = 60;
+  const RadianceImage sky = PathTracer(s, {16, 8, 1, 4, 1, 1}).render();
+  // Columns left of the centre look at u < 1/2 (red), right of it at u > 1/2 (blue).
+  EXPECT_GT(sky.pixels[4 * 16 + 2].x(), 0.9f);
+  EXPECT_LT(sky.pixels[4 * 16 + 2].z(), 0.1f);
+  EXPECT_GT(sky.pixels[4 * 16 + 13].z(), 0.9f);
+  RenderMaterial white;
+  white.kind = SurfaceKind::diffuse;
+  white.albedo = {1, 1, 1};
+  RenderScene f = furnace(white);
+  f.environment.uniform = false;
+  f.environment.map = map;
+  const Vec3f mean = PathTracer(f, {64, 64, 16, 48, 7, 1}).render().mean();
+  // The view sees the map's centre band, half red, half blue, and the sphere averages both.
+  EXPECT_NEAR(mean.x() + mean.z(), 1.0f, 0.03f);
+  EXPECT_NEAR(mean.y(), 0.0f, 1e-6f);
+}
+
 TEST(PathTracer, DeterministicForAnyThreadCount) {
   auto render = [](int threads) {
     tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
