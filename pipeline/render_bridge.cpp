@@ -38,6 +38,7 @@ render::RenderScene to_render_scene(const SceneDesc& scene, const tracker::Frame
     rm.name = m.name;
     rm.color = m.color.cast<float>();
     rm.ior = static_cast<float>(m.ior);
+    rm.opacity = static_cast<float>(m.opacity);
     rm.kind = m.surface;
     rm.albedo = m.albedo.cast<float>();
     rm.attenuation_color = m.attenuation_color.cast<float>();

@@ -27,6 +27,7 @@ struct MaterialDesc {
   double density = 1000.0;  ///< kg/m^3
   Vec3 color{0.3, 0.5, 0.9};
   double ior = 1.33;
+  double opacity = 1.0;  ///< preview only
   MaterialId id = tracker::kAir;  ///< tracker id: 0 solid, 1 air, 2.. liquids in file order
   // Path tracer.
   render::SurfaceKind surface = render::SurfaceKind::dielectric;

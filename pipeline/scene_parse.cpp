@@ -51,6 +51,7 @@ void parse_materials(ObjectReader& top, SceneDesc& scene, Diagnostics& diag) {
     m.color = r.vec3("color", m.color, unit_interval());
     m.ior = r.number("ior", m.kind == MaterialKind::air ? 1.0 : m.kind == MaterialKind::solid ? 1.5 : 1.33,
                      {1.0, 4.0, false});
+    m.opacity = r.number("opacity", 1.0, unit_interval());
     const std::string surface =
         r.choice("surface", {"dielectric", "diffuse"}, m.kind == MaterialKind::solid ? "diffuse" : "dielectric");
     m.surface = surface == "diffuse" ? render::SurfaceKind::diffuse : render::SurfaceKind::dielectric;

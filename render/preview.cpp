@@ -1,5 +1,6 @@
-// OSMesa preview renderer: GL 3.3 core through llvmpipe, one draw call per mesh, rendered into
-// a multisampled framebuffer and resolved before read-back (rows come back bottom-up).
+// OSMesa preview renderer: GL 3.3 core through llvmpipe, one draw call per mesh. Opaque meshes
+// go into a multisampled framebuffer, which is resolved; transparent ones then go through
+// weighted blended OIT against the resolved depth and are composited (rows come back bottom-up).
 #define GL_GLEXT_PROTOTYPES 1
 #include "render/preview.hpp"
 
@@ -8,6 +9,8 @@
 #include <GL/glext.h>
 
 #include <cmath>
+#include <initializer_list>
+#include <vector>
 #include <cstdlib>
 #include <stdexcept>
 #include <string>
@@ -30,7 +33,8 @@ void main() {
 }
 )";
 
-const char* kFragmentShader = R"(#version 330 core
+// Shading shared by the opaque and the transparent pass.
+const char* kShading = R"(#version 330 core
 in vec3 world_position;
 in vec3 world_normal;
 uniform vec3 base_color;
@@ -38,9 +42,8 @@ uniform vec3 light_direction;
 uniform vec3 eye;
 uniform float opacity;
 uniform int wire;
-out vec4 frag_color;
-void main() {
-  if (wire == 1) { frag_color = vec4(0.05, 0.05, 0.05, 1.0); return; }
+vec3 shade() {
+  if (wire == 1) return vec3(0.05);
   vec3 n = normalize(world_normal);
   vec3 v = normalize(eye - world_position);
   if (!gl_FrontFacing) n = -n;  // inner shells (bubbles, pockets) face inward
@@ -51,13 +54,52 @@ void main() {
   float spec = pow(max(dot(n, h), 0.0), 64.0);
   float rim = pow(1.0 - max(dot(n, v), 0.0), 3.0);
   vec3 c = base_color * (0.25 + 0.65 * diffuse + 0.2 * fill) + vec3(0.35 * spec) + 0.25 * rim;
-  frag_color = vec4(pow(clamp(c, 0.0, 1.0), vec3(1.0 / 2.2)), opacity);
+  return pow(clamp(c, 0.0, 1.0), vec3(1.0 / 2.2));
 }
 )";
 
-GLuint compile(GLenum type, const char* src) {
+const char* kOpaqueMain = R"(
+out vec4 frag_color;
+void main() { frag_color = vec4(shade(), 1.0); }
+)";
+
+// Weighted blended order-independent transparency (McGuire & Bavoil 2013): no sorting.
+const char* kTransparentMain = R"(
+layout(location = 0) out vec4 accum;
+layout(location = 1) out float reveal;
+void main() {
+  vec3 c = shade();
+  float a = wire == 1 ? 1.0 : opacity;
+  float w = clamp(pow(min(1.0, a * 10.0) + 0.01, 3.0) * 1e8 * pow(1.0 - gl_FragCoord.z * 0.9, 3.0), 1e-2, 3e3);
+  accum = vec4(c * a, a) * w;
+  reveal = a;
+}
+)";
+
+const char* kCompositeVertex = R"(#version 330 core
+void main() {
+  vec2 p = vec2((gl_VertexID << 1) & 2, gl_VertexID & 2);
+  gl_Position = vec4(p * 2.0 - 1.0, 0.0, 1.0);
+}
+)";
+
+const char* kCompositeFragment = R"(#version 330 core
+uniform sampler2D accum_tex;
+uniform sampler2D reveal_tex;
+out vec4 frag_color;
+void main() {
+  ivec2 p = ivec2(gl_FragCoord.xy);
+  vec4 a = texelFetch(accum_tex, p, 0);
+  float r = texelFetch(reveal_tex, p, 0).r;
+  if (r >= 1.0) discard;
+  frag_color = vec4(a.rgb / max(a.a, 1e-5), 1.0 - r);
+}
+)";
+
+GLuint compile(GLenum type, std::initializer_list<const char*> parts) {
   GLuint s = glCreateShader(type);
-  glShaderSource(s, 1, &src, nullptr);
+  const std::vector<const char*> src(parts);
+  glShaderSource(s, static_cast<GLsizei>(src.size()), src.data(), nullptr);
   glCompileShader(s);
   GLint ok = 0;
   glGetShaderiv(s, GL_COMPILE_STATUS, &ok);
@@ -67,6 +109,19 @@ GLuint compile(GLenum type, const char* src) {
     throw std::runtime_error(std::string("preview shader failed to compile: ") + log);
   }
   return s;
+}
+
+GLuint link(GLuint vs, GLuint fs) {
+  GLuint p = glCreateProgram();
+  glAttachShader(p, vs);
+  glAttachShader(p, fs);
+  glLinkProgram(p);
+  GLint ok = 0;
+  glGetProgramiv(p, GL_LINK_STATUS, &ok);
+  if (!ok) throw std::runtime_error("preview shader program failed to link");
+  glDeleteShader(vs);
+  glDeleteShader(fs);
+  return p;
 }
 
 std::vector<Vec3f> vertex_normals(const RenderMesh& m) {
@@ -87,8 +142,9 @@ std::vector<Vec3f> vertex_normals(const RenderMesh& m) {
 struct Preview::Gl {
   OSMesaContext context = nullptr;
   std::vector<unsigned char> buffer;
-  GLuint program = 0, vao = 0, vbo = 0, ibo = 0;
-  GLuint ms_fbo = 0, ms_color = 0, ms_depth = 0, fbo = 0, color = 0;
+  GLuint program = 0, oit_program = 0, composite_program = 0, vao = 0, vbo = 0, ibo = 0;
+  GLuint ms_fbo = 0, ms_color = 0, ms_depth = 0, fbo = 0, color = 0, depth = 0;
+  GLuint oit_fbo = 0, accum = 0, reveal = 0;
 };
 
 Preview::Preview(const PreviewOptions& options) : options_(options), gl_(std::make_unique<Gl>()) {
@@ -104,13 +160,11 @@ Preview::Preview(const PreviewOptions& options) : options_(options), gl_(std::ma
                          options.height)) {
     throw std::runtime_error("OSMesaMakeCurrent failed");
   }
-  GLuint vs = compile(GL_VERTEX_SHADER, kVertexShader), fs = compile(GL_FRAGMENT_SHADER, kFragmentShader);
-  gl_->program = glCreateProgram();
-  glAttachShader(gl_->program, vs);
-  glAttachShader(gl_->program, fs);
-  glLinkProgram(gl_->program);
-  glDeleteShader(vs);
-  glDeleteShader(fs);
+  gl_->program = link(compile(GL_VERTEX_SHADER, {kVertexShader}), compile(GL_FRAGMENT_SHADER, {kShading, kOpaqueMain}));
+  gl_->oit_program =
+      link(compile(GL_VERTEX_SHADER, {kVertexShader}), compile(GL_FRAGMENT_SHADER, {kShading, kTransparentMain}));
+  gl_->composite_program =
+      link(compile(GL_VERTEX_SHADER, {kCompositeVertex}), compile(GL_FRAGMENT_SHADER, {kCompositeFragment}));
   glGenVertexArrays(1, &gl_->vao);
   glGenBuffers(1, &gl_->vbo);
   glGenBuffers(1, &gl_->ibo);
@@ -131,10 +185,34 @@ Preview::Preview(const PreviewOptions& options) : options_(options), gl_(std::ma
   }
   glGenFramebuffers(1, &gl_->fbo);
   glGenRenderbuffers(1, &gl_->color);
+  glGenRenderbuffers(1, &gl_->depth);
   glBindFramebuffer(GL_FRAMEBUFFER, gl_->fbo);
   glBindRenderbuffer(GL_RENDERBUFFER, gl_->color);
   glRenderbufferStorage(GL_RENDERBUFFER, GL_RGBA8, w, h);
   glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, gl_->color);
+  glBindRenderbuffer(GL_RENDERBUFFER, gl_->depth);
+  glRenderbufferStorage(GL_RENDERBUFFER, GL_DEPTH_COMPONENT24, w, h);
+  glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, gl_->depth);
+  // Transparency targets, single-sampled, sharing the resolved depth.
+  auto texture = [&](GLuint& tex, GLenum internal, GLenum format) {
+    glGenTextures(1, &tex);
+    glBindTexture(GL_TEXTURE_2D, tex);
+    glTexImage2D(GL_TEXTURE_2D, 0, internal, w, h, 0, format, GL_FLOAT, nullptr);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+  };
+  texture(gl_->accum, GL_RGBA16F, GL_RGBA);
+  texture(gl_->reveal, GL_R16F, GL_RED);
+  glGenFramebuffers(1, &gl_->oit_fbo);
+  glBindFramebuffer(GL_FRAMEBUFFER, gl_->oit_fbo);
+  glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, gl_->accum, 0);
+  glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT1, GL_TEXTURE_2D, gl_->reveal, 0);
+  glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, gl_->depth);
+  const GLenum buffers[] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1};
+  glDrawBuffers(2, buffers);
+  if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE) {
+    throw std::runtime_error("preview: transparency framebuffer incomplete");
+  }
 }
 
 Preview::~Preview() {
@@ -162,24 +240,14 @@ Image Preview::render(const RenderScene& scene, const Camera& camera) {
   }
   const Mat4f vp = projection_matrix(camera, float(w) / float(h), near_plane, far_plane) * view_matrix(camera);
 
-  glBindFramebuffer(GL_FRAMEBUFFER, gl_->ms_fbo);
-  glViewport(0, 0, w, h);
-  const Vec3f& bg = scene.environment.background;
-  glClearColor(bg.x(), bg.y(), bg.z(), 1.0f);
-  glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
-  glEnable(GL_DEPTH_TEST);
-  glDisable(GL_CULL_FACE);
-  glEnable(GL_BLEND);
-  glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
-  glUseProgram(gl_->program);
-  glUniformMatrix4fv(glGetUniformLocation(gl_->program, "view_projection"), 1, GL_FALSE, vp.data());
   const Vec3f l = scene.environment.light_direction.normalized();
-  glUniform3f(glGetUniformLocation(gl_->program, "light_direction"), l.x(), l.y(), l.z());
-  glUniform3f(glGetUniformLocation(gl_->program, "eye"), camera.position.x(), camera.position.y(),
-              camera.position.z());
-  glBindVertexArray(gl_->vao);
-  for (const RenderMesh& m : scene.meshes) {
-    if (m.triangles.empty()) continue;
+  auto set_common = [&](GLuint program) {
+    glUseProgram(program);
+    glUniformMatrix4fv(glGetUniformLocation(program, "view_projection"), 1, GL_FALSE, vp.data());
+    glUniform3f(glGetUniformLocation(program, "light_direction"), l.x(), l.y(), l.z());
+    glUniform3f(glGetUniformLocation(program, "eye"), camera.position.x(), camera.position.y(), camera.position.z());
+  };
+  auto draw = [&](GLuint program, const RenderMesh& m) {
     const auto normals = vertex_normals(m);
     std::vector<float> data;
     data.reserve(m.positions.size() * 6);
@@ -190,32 +258,84 @@ Image Preview::render(const RenderScene& scene, const Camera& camera) {
     glBindBuffer(GL_ARRAY_BUFFER, gl_->vbo);
     glBufferData(GL_ARRAY_BUFFER, data.size() * sizeof(float), data.data(), GL_STREAM_DRAW);
     glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, gl_->ibo);
-    glBufferData(GL_ELEMENT_ARRAY_BUFFER, m.triangles.size() * 3 * sizeof(std::uint32_t),
-                 m.triangles.data(), GL_STREAM_DRAW);
+    glBufferData(GL_ELEMENT_ARRAY_BUFFER, m.triangles.size() * 3 * sizeof(std::uint32_t), m.triangles.data(),
+                 GL_STREAM_DRAW);
     glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 6 * sizeof(float), nullptr);
-    glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, 6 * sizeof(float),
-                          reinterpret_cast<void*>(3 * sizeof(float)));
+    glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, 6 * sizeof(float), reinterpret_cast<void*>(3 * sizeof(float)));
     glEnableVertexAttribArray(0);
     glEnableVertexAttribArray(1);
     const RenderMaterial& mat = scene.materials.at(m.material);
-    glUniform3f(glGetUniformLocation(gl_->program, "base_color"), mat.color.x(), mat.color.y(), mat.color.z());
-    glUniform1f(glGetUniformLocation(gl_->program, "opacity"), mat.opacity);
-    glUniform1i(glGetUniformLocation(gl_->program, "wire"), 0);
+    glUniform3f(glGetUniformLocation(program, "base_color"), mat.color.x(), mat.color.y(), mat.color.z());
+    glUniform1f(glGetUniformLocation(program, "opacity"), mat.opacity);
+    glUniform1i(glGetUniformLocation(program, "wire"), 0);
     const GLsizei count = static_cast<GLsizei>(m.triangles.size() * 3);
     glPolygonMode(GL_FRONT_AND_BACK, GL_FILL);
     glDrawElements(GL_TRIANGLES, count, GL_UNSIGNED_INT, nullptr);
     if (options_.wireframe) {
-      glUniform1i(glGetUniformLocation(gl_->program, "wire"), 1);
+      glUniform1i(glGetUniformLocation(program, "wire"), 1);
       glEnable(GL_POLYGON_OFFSET_LINE);
       glPolygonOffset(-1.0f, -1.0f);
       glPolygonMode(GL_FRONT_AND_BACK, GL_LINE);
       glDrawElements(GL_TRIANGLES, count, GL_UNSIGNED_INT, nullptr);
       glPolygonMode(GL_FRONT_AND_BACK, GL_FILL);
     }
+  };
+  auto transparent = [&](const RenderMesh& m) { return scene.materials.at(m.material).opacity < 1.0f; };
+
+  // Opaque surfaces, multisampled.
+  glBindFramebuffer(GL_FRAMEBUFFER, gl_->ms_fbo);
+  glViewport(0, 0, w, h);
+  const Vec3f& bg = scene.environment.background;
+  glClearColor(bg.x(), bg.y(), bg.z(), 1.0f);
+  glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+  glEnable(GL_DEPTH_TEST);
+  glDepthMask(GL_TRUE);
+  glDisable(GL_CULL_FACE);
+  glDisable(GL_BLEND);
+  glBindVertexArray(gl_->vao);
+  set_common(gl_->program);
+  bool any_transparent = false;
+  for (const RenderMesh& m : scene.meshes) {
+    if (m.triangles.empty()) continue;
+    if (transparent(m)) {
+      any_transparent = true;
+      continue;
+    }
+    draw(gl_->program, m);
   }
   glBindFramebuffer(GL_READ_FRAMEBUFFER, gl_->ms_fbo);
   glBindFramebuffer(GL_DRAW_FRAMEBUFFER, gl_->fbo);
   glBlitFramebuffer(0, 0, w, h, 0, 0, w, h, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+  glBlitFramebuffer(0, 0, w, h, 0, 0, w, h, GL_DEPTH_BUFFER_BIT, GL_NEAREST);
+
+  if (any_transparent) {
+    // Transparent surfaces into the accumulation targets, tested against the opaque depth.
+    glBindFramebuffer(GL_FRAMEBUFFER, gl_->oit_fbo);
+    const float zero[4] = {0, 0, 0, 0}, one[4] = {1, 1, 1, 1};
+    glClearBufferfv(GL_COLOR, 0, zero);
+    glClearBufferfv(GL_COLOR, 1, one);
+    glDepthMask(GL_FALSE);
+    glEnable(GL_BLEND);
+    glBlendFunci(0, GL_ONE, GL_ONE);
+    glBlendFunci(1, GL_ZERO, GL_ONE_MINUS_SRC_COLOR);
+    set_common(gl_->oit_program);
+    for (const RenderMesh& m : scene.meshes) {
+      if (!m.triangles.empty() && transparent(m)) draw(gl_->oit_program, m);
+    }
+    // Composite over the opaque image.
+    glBindFramebuffer(GL_FRAMEBUFFER, gl_->fbo);
+    glDisable(GL_DEPTH_TEST);
+    glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
+    glUseProgram(gl_->composite_program);
+    glActiveTexture(GL_TEXTURE0);
+    glBindTexture(GL_TEXTURE_2D, gl_->accum);
+    glActiveTexture(GL_TEXTURE1);
+    glBindTexture(GL_TEXTURE_2D, gl_->reveal);
+    glUniform1i(glGetUniformLocation(gl_->composite_program, "accum_tex"), 0);
+    glUniform1i(glGetUniformLocation(gl_->composite_program, "reveal_tex"), 1);
+    glDrawArrays(GL_TRIANGLES, 0, 3);
+    glDepthMask(GL_TRUE);
+  }
   glBindFramebuffer(GL_READ_FRAMEBUFFER, gl_->fbo);
   std::vector<unsigned char> rgba(static_cast<size_t>(w) * h * 4);
   glPixelStorei(GL_PACK_ALIGNMENT, 1);

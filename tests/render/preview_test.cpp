@@ -2,6 +2,9 @@
 // projects, the background elsewhere.
 #include <gtest/gtest.h>
 
+#include <cstdlib>
+#include <fstream>
+
 #include "render/camera.hpp"
 #include "render/preview.hpp"
 
@@ -80,6 +83,50 @@ TEST(Preview, ImageIsNotUpsideDown) {
   }
   EXPECT_GT(top, 50);
   EXPECT_EQ(bottom, 0);
+}
+
+TEST(Preview, TransparentSurfacesBlendWithoutSorting) {
+  RenderScene s = two_cubes();
+  s.materials[0].opacity = 0.5f;  // the red cube, moved in front of the green one
+  s.meshes[0] = cube({0.25f, 0, 0.6f}, 0.25f, 0);
+  const int w = 160, h = 120;
+  Preview preview({w, h, 4, false});
+  const Image img = preview.render(s);
+  const auto [ox, oy] = project(s, {0.4f, 0, 0.85f}, w, h);  // red in front of green
+  const auto both = img.pixel(ox, oy);
+  EXPECT_GT(both[0], 60);
+  EXPECT_GT(both[1], 60);
+  const auto [rx, ry] = project(s, {0.05f, 0, 0.85f}, w, h);  // red over the background
+  const auto red = img.pixel(rx, ry);
+  EXPECT_GT(red[0], red[1] + 20);
+  EXPECT_GT(red[2], 25);  // the blue-grey background shows through both faces
+  // Drawing order does not matter.
+  std::swap(s.meshes[0], s.meshes[1]);
+  EXPECT_EQ(preview.render(s).rgb, img.rgb);
+}
+
+// A fixed small scene against a committed image (made by this renderer on llvmpipe); a
+// per-pixel tolerance absorbs rasterizer differences between Mesa versions.
+TEST(Preview, MatchesTheReferenceImage) {
+  RenderScene s = two_cubes();
+  s.materials[0].opacity = 0.5f;
+  s.meshes[0] = cube({0.25f, 0, 0.6f}, 0.25f, 0);
+  s.camera = orbit(s.camera, 25);
+  Preview preview({96, 72, 4, true});
+  const Image img = preview.render(s);
+  const std::string ref_path = std::string(MENISCUS_SOURCE_DIR) + "/tests/render/data/preview_reference.png";
+  if (std::getenv("MENISCUS_WRITE_REFERENCE")) {
+    const auto bytes = encode_png(img);
+    std::ofstream(ref_path, std::ios::binary).write(reinterpret_cast<const char*>(bytes.data()), bytes.size());
+  }
+  std::ifstream in(ref_path, std::ios::binary);
+  ASSERT_TRUE(in) << "missing " << ref_path;
+  const Image ref = decode_png({std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()});
+  ASSERT_EQ(ref.width, img.width);
+  ASSERT_EQ(ref.height, img.height);
+  int off = 0;
+  for (size_t i = 0; i < img.rgb.size(); ++i) off += std::abs(int(img.rgb[i]) - int(ref.rgb[i])) > 12;
+  EXPECT_LT(off, int(img.rgb.size() / 100)) << off << " channel values differ by more than 12";
 }
 
 TEST(Preview, OrbitKeepsDistanceToTarget) {
