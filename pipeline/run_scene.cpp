@@ -110,9 +110,15 @@ RunResult run_scene(const SceneDesc& scene, const RunOptions& opt) {
       }
       if (scene.output.render) {
         const render::PathTracer tracer(rs, scene.output.render_options);
-        const render::RadianceImage radiance = tracer.render();
-        const auto image = render::tone_map(radiance, scene.output.render_options.exposure);
-        write_file_atomic(out / "render" / frame_file_name("frame_", frame, ".png"), render::encode_png(image));
+        const auto png = out / "render" / frame_file_name("frame_", frame, ".png");
+        const float exposure = scene.output.render_options.exposure;
+        const render::RadianceImage radiance =
+            scene.output.render_progressive
+                ? tracer.render(rs.camera, [&](const render::RadianceImage& pass, int) {
+                    write_file_atomic(png, render::encode_png(render::tone_map(pass, exposure)));
+                  })
+                : tracer.render();
+        write_file_atomic(png, render::encode_png(render::tone_map(radiance, exposure)));
         if (scene.output.render_hdr) {
           write_file_atomic(out / "render" / frame_file_name("frame_", frame, ".hdr"), render::encode_hdr(radiance));
         }

@@ -86,6 +86,7 @@ struct OutputDesc {
   render::PreviewOptions preview_options;
   bool render = false;  ///< path-traced frames in render/
   bool render_hdr = false;  ///< also the linear radiance as render/frame_0000.hdr
+  bool render_progressive = false;  ///< rewrite the frame's PNG after each pass of 1, 2, 4, ... spp
   render::PathTracerOptions render_options;
   /// Turntable of one frame's surfaces in turntable/: the camera orbits its look_at point.
   int turntable_frames = 0;  ///< 0: none

@@ -355,6 +355,7 @@ void parse_output(ObjectReader& top, SceneDesc& scene) {
     p.seed = static_cast<std::uint64_t>(pt.integer("seed", 1, 0, std::numeric_limits<int>::max()));
     p.exposure = static_cast<float>(pt.number("exposure", p.exposure, positive()));
     o.render_hdr = pt.boolean("hdr", false);
+    o.render_progressive = pt.boolean("progressive", false);
     pt.finish();
   }
   r.finish();

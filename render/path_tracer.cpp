@@ -152,7 +152,7 @@ struct PathTracer::Impl {
     Vec3f L = Vec3f::Zero(), beta = Vec3f::Ones();
     float eta_scale = 1.0f;
     std::vector<int> media;
-    bool sun_seen_by_nee = false;
+    bool sun_seen_by_nee = false, sky_sampled = false;
     int scatters = 0, passes = 0, last_mesh = -2;
     bool last_entering = false;
     const float big = 1e30f;
@@ -160,9 +160,11 @@ struct PathTracer::Impl {
       const Hit h = trace(org, dir, big);
       const int medium = medium_of(media);
       if (!h.hit) {
-        L += beta.cwiseProduct(environment(dir, !sun_seen_by_nee));
+        // After a diffuse bounce the sky (and the sun) came by next-event estimation.
+        if (!sky_sampled) L += beta.cwiseProduct(environment(dir, !sun_seen_by_nee));
         break;
       }
+      sky_sampled = false;
       if (medium >= 0) beta = beta.cwiseProduct(exp3(-sigma[medium] * h.t));
       const Vec3f p = org + h.t * dir;
       const bool diffuse = h.mesh < 0 || scene.materials[scene.meshes[h.mesh].material].kind == SurfaceKind::diffuse;
@@ -184,11 +186,19 @@ struct PathTracer::Impl {
           }
           sun_seen_by_nee = true;
         }
-        // Cosine-weighted bounce: throughput times albedo.
+        // Cosine-weighted directions around n: one for next-event estimation of the sky (its
+        // radiance where the shadow ray escapes), one to continue the path. The continuation
+        // then adds no sky where it escapes directly, so the sky is counted once.
         Vec3f t, b;
         frame(n, t, b);
-        const float r = std::sqrt(rng.uniform()), phi = 2 * kPi * rng.uniform();
-        dir = (r * std::cos(phi) * t + r * std::sin(phi) * b + std::sqrt(std::max(0.0f, 1 - r * r)) * n).normalized();
+        auto cosine_dir = [&] {
+          const float r = std::sqrt(rng.uniform()), phi = 2 * kPi * rng.uniform();
+          return Vec3f(r * std::cos(phi) * t + r * std::sin(phi) * b + std::sqrt(std::max(0.0f, 1 - r * r)) * n).normalized();
+        };
+        const Vec3f wsky = cosine_dir();
+        if (!trace(o, wsky, big).hit) L += beta.cwiseProduct(albedo).cwiseProduct(environment(wsky, false));
+        sky_sampled = true;
+        dir = cosine_dir();
         org = o;
         beta = beta.cwiseProduct(albedo);
         last_mesh = -2;
@@ -306,32 +316,42 @@ PathTracer::~PathTracer() {
 
 RadianceImage PathTracer::render() const { return render(impl_->scene.camera); }
 
-RadianceImage PathTracer::render(const Camera& camera) const {
+RadianceImage PathTracer::render(const Camera& camera) const { return render(camera, nullptr); }
+
+RadianceImage PathTracer::render(const Camera& camera,
+                                 const std::function<void(const RadianceImage&, int spp)>& on_pass) const {
   const Impl& im = *impl_;
-  const int w = im.options.width, h = im.options.height;
+  const int w = im.options.width, h = im.options.height, spp = im.options.spp;
   RadianceImage out{w, h, std::vector<Vec3f>(size_t(w) * h, Vec3f::Zero())};
+  std::vector<Vec3f> sum(out.pixels.size(), Vec3f::Zero());
   const Vec3f f = (camera.look_at - camera.position).normalized();
   const Vec3f s = f.cross(camera.up).normalized(), u = s.cross(f);
   const float tan_half = std::tan(0.5f * camera.fov_deg * kPi / 180.0f), aspect = float(w) / float(h);
   std::atomic<std::uint64_t> rays{0};
-  tbb::parallel_for(tbb::blocked_range2d<int>(0, h, 16, 0, w, 16), [&](const tbb::blocked_range2d<int>& r) {
-    const std::uint64_t before = Impl::rays_traced;
-    for (int y = r.rows().begin(); y != r.rows().end(); ++y) {
-      for (int x = r.cols().begin(); x != r.cols().end(); ++x) {
-        const std::uint64_t pixel = std::uint64_t(y) * w + x;
-        Vec3f sum = Vec3f::Zero();
-        for (int k = 0; k < im.options.spp; ++k) {
-          Rng rng(mix64(im.options.seed * 0x9e3779b97f4a7c15ULL + pixel), std::uint64_t(k));
-          const float px = (2 * (x + rng.uniform()) / w - 1) * tan_half * aspect;
-          const float py = (1 - 2 * (y + rng.uniform()) / h) * tan_half;
-          sum += im.radiance(camera.position, (f + px * s + py * u).normalized(), rng);
+  // Each pixel adds its samples in index order whatever the passes, so the result does not
+  // depend on them (nor on the thread count: every sample has its own seed).
+  for (int done = 0; done < spp;) {
+    const int target = on_pass ? std::min(spp, std::max(1, 2 * done)) : spp;
+    tbb::parallel_for(tbb::blocked_range2d<int>(0, h, 16, 0, w, 16), [&](const tbb::blocked_range2d<int>& r) {
+      const std::uint64_t before = Impl::rays_traced;
+      for (int y = r.rows().begin(); y != r.rows().end(); ++y) {
+        for (int x = r.cols().begin(); x != r.cols().end(); ++x) {
+          const std::uint64_t pixel = std::uint64_t(y) * w + x;
+          for (int k = done; k < target; ++k) {
+            Rng rng(mix64(im.options.seed * 0x9e3779b97f4a7c15ULL + pixel), std::uint64_t(k));
+            const float px = (2 * (x + rng.uniform()) / w - 1) * tan_half * aspect;
+            const float py = (1 - 2 * (y + rng.uniform()) / h) * tan_half;
+            sum[pixel] += im.radiance(camera.position, (f + px * s + py * u).normalized(), rng);
+          }
+          out.pixels[pixel] = sum[pixel] / float(target);
         }
-        out.pixels[pixel] = sum / float(im.options.spp);
       }
-    }
-    rays += Impl::rays_traced - before;
-  });
-  out.rays = rays;
+      rays += Impl::rays_traced - before;
+    });
+    done = target;
+    out.rays = rays;
+    if (on_pass) on_pass(out, done);
+  }
   return out;
 }
 

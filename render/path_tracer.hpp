@@ -6,6 +6,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <vector>
 
@@ -33,6 +34,9 @@ class PathTracer {
 
   RadianceImage render(const Camera& camera) const;
   RadianceImage render() const;
+  /// Progressive: passes of 1, 2, 4, ... samples per pixel up to spp, `on_pass` called with the
+  /// image so far after each. The final image is bit-identical to render(camera).
+  RadianceImage render(const Camera& camera, const std::function<void(const RadianceImage&, int spp)>& on_pass) const;
 
  private:
   struct Impl;

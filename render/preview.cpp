@@ -150,11 +150,15 @@ struct Preview::Gl {
 Preview::Preview(const PreviewOptions& options) : options_(options), gl_(std::make_unique<Gl>()) {
   if (options.width <= 0 || options.height <= 0) throw std::runtime_error("preview size must be positive");
   setenv("GALLIUM_DRIVER", "llvmpipe", 0);  // reproducible images unless the user insists
-  const int attribs[] = {OSMESA_FORMAT, OSMESA_RGBA, OSMESA_DEPTH_BITS, 24, OSMESA_STENCIL_BITS, 0,
-                         OSMESA_ACCUM_BITS, 0, OSMESA_PROFILE, OSMESA_CORE_PROFILE,
-                         OSMESA_CONTEXT_MAJOR_VERSION, 3, OSMESA_CONTEXT_MINOR_VERSION, 3, 0};
-  gl_->context = OSMesaCreateContextAttribs(attribs, nullptr);
-  if (!gl_->context) throw std::runtime_error("OSMesa could not create a GL 3.3 core context");
+  // GL 4.5 core (llvmpipe has it); the shaders need only 3.3, which is the fallback.
+  for (const auto& [major, minor] : {std::pair{4, 5}, std::pair{3, 3}}) {
+    const int attribs[] = {OSMESA_FORMAT, OSMESA_RGBA, OSMESA_DEPTH_BITS, 24, OSMESA_STENCIL_BITS, 0,
+                           OSMESA_ACCUM_BITS, 0, OSMESA_PROFILE, OSMESA_CORE_PROFILE,
+                           OSMESA_CONTEXT_MAJOR_VERSION, major, OSMESA_CONTEXT_MINOR_VERSION, minor, 0};
+    gl_->context = OSMesaCreateContextAttribs(attribs, nullptr);
+    if (gl_->context) break;
+  }
+  if (!gl_->context) throw std::runtime_error("OSMesa could not create a GL 4.5 or 3.3 core context");
   gl_->buffer.resize(static_cast<size_t>(options.width) * options.height * 4);
   if (!OSMesaMakeCurrent(gl_->context, gl_->buffer.data(), GL_UNSIGNED_BYTE, options.width,
                          options.height)) {

@@ -149,7 +149,7 @@ TEST(Cli, TurntablesOrbitTheCameraWithEitherRenderer) {
 TEST(Cli, PathTracedFramesAsPngAndHdr) {
   testing::TempDir dir;
   auto j = testing::small_scene();
-  j["output"]["render"] = {{"spp", 2}, {"image_size", {40, 30}}, {"hdr", true}};
+  j["output"]["render"] = {{"spp", 4}, {"image_size", {40, 30}}, {"hdr", true}, {"progressive", true}};
   const auto scene = dir.write("s.json", j.dump());
   const auto out = dir.path() / "pt";
   const Result r = run("run " + scene.string() + " -q --frames 2 -o " + out.string());

@@ -206,6 +206,19 @@ TEST(PathTracer, EquirectangularMapLightsTheSceneAndShowsWhereItShould) {
   EXPECT_NEAR(mean.y(), 0.0f, 1e-6f);
 }
 
+TEST(PathTracer, ProgressivePassesEndInTheSameImage) {
+  const PathTracer pt(immersed(false), {32, 24, 8, 24, 3, 1});
+  std::vector<int> passes;
+  const RadianceImage progressive = pt.render(immersed(false).camera, [&](const RadianceImage& img, int spp) {
+    passes.push_back(spp);
+    EXPECT_EQ(img.width, 32);
+  });
+  EXPECT_EQ(passes, (std::vector<int>{1, 2, 4, 8}));
+  const RadianceImage once = pt.render();
+  ASSERT_EQ(progressive.pixels.size(), once.pixels.size());
+  for (size_t i = 0; i < once.pixels.size(); ++i) ASSERT_EQ(progressive.pixels[i], once.pixels[i]) << i;
+}
+
 TEST(PathTracer, DeterministicForAnyThreadCount) {
   auto render = [](int threads) {
     tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
