@@ -20,10 +20,10 @@ meniscus_tests(tracker_tests
           tracker/advect_mesh_test.cpp tracker/winding_number_test.cpp
           tracker/rls_value_test.cpp tracker/srg_test.cpp tracker/marching_cubes_test.cpp
           tracker/rls_test.cpp tracker/redistance_test.cpp tracker/voxelize_test.cpp
-          tracker/cell_test_test.cpp
+          tracker/cell_test_test.cpp tracker/cell_materials_test.cpp
   LIBS meniscus_tracker)
 meniscus_tests(fluid_tests
-  SOURCES fluid/analytic_fields_test.cpp
+  SOURCES fluid/analytic_fields_test.cpp fluid/fluid_solver_test.cpp
   LIBS meniscus_fluid)
 meniscus_tests(render_tests
   SOURCES render/preview_test.cpp render/image_test.cpp render/path_tracer_test.cpp

@@ -18,6 +18,7 @@ add_library(meniscus_tracker STATIC
   mesh_distance.cpp
   material_estimate.cpp
   cell_test.cpp
+  cell_materials.cpp
   advect_mesh.cpp
   surface_tracker.cpp)
 target_include_directories(meniscus_tracker PUBLIC ${PROJECT_SOURCE_DIR})

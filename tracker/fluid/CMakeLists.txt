@@ -1,2 +1,10 @@
-add_library(meniscus_fluid STATIC analytic_fields.cpp)
+add_library(meniscus_fluid STATIC
+  analytic_fields.cpp
+  block_layout.cpp
+  mac_velocity.cpp
+  advect_velocity.cpp
+  solid_fractions.cpp
+  mic_pcg.cpp
+  pressure_projection.cpp
+  fluid_solver.cpp)
 target_link_libraries(meniscus_fluid PUBLIC meniscus_tracker)

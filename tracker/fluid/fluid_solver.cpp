@@ -1,0 +1,209 @@
+// One fluid substep: re-fit the sparse blocks to the liquids, advect, add forces, project,
+// extrapolate into the stored ring.
+#include "tracker/fluid/fluid_solver.hpp"
+
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+#include "tracker/check.hpp"
+
+namespace meniscus::fluid {
+namespace {
+
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+// Box dilation of block flags by r blocks.
+std::vector<std::uint8_t> dilate(const BlockLayout& L, const std::vector<std::uint8_t>& in, int r) {
+  if (r <= 0) return in;
+  const Ijk B = L.blocks();
+  std::vector<std::uint8_t> out(in.size(), 0);
+  for (int b = 0; b < L.block_count(); ++b) {
+    if (!in[b]) continue;
+    const Ijk c = L.block_coord(b);
+    for (int k = std::max(0, c[2] - r); k <= std::min(B[2] - 1, c[2] + r); ++k) {
+      for (int j = std::max(0, c[1] - r); j <= std::min(B[1] - 1, c[1] + r); ++j) {
+        for (int i = std::max(0, c[0] - r); i <= std::min(B[0] - 1, c[0] + r); ++i) out[L.block_index(i, j, k)] = 1;
+      }
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
+FluidSolver::FluidSolver(const CellGrid& grid, std::vector<double> density, SolidFractions solids, FluidOptions options)
+    : grid_(grid), density_(std::move(density)), solids_(std::move(solids)), options_(std::move(options)) {
+  MENISCUS_CHECK(density_.size() > size_t(tracker::kAir), "densities for air and the liquids");
+  for (size_t m = tracker::kAir; m < density_.size(); ++m) MENISCUS_CHECK(density_[m] > 0, "densities must be positive");
+  vel_.layout = BlockLayout(grid_);
+  for (auto& c : vel_.u) c.clear();
+}
+
+void FluidSolver::update_layout(const tracker::CellMaterials& m) {
+  MENISCUS_CHECK(m.grid.n == grid_.n, "cell materials of another grid");
+  BlockLayout next(grid_);
+  const int nb = next.block_count();
+  const auto block_of = [&](int i, int j, int k) {
+    return next.block_index(i >> BlockLayout::kShift, j >> BlockLayout::kShift, k >> BlockLayout::kShift);
+  };
+  std::vector<std::uint8_t> liquid(nb, 0), has_cells(nb, 0);
+  for (int k = 0; k < grid_.n[2]; ++k) {
+    for (int j = 0; j < grid_.n[1]; ++j) {
+      for (int i = 0; i < grid_.n[0]; ++i) {
+        const int b = block_of(i, j, k);
+        has_cells[b] = 1;
+        if (m.material[grid_.index(i, j, k)] >= tracker::kFirstLiquid) liquid[b] = 1;
+      }
+    }
+  }
+  const std::vector<std::uint8_t> near = dilate(next, liquid, options_.band_blocks);
+  core_.assign(nb, 0);
+  if (!solids_.open_top()) {
+    core_ = has_cells;  // a closed box: all its air is trapped, all of it is a phase
+  } else {
+    // Far air: blocks away from the liquids that connect to the open top through such blocks.
+    std::vector<std::uint8_t> far(nb, 0);
+    std::vector<int> stack;
+    const int top = (grid_.n[1] - 1) >> BlockLayout::kShift;
+    for (int b = 0; b < nb; ++b) {
+      if (has_cells[b] && !near[b] && next.block_coord(b)[1] == top) far[b] = 1, stack.push_back(b);
+    }
+    while (!stack.empty()) {
+      const Ijk c = next.block_coord(stack.back());
+      stack.pop_back();
+      for (int a = 0; a < 3; ++a) {
+        for (int s = -1; s <= 1; s += 2) {
+          Ijk d = c;
+          d[a] += s;
+          if (d[a] < 0 || d[a] >= next.blocks()[a]) continue;
+          const int q = next.block_index(d[0], d[1], d[2]);
+          if (far[q] || near[q] || !has_cells[q]) continue;
+          far[q] = 1;
+          stack.push_back(q);
+        }
+      }
+    }
+    for (int b = 0; b < nb; ++b) core_[b] = has_cells[b] && !far[b];
+  }
+  next.assign(dilate(next, core_, 1));
+  for (int a = 0; a < 3; ++a) vel_.u[a] = next.remap(vel_.layout, vel_.u[a]);
+  pressure_ = next.remap(vel_.layout, pressure_);
+  vel_.layout = std::move(next);
+  stats_.stored_blocks = vel_.layout.stored_count();
+  stats_.core_blocks = static_cast<int>(std::count(core_.begin(), core_.end(), 1));
+}
+
+void FluidSolver::apply_forces(double t, double dt) {
+  std::vector<const ForceField*> active;
+  for (const auto& f : options_.forces) {
+    if (t >= f.start && t < f.end) active.push_back(&f);
+  }
+  const BlockLayout& L = vel_.layout;
+  tbb::parallel_for(0, L.stored_count(), [&](int s) {
+    for (long o = long(s) * BlockLayout::kCells; o < long(s + 1) * BlockLayout::kCells; ++o) {
+      const Ijk p = L.point(o);
+      for (int a = 0; a < 3; ++a) {
+        double acc = options_.gravity[a];
+        if (!active.empty()) {
+          const Vec3 x = vel_.face_position(a, p);
+          for (const ForceField* f : active) acc += f->strength * f->axis.normalized().cross(x - f->center)[a];
+        }
+        vel_.u[a][o] += dt * acc;
+      }
+    }
+  });
+}
+
+void FluidSolver::extrapolate(const std::array<std::vector<std::uint8_t>, 3>& valid_in) {
+  const BlockLayout& L = vel_.layout;
+  for (int a = 0; a < 3; ++a) {
+    std::vector<std::uint8_t> valid = valid_in[a];
+    std::vector<double>& u = vel_.u[a];
+    for (int layer = 0; layer < options_.extrapolation_layers; ++layer) {
+      std::vector<double> next_u = u;
+      std::vector<std::uint8_t> next_valid = valid;
+      std::vector<std::uint8_t> grew(L.stored_count(), 0);
+      tbb::parallel_for(0, L.stored_count(), [&](int s) {
+        for (long o = long(s) * BlockLayout::kCells; o < long(s + 1) * BlockLayout::kCells; ++o) {
+          if (valid[o]) continue;
+          const Ijk p = L.point(o);
+          if (solids_.open(a, p[0], p[1], p[2]) <= 0) continue;
+          double sum = 0;
+          int count = 0;
+          for (int d = 0; d < 3; ++d) {
+            for (int sgn = -1; sgn <= 1; sgn += 2) {
+              Ijk q = p;
+              q[d] += sgn;
+              const long oq = L.offset(q[0], q[1], q[2]);
+              if (oq >= 0 && valid[oq]) sum += u[oq], ++count;
+            }
+          }
+          if (count) {
+            next_u[o] = sum / count;
+            next_valid[o] = 1;
+            grew[s] = 1;
+          }
+        }
+      });
+      u.swap(next_u);
+      valid.swap(next_valid);
+      if (std::none_of(grew.begin(), grew.end(), [](std::uint8_t g) { return g; })) break;
+    }
+    for (size_t o = 0; o < u.size(); ++o) {
+      if (!valid[o]) u[o] = 0.0;
+    }
+  }
+}
+
+void FluidSolver::step(const tracker::CellMaterials& materials, double t, double dt) {
+  MENISCUS_CHECK(dt > 0 && std::isfinite(dt), "fluid step needs a positive dt");
+  update_layout(materials);
+  auto t0 = std::chrono::steady_clock::now();
+  stats_.clamped = advect_velocity(vel_, dt, options_.advection);
+  stats_.seconds_advect = seconds_since(t0);
+  t0 = std::chrono::steady_clock::now();
+  apply_forces(t, dt);
+  stats_.seconds_forces = seconds_since(t0);
+  t0 = std::chrono::steady_clock::now();
+  ProjectionInput in;
+  in.materials = &materials;
+  in.density = &density_;
+  in.solids = &solids_;
+  in.core = &core_;
+  in.gravity = options_.gravity;
+  std::array<std::vector<std::uint8_t>, 3> valid;
+  stats_.projection = project(vel_, pressure_, in, dt, options_.pressure, &valid);
+  extrapolate(valid);
+  stats_.seconds_project = seconds_since(t0);
+}
+
+double FluidSolver::max_speed() const {
+  double s2 = 0;
+  for (int a = 0; a < 3; ++a) {
+    double m = 0;
+    for (double v : vel_.u[a]) m = std::max(m, std::abs(v));
+    s2 += m * m;
+  }
+  return std::sqrt(s2);
+}
+
+double FluidSolver::stable_dt() const {
+  const double reach = options_.cfl * grid_.dx;
+  return reach / (max_speed() + std::sqrt(reach * options_.gravity.norm()) + 1e-12);
+}
+
+size_t FluidSolver::memory_bytes() const {
+  return (3 + 1) * vel_.layout.value_count() * sizeof(double) + vel_.layout.block_count() * (sizeof(int) + 1);
+}
+
+size_t FluidSolver::memory_bytes_dense(const tracker::CellMaterials& m) const {
+  return m.material.size() * sizeof(tracker::MaterialId) + 3 * m.crossing[0].size() * sizeof(float) +
+         solids_.memory_bytes();
+}
+
+}  // namespace meniscus::fluid

@@ -1,0 +1,89 @@
+// The multi-phase fluid solver that drives the tracker (paper §4, first paragraph): MAC
+// velocities on a sparse block grid coarser than the tracker's, BFECC self-advection, gravity
+// and scene force fields, and a variable-density pressure projection whose densities come
+// sharply from the tracker's material of every cell. Air is a phase with its own density
+// near the liquids (so trapped air pockets and bubbles rise); air far from every liquid is
+// not stored and is held at hydrostatic pressure.
+#pragma once
+
+#include <vector>
+
+#include "tracker/cell_materials.hpp"
+#include "tracker/fluid/advect_velocity.hpp"
+#include "tracker/fluid/mac_velocity.hpp"
+#include "tracker/fluid/mic_pcg.hpp"
+#include "tracker/fluid/pressure_projection.hpp"
+#include "tracker/fluid/solid_fractions.hpp"
+
+namespace meniscus::fluid {
+
+/// A rotational force field (the stirring of the paper's Fig. 15): acceleration
+/// strength * (axis x (x - center)), so `strength` is an angular acceleration in rad/s^2,
+/// applied to every phase while start <= t < end.
+struct ForceField {
+  Vec3 center = Vec3::Zero();
+  Vec3 axis{0, 1, 0};
+  double strength = 0;
+  double start = 0, end = 1e30;
+};
+
+struct FluidOptions {
+  Vec3 gravity{0, -9.81, 0};
+  int band_blocks = 1;  ///< blocks of 8^3 cells kept around every liquid cell
+  double cfl = 1.0;     ///< largest travel per substep, in fluid cells
+  AdvectVelocityOptions advection;
+  PcgOptions pressure;
+  std::vector<ForceField> forces;
+  int extrapolation_layers = BlockLayout::kSize + 2;
+};
+
+/// What the last step did, for the frame statistics and the benchmarks.
+struct FluidStepStats {
+  double seconds_advect = 0, seconds_forces = 0, seconds_project = 0;
+  ProjectionStats projection;
+  long clamped = 0;       ///< BFECC values sent back to first order
+  int stored_blocks = 0, core_blocks = 0;
+};
+
+class FluidSolver {
+ public:
+  /// `density` per material id (index tracker::kAir = air, kFirstLiquid.. = liquids; solids
+  /// are not phases). `solids` gives the containers' open face fractions.
+  FluidSolver(const CellGrid& grid, std::vector<double> density, SolidFractions solids, FluidOptions options);
+
+  /// Advances the velocity from t to t + dt with the materials the tracker reports now.
+  void step(const tracker::CellMaterials& materials, double t, double dt);
+  /// The velocity the tracker samples over the next substep.
+  const MacVelocity& velocity() const { return vel_; }
+  MacVelocity& mutable_velocity() { return vel_; }
+  const std::vector<double>& pressure() const { return pressure_; }
+  /// Largest stable substep: cfl cells per step, counting the speed gravity adds within it
+  /// (Bridson 2015: u_max + sqrt(cfl dx |g|)).
+  double stable_dt() const;
+  double max_speed() const;
+  const FluidStepStats& last_step() const { return stats_; }
+  const CellGrid& grid() const { return grid_; }
+  const std::vector<double>& density() const { return density_; }
+  const SolidFractions& solids() const { return solids_; }
+  const std::vector<std::uint8_t>& core_blocks() const { return core_; }
+  /// Bytes of the sparse fields (velocity, pressure, block tables); the dense per-cell
+  /// inputs (materials, solid fractions) are counted by memory_bytes_dense.
+  size_t memory_bytes() const;
+  size_t memory_bytes_dense(const tracker::CellMaterials& m) const;
+
+ private:
+  void update_layout(const tracker::CellMaterials& materials);
+  void apply_forces(double t, double dt);
+  void extrapolate(const std::array<std::vector<std::uint8_t>, 3>& valid);
+
+  CellGrid grid_;
+  std::vector<double> density_;
+  SolidFractions solids_;
+  FluidOptions options_;
+  MacVelocity vel_;
+  std::vector<double> pressure_;
+  std::vector<std::uint8_t> core_;
+  FluidStepStats stats_;
+};
+
+}  // namespace meniscus::fluid

@@ -1,0 +1,186 @@
+// Assembly of the 7-point system over core cells in (z, y, x) order, slabs of one block
+// layer, the solve, and the pressure-gradient update of the faces.
+#include "tracker/fluid/pressure_projection.hpp"
+
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "tracker/check.hpp"
+
+namespace meniscus::fluid {
+namespace {
+
+struct Context {
+  const MacVelocity& vel;
+  const ProjectionInput& in;
+  const CellGrid& g;
+  double rho(int cell) const { return (*in.density)[in.materials->material[cell]]; }
+  bool core(int i, int j, int k) const {
+    const BlockLayout& L = vel.layout;
+    return (*in.core)[L.block_index(i >> BlockLayout::kShift, j >> BlockLayout::kShift, k >> BlockLayout::kShift)];
+  }
+  bool inside(int i, int j, int k) const {
+    return i >= 0 && j >= 0 && k >= 0 && i < g.n[0] && j < g.n[1] && k < g.n[2];
+  }
+  double open(int a, int i, int j, int k) const { return in.solids->open(a, i, j, k); }
+  // A cell is solved for if it is core and some face of it is open.
+  bool solved(int i, int j, int k) const {
+    if (!inside(i, j, k) || !core(i, j, k)) return false;
+    return open(0, i, j, k) > 0 || open(0, i + 1, j, k) > 0 || open(1, i, j, k) > 0 || open(1, i, j + 1, k) > 0 ||
+           open(2, i, j, k) > 0 || open(2, i, j, k + 1) > 0;
+  }
+  // Density on the low-a face of cell (i, j, k), between it and its -a neighbour.
+  double face_density(int a, int i, int j, int k) const {
+    Ijk up{i, j, k}, down{i, j, k};
+    --down[a];
+    const bool in_up = inside(up[0], up[1], up[2]), in_down = inside(down[0], down[1], down[2]);
+    if (!in_down) return rho(g.index(up[0], up[1], up[2]));
+    if (!in_up) return rho(g.index(down[0], down[1], down[2]));
+    const int cu = g.index(up[0], up[1], up[2]), cd = g.index(down[0], down[1], down[2]);
+    const float theta = in.materials->crossing[a][cd];
+    if (theta < 0) return rho(cd);
+    return theta * rho(cd) + (1.0 - theta) * rho(cu);
+  }
+  // Hydrostatic pressure of still air at x (relative to the domain's first cell centre).
+  double air_pressure(const Vec3& x) const {
+    return (*in.density)[tracker::kAir] * in.gravity.dot(x - g.first_center);
+  }
+  double flux_divergence(int i, int j, int k) const {
+    double d = 0;
+    for (int a = 0; a < 3; ++a) {
+      Ijk up{i, j, k};
+      ++up[a];
+      const long o_lo = vel.layout.offset(i, j, k), o_hi = vel.layout.offset(up[0], up[1], up[2]);
+      const double u_lo = o_lo < 0 ? 0.0 : vel.u[a][o_lo], u_hi = o_hi < 0 ? 0.0 : vel.u[a][o_hi];
+      d += open(a, up[0], up[1], up[2]) * u_hi - open(a, i, j, k) * u_lo;
+    }
+    return d;
+  }
+};
+
+}  // namespace
+
+double max_divergence(const MacVelocity& vel, const ProjectionInput& in) {
+  const CellGrid& g = vel.layout.grid();
+  const Context cx{vel, in, g};
+  std::vector<double> per_k(g.n[2], 0.0);
+  tbb::parallel_for(0, g.n[2], [&](int k) {
+    for (int j = 0; j < g.n[1]; ++j) {
+      for (int i = 0; i < g.n[0]; ++i) {
+        if (cx.solved(i, j, k)) per_k[k] = std::max(per_k[k], std::abs(cx.flux_divergence(i, j, k)) / g.dx);
+      }
+    }
+  });
+  return per_k.empty() ? 0.0 : *std::max_element(per_k.begin(), per_k.end());
+}
+
+ProjectionStats project(MacVelocity& vel, std::vector<double>& pressure, const ProjectionInput& in, double dt,
+                        const PcgOptions& options, std::array<std::vector<std::uint8_t>, 3>* valid) {
+  MENISCUS_CHECK(in.materials && in.density && in.solids && in.core, "projection input incomplete");
+  const BlockLayout& L = vel.layout;
+  const CellGrid& g = L.grid();
+  const Context cx{vel, in, g};
+  ProjectionStats st;
+  st.divergence_before = max_divergence(vel, in);
+
+  // Number the solved cells in (z, y, x) order; slabs are layers of blocks.
+  std::vector<int> unknown(L.value_count(), -1);
+  std::vector<long> cell_of;
+  PoissonSystem A;
+  for (int k = 0; k < g.n[2]; ++k) {
+    if (k % BlockLayout::kSize == 0) A.slab_start.push_back(static_cast<int>(cell_of.size()));
+    for (int j = 0; j < g.n[1]; ++j) {
+      for (int i = 0; i < g.n[0]; ++i) {
+        if (!cx.solved(i, j, k)) continue;
+        const long o = L.offset(i, j, k);
+        MENISCUS_CHECK(o >= 0, "core cell without storage");
+        unknown[o] = static_cast<int>(cell_of.size());
+        cell_of.push_back(o);
+      }
+    }
+  }
+  A.slab_start.push_back(static_cast<int>(cell_of.size()));
+  const int n = static_cast<int>(cell_of.size());
+  st.unknowns = n;
+  A.resize(n);
+  std::vector<double> b(n, 0.0), x(n, 0.0);
+  std::vector<std::uint8_t> dirichlet(n, 0);
+  const double scale = g.dx / dt;
+  tbb::parallel_for(0, n, [&](int r) {
+    const Ijk c = L.point(cell_of[r]);
+    x[r] = pressure.empty() ? 0.0 : pressure[cell_of[r]];
+    b[r] = -cx.flux_divergence(c[0], c[1], c[2]) * scale;
+    for (int a = 0; a < 3; ++a) {
+      for (int side = 0; side < 2; ++side) {
+        Ijk face = c, nb = c;
+        if (side == 0) {
+          --nb[a];
+        } else {
+          ++face[a];
+          ++nb[a];
+        }
+        const double A_f = cx.open(a, face[0], face[1], face[2]);
+        if (A_f <= 0) continue;
+        const double w = A_f / cx.face_density(a, face[0], face[1], face[2]);
+        A.diag[r] += w;
+        const long on = cx.inside(nb[0], nb[1], nb[2]) ? L.offset(nb[0], nb[1], nb[2]) : -1;
+        const int q = on >= 0 ? unknown[on] : -1;
+        if (q >= 0) {
+          (side == 0 ? A.lo : A.hi)[a][r] = q;
+          (side == 0 ? A.w_lo : A.w_hi)[a][r] = w;
+        } else {
+          b[r] += w * cx.air_pressure(g.center(nb[0], nb[1], nb[2]));
+          dirichlet[r] = 1;
+        }
+      }
+    }
+  });
+  // A closed domain full of incompressible phases: p is defined up to a constant and the
+  // compatibility condition sum(b) = 0 holds only to round-off; remove the mean.
+  if (std::none_of(dirichlet.begin(), dirichlet.end(), [](std::uint8_t d) { return d; }) && n > 0) {
+    double mean = 0;
+    for (double v : b) mean += v;
+    mean /= n;
+    for (double& v : b) v -= mean;
+  }
+  st.solve = solve_pcg(A, b, x, options);
+
+  if (pressure.size() != L.value_count()) pressure.assign(L.value_count(), 0.0);
+  for (int r = 0; r < n; ++r) pressure[cell_of[r]] = x[r];
+
+  // Gradient update of every stored face next to a solved cell.
+  if (valid) {
+    for (int a = 0; a < 3; ++a) valid->at(a).assign(L.value_count(), 0);
+  }
+  tbb::parallel_for(0, L.stored_count(), [&](int s) {
+    for (long o = long(s) * BlockLayout::kCells; o < long(s + 1) * BlockLayout::kCells; ++o) {
+      const Ijk p = L.point(o);
+      for (int a = 0; a < 3; ++a) {
+        const double A_f = cx.open(a, p[0], p[1], p[2]);
+        if (A_f <= 0) {
+          vel.u[a][o] = 0.0;
+          continue;
+        }
+        Ijk down = p;
+        --down[a];
+        auto value = [&](const Ijk& c, bool& solved) {
+          const long oc = cx.inside(c[0], c[1], c[2]) ? L.offset(c[0], c[1], c[2]) : -1;
+          const int q = oc >= 0 ? unknown[oc] : -1;
+          solved = q >= 0;
+          return solved ? x[q] : cx.air_pressure(g.center(c[0], c[1], c[2]));
+        };
+        bool s_up, s_down;
+        const double pu = value(p, s_up), pd = value(down, s_down);
+        if (!s_up && !s_down) continue;
+        vel.u[a][o] -= dt / (cx.face_density(a, p[0], p[1], p[2]) * g.dx) * (pu - pd);
+        if (valid) (*valid)[a][o] = 1;
+      }
+    }
+  });
+  st.divergence_after = max_divergence(vel, in);
+  return st;
+}
+
+}  // namespace meniscus::fluid
