@@ -40,6 +40,15 @@ std::function<double(const Vec3&)> body_sdf(const BodyDesc& b, const Aabb& domai
         return std::hypot(std::max(dr, 0.0), std::max(dy, 0.0)) + std::min(std::max(dr, dy), 0.0);
       };
     case BodyShape::glass:
+      // The solid of the glass: its outer cylinder less the cavity above the base.
+      return [c = b.center, r = b.radius, h = b.height, w = b.wall, bt = b.base](const Vec3& x) {
+        const double rr = std::hypot(x.x() - c.x(), x.z() - c.z());
+        const auto cylinder = [&](double radius, double y0, double y1) {
+          const double dr = rr - radius, dy = std::abs(x.y() - 0.5 * (y0 + y1)) - 0.5 * (y1 - y0);
+          return std::hypot(std::max(dr, 0.0), std::max(dy, 0.0)) + std::min(std::max(dr, dy), 0.0);
+        };
+        return std::max(cylinder(r, c.y(), c.y() + h), -cylinder(r - w, c.y() + bt, c.y() + 2 * h));
+      };
     case BodyShape::mesh:
       break;
   }

@@ -8,7 +8,7 @@
 
 namespace meniscus::pipeline {
 
-/// Sphere, box, layer and slotted sphere; not mesh files.
+/// Every analytic shape (for a glass: the solid of its walls and base); not mesh files.
 std::function<double(const Vec3&)> body_sdf(const BodyDesc& body, const Aabb& domain);
 
 }  // namespace meniscus::pipeline

@@ -19,15 +19,20 @@ std::string FrameStats::to_json_line() const {
   nlohmann::ordered_json secs = nlohmann::ordered_json::object();
   for (const auto& [stage, s] : seconds) secs[stage] = s;
   j["seconds"] = secs;
+  if (!fluid.empty()) {
+    nlohmann::ordered_json f = nlohmann::ordered_json::object();
+    for (const auto& [key, v] : fluid) f[key] = v;
+    j["fluid"] = f;
+  }
   return j.dump();
 }
 
-StatsLog::StatsLog(std::filesystem::path path) : path_(std::move(path)) {
+StatsLog::StatsLog(std::filesystem::path path, int frame_count) : path_(std::move(path)) {
   std::ifstream in(path_);
   std::string line;
   while (std::getline(in, line)) {
     const auto j = nlohmann::json::parse(line, nullptr, false);
-    if (j.is_object() && j.contains("frame") && j["frame"].is_number_integer()) {
+    if (j.is_object() && j.contains("frame") && j["frame"].is_number_integer() && j["frame"].get<int>() < frame_count) {
       lines_[j["frame"].get<int>()] = line;
     }
   }

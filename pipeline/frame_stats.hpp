@@ -3,6 +3,7 @@
 #pragma once
 
 #include <filesystem>
+#include <limits>
 #include <map>
 #include <string>
 #include <utility>
@@ -22,14 +23,16 @@ struct FrameStats {
   int substeps = 0;
   std::vector<MaterialStats> materials;
   std::vector<std::pair<std::string, double>> seconds;  ///< stage name -> seconds, in stage order
+  std::vector<std::pair<std::string, double>> fluid;    ///< fluid solver figures of the frame's substeps
 
   std::string to_json_line() const;
 };
 
 class StatsLog {
  public:
-  /// Reads an existing stats.jsonl at `path`, if any, so its other frames survive.
-  explicit StatsLog(std::filesystem::path path);
+  /// Reads an existing stats.jsonl at `path`, if any, so its other frames survive; lines of
+  /// frames at or beyond `frame_count` (left by a longer earlier version of the scene) go.
+  explicit StatsLog(std::filesystem::path path, int frame_count = std::numeric_limits<int>::max());
   /// Replaces the line of this frame and rewrites the file atomically, sorted by frame.
   void record(const FrameStats& stats);
 

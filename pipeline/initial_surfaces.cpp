@@ -118,6 +118,13 @@ InitialSurfaces build_initial_surfaces(const SceneDesc& scene) {
         const Vec3 lo = d.shape == BodyShape::box ? d.min : dom.min;
         const Vec3 hi = d.shape == BodyShape::box ? d.max : Vec3(dom.max.x(), d.height, dom.max.z());
         b.mesh = tracker::make_box(lo, hi, edge, mat.id);
+        if (d.perturb_amplitude != 0) {
+          const double k = 2 * 3.14159265358979 / d.perturb_wavelength, tol = 1e-9 * dom.size().maxCoeff();
+          for (Vec3& x : b.mesh.mutable_positions()) {
+            if (std::abs(x.y() - d.perturb_height) > tol) continue;
+            x.y() += d.perturb_amplitude * std::cos(k * (x.x() - dom.min.x())) * std::cos(k * (x.z() - dom.min.z()));
+          }
+        }
         b.inside = [lo, hi](const Vec3& p) {
           return (p.array() > lo.array()).all() && (p.array() < hi.array()).all();
         };

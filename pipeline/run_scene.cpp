@@ -43,15 +43,6 @@ void check_mesh(const tracker::SurfaceMesh& mesh, const std::string& when) {
   MENISCUS_CHECK(report.ok(), "--check after " + when + ": " + report.first_defect());
 }
 
-// Substeps for one frame: fixed, or enough that the fastest vertex moves at most cfl * h.
-int substeps_for_frame(const SceneDesc& scene, const tracker::SurfaceTracker& tracker,
-                       const tracker::VelocityField& u, double t) {
-  if (scene.time.cfl <= 0) return scene.time.substeps;
-  const double travel = tracker.max_speed(u, t) / scene.time.fps;
-  const int n = static_cast<int>(std::ceil(travel / (scene.time.cfl * scene.h())));
-  return std::max(scene.time.substeps, n);
-}
-
 }  // namespace
 
 RunResult run_scene(const SceneDesc& scene, const RunOptions& opt) {
@@ -75,14 +66,13 @@ RunResult run_scene(const SceneDesc& scene, const RunOptions& opt) {
   if (opt.check) check_mesh(init.liquids, "building the bodies");
 
   tracker::SurfaceTracker tracker(std::move(init.liquids), std::move(init.rls), scene.tracker.options);
-  const auto velocity = make_velocity_field(scene);
+  VelocitySource velocity(scene);
   std::optional<render::Preview> preview;
   if (scene.output.preview) preview.emplace(scene.output.preview_options);
-  StatsLog stats(out / "stats.jsonl");
+  StatsLog stats(out / "stats.jsonl", scene.time.frames);
 
   double t = 0.0;
-  int substeps = 0;
-  double advect_seconds = 0.0;
+  FrameAdvance advance;
   const double frame_dt = 1.0 / scene.time.fps;
   for (int frame = 0; frame <= last_frame; ++frame) {
     if (frame >= opt.first_frame) {
@@ -90,14 +80,15 @@ RunResult run_scene(const SceneDesc& scene, const RunOptions& opt) {
       FrameStats st;
       st.frame = frame;
       st.time = t;
-      st.substeps = substeps;
+      st.substeps = advance.substeps;
       const tracker::FrameSurfaces surfaces = tracker.extract();
       for (const auto& m : surfaces.materials) {
         st.materials.push_back({scene.materials[scene_material_of(scene, m.material)].name,
                                 static_cast<int>(m.triangles.size()),
                                 tracker::enclosed_volume(m.positions, m.triangles)});
       }
-      st.seconds.emplace_back("advect", advect_seconds);
+      st.seconds = advance.seconds;
+      st.fluid = advance.fluid;
       watch.lap();
       const bool draws = preview || scene.output.render ||
                          (scene.output.turntable_frames > 0 && frame == scene.output.turntable_frame);
@@ -151,14 +142,14 @@ RunResult run_scene(const SceneDesc& scene, const RunOptions& opt) {
     if (frame == last_frame) break;
     // Advance one frame interval.
     Stopwatch watch;
-    substeps = substeps_for_frame(scene, tracker, *velocity, t);
-    const double dt = frame_dt / substeps;
-    for (int s = 0; s < substeps; ++s) {
-      tracker.advance(*velocity, t, dt);
-      t = (frame + double(s + 1) / substeps) * frame_dt;
-    }
+    advance = velocity.advance_frame(tracker, t, frame_dt);
+    t = (frame + 1) * frame_dt;
     tracker.improve_and_convert();
-    advect_seconds = watch.lap();
+    advance.seconds.emplace_back("improve", watch.lap() - [&] {
+      double s = 0;
+      for (const auto& [k, v] : advance.seconds) s += v;
+      return s;
+    }());
     if (opt.check) check_mesh(tracker.mesh(), "advection to frame " + std::to_string(frame + 1));
   }
   progress.finish();

@@ -10,6 +10,7 @@
 #include "render/preview.hpp"
 #include "render/render_scene.hpp"
 #include "tracker/fluid/analytic_fields.hpp"
+#include "tracker/fluid/fluid_solver.hpp"
 #include "tracker/surface_mesh.hpp"
 #include "tracker/surface_tracker.hpp"
 
@@ -56,9 +57,13 @@ struct BodyDesc {
   double scale = 1.0;                           ///< mesh
   Vec3 translate = Vec3::Zero();                ///< mesh
   double edge_length = 0.0;  ///< target triangle edge; 0 means the grid spacing h
+  /// box, layer: vertices at y = perturb_height move up by
+  /// amplitude * cos(2 pi x' / wavelength) * cos(2 pi z' / wavelength), x', z' from the domain's minimum
+  /// (a single-mode interface perturbation, e.g. for Rayleigh-Taylor).
+  double perturb_height = 0.0, perturb_amplitude = 0.0, perturb_wavelength = 0.0;
 };
 
-enum class VelocityType { rotation, enright, curl_noise };
+enum class VelocityType { rotation, enright, curl_noise, fluid };
 
 struct VelocityDesc {
   VelocityType type = VelocityType::curl_noise;
@@ -66,6 +71,10 @@ struct VelocityDesc {
   Vec3 axis{0.0, 1.0, 0.0};    ///< rotation
   double period = 1.0;         ///< rotation: one turn; enright: T
   fluid::CurlNoiseOptions curl_noise;
+  // "fluid": the multi-phase solver; densities come from the materials.
+  int fluid_resolution = 0;  ///< cells along the domain's longest axis; 0: half the scene's resolution
+  bool open_top = true;      ///< the domain's +y side is open to the air (else a wall)
+  fluid::FluidOptions fluid;
 };
 
 struct TimeDesc {

@@ -171,7 +171,17 @@ void parse_bodies(ObjectReader& top, SceneDesc& scene, Diagnostics& diag, const 
         }
         b.height = *y;
       }
-    } else if (shape == "cylinder" || shape == "glass") {
+    }
+    if (shape == "box" || shape == "layer") {
+      ObjectReader p = r.object("perturb");
+      if (p.valid()) {
+        b.perturb_height = p.required_number("height").value_or(0.0);
+        b.perturb_amplitude = p.required_number("amplitude").value_or(0.0);
+        b.perturb_wavelength = p.required_number("wavelength", positive()).value_or(1.0);
+        p.finish();
+      }
+    }
+    if (shape == "cylinder" || shape == "glass") {
       b.shape = shape == "cylinder" ? BodyShape::cylinder : BodyShape::glass;
       b.center = r.required_vec3("center").value_or(Vec3::Zero());
       b.radius = r.required_number("radius", positive()).value_or(0.0);
@@ -203,7 +213,7 @@ void parse_bodies(ObjectReader& top, SceneDesc& scene, Diagnostics& diag, const 
   if (arr->empty()) top.error("bodies", "empty; expected at least one body");
 }
 
-void parse_velocity(ObjectReader& top, SceneDesc& scene) {
+void parse_velocity(ObjectReader& top, SceneDesc& scene, Diagnostics& diag) {
   ObjectReader r = top.object("velocity");
   if (!r.valid()) {
     if (!top.has("velocity")) top.error("velocity", "missing; expected an object with a \"type\"");
@@ -231,8 +241,37 @@ void parse_velocity(ObjectReader& top, SceneDesc& scene) {
     o.boundary_width = r.number("boundary_width", o.boundary_width, positive());
     o.time_frequency = r.number("time_frequency", o.time_frequency, non_negative());
   } else if (type == "fluid") {
-    r.error("type", "\"fluid\" needs the multi-phase fluid solver, which this build does not have "
-                    "yet; use \"rotation\", \"enright\" or \"curl_noise\"");
+    v.type = VelocityType::fluid;
+    auto& o = v.fluid;
+    v.fluid_resolution = r.integer("resolution", 0, 0, 512);
+    if (v.fluid_resolution != 0 && v.fluid_resolution < 8) {
+      r.error("resolution", std::to_string(v.fluid_resolution) + " is too coarse; expected 0 (half the scene's) or 8..512");
+    }
+    o.gravity = r.vec3("gravity", o.gravity);
+    v.open_top = r.boolean("open_top", v.open_top);
+    o.cfl = r.number("cfl", o.cfl, {0.0, 10.0, true});
+    o.band_blocks = r.integer("band_blocks", o.band_blocks, 1, 8);
+    o.advection.bfecc = r.choice("advection", {"bfecc", "semi_lagrangian"}, "bfecc") == "bfecc";
+    o.pressure.tolerance = r.number("pressure_tolerance", 1e-6, {0.0, 0.1, true});
+    o.pressure.max_iterations = r.integer("pressure_iterations", o.pressure.max_iterations, 1, 100000);
+    if (const Json* forces = r.array("forces")) {
+      for (size_t i = 0; i < forces->size(); ++i) {
+        ObjectReader f(&(*forces)[i], r.pointer_of("forces") + "/" + std::to_string(i), diag);
+        if (!f.valid()) continue;
+        const auto kind = f.required_choice("type", {"rotation"});
+        fluid::ForceField ff;
+        ff.center = f.vec3("center", c);
+        ff.axis = f.vec3("axis", Vec3(0, 1, 0));
+        if (ff.axis.norm() == 0) f.error("axis", "expected a non-zero axis");
+        ff.strength = f.number("strength", 0.0);
+        ff.start = f.number("start", 0.0, non_negative());
+        ff.end = f.number("end", 1e30, non_negative());
+        if (ff.end <= ff.start) f.error("end", "expected end > start");
+        if (kind) f.finish();
+        o.forces.push_back(ff);
+      }
+    }
+    o.gravity_start = r.number("gravity_start", 0.0, non_negative());
   }
   if (type) r.finish();
 }
@@ -412,7 +451,7 @@ SceneDesc parse_scene(const std::string& text, const std::string& source,
   }
   parse_materials(top, scene, diag);
   parse_bodies(top, scene, diag, base_dir);
-  parse_velocity(top, scene);
+  parse_velocity(top, scene, diag);
   parse_time(top, scene);
   parse_tracker(top, scene);
   parse_camera(top, scene);

@@ -1,9 +1,47 @@
-// Velocity source factory: analytic fields of tracker/fluid/.
+// Velocity sources: analytic fields of tracker/fluid/, or the fluid solver, whose containers
+// come from the scene's solid bodies.
 #include "pipeline/velocity_source.hpp"
 
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+#include "pipeline/body_shapes.hpp"
 #include "tracker/fluid/analytic_fields.hpp"
 
 namespace meniscus::pipeline {
+namespace {
+
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+// Union of the solid bodies as one signed distance, or nothing without solids.
+fluid::SolidSdf solid_sdf(const SceneDesc& scene) {
+  std::vector<std::function<double(const Vec3&)>> parts;
+  for (const BodyDesc& b : scene.bodies) {
+    if (scene.materials[b.material].kind == MaterialKind::solid) parts.push_back(body_sdf(b, scene.domain));
+  }
+  if (parts.empty()) return nullptr;
+  return [parts](const Vec3& x) {
+    double d = 1e30;
+    for (const auto& f : parts) d = std::min(d, f(x));
+    return d;
+  };
+}
+
+std::vector<double> phase_densities(const SceneDesc& scene) {
+  std::vector<double> rho(tracker::kFirstLiquid, 0.0);
+  for (const MaterialDesc& m : scene.materials) {
+    if (m.kind == MaterialKind::solid) continue;
+    if (static_cast<size_t>(m.id) >= rho.size()) rho.resize(m.id + 1, 0.0);
+    rho[m.id] = m.density;
+  }
+  if (rho[tracker::kAir] <= 0) rho[tracker::kAir] = 1.2;
+  return rho;
+}
+
+}  // namespace
 
 std::unique_ptr<tracker::VelocityField> make_velocity_field(const SceneDesc& scene) {
   const VelocityDesc& v = scene.velocity;
@@ -14,8 +52,92 @@ std::unique_ptr<tracker::VelocityField> make_velocity_field(const SceneDesc& sce
       return std::make_unique<fluid::EnrightField>(scene.domain, v.period);
     case VelocityType::curl_noise:
       return std::make_unique<fluid::CurlNoiseField>(scene.domain, v.curl_noise);
+    case VelocityType::fluid:
+      break;
   }
   return nullptr;
+}
+
+tracker::CellGrid fluid_grid(const SceneDesc& scene) {
+  const int res = scene.velocity.fluid_resolution > 0 ? scene.velocity.fluid_resolution
+                                                      : std::max(8, scene.resolution / 2);
+  tracker::CellGrid g;
+  const Vec3 size = scene.domain.size();
+  g.dx = size.maxCoeff() / res;
+  for (int a = 0; a < 3; ++a) g.n[a] = std::max(2, static_cast<int>(std::ceil(size[a] / g.dx - 1e-6)));
+  g.first_center = scene.domain.min + Vec3::Constant(0.5 * g.dx);
+  return g;
+}
+
+VelocitySource::VelocitySource(const SceneDesc& scene) : scene_(scene), field_(make_velocity_field(scene)) {
+  if (scene.velocity.type != VelocityType::fluid) return;
+  const tracker::CellGrid g = fluid_grid(scene);
+  sampler_.emplace(g);
+  solver_.emplace(g, phase_densities(scene), fluid::SolidFractions(g, solid_sdf(scene), scene.velocity.open_top),
+                  scene.velocity.fluid);
+}
+
+VelocitySource::~VelocitySource() = default;
+
+FrameAdvance VelocitySource::advance_frame(tracker::SurfaceTracker& tracker, double t, double dt_frame) {
+  FrameAdvance fa;
+  if (!solver_) {
+    // Analytic: fixed substeps, or enough that the fastest vertex moves at most cfl * h.
+    int n = scene_.time.substeps;
+    if (scene_.time.cfl > 0) {
+      const double travel = tracker.max_speed(*field_, t) * dt_frame;
+      n = std::max(n, static_cast<int>(std::ceil(travel / (scene_.time.cfl * scene_.h()))));
+    }
+    const auto t0 = std::chrono::steady_clock::now();
+    for (int s = 0; s < n; ++s) tracker.advance(*field_, t + s * dt_frame / n, dt_frame / n);
+    fa.substeps = n;
+    fa.seconds.emplace_back("advect", seconds_since(t0));
+    return fa;
+  }
+  // Fluid: CFL-limited substeps (and at least time.substeps of them), each reading the
+  // tracker's materials, stepping the solver, then moving the tracker with the new velocity.
+  double s_materials = 0, s_advect = 0, s_forces = 0, s_project = 0, s_tracker = 0;
+  double iterations = 0, worst_residual = 0, worst_divergence = 0, clamped = 0;
+  const double t_end = t + dt_frame;
+  const double dt_max = dt_frame / scene_.time.substeps;
+  double now = t;
+  while (now < t_end - 1e-12 * dt_frame) {
+    // Equal substeps over what is left of the frame, each within the CFL limit.
+    const double remaining = t_end - now;
+    const double limit = std::min(dt_max, solver_->stable_dt());
+    const double dt = remaining / std::max(1.0, std::ceil(remaining / limit - 1e-9));
+    auto t0 = std::chrono::steady_clock::now();
+    const tracker::CellMaterials cm = sampler_->sample(tracker.mesh(), tracker.rls());
+    s_materials += seconds_since(t0);
+    solver_->step(cm, now, dt);
+    const fluid::FluidStepStats& st = solver_->last_step();
+    s_advect += st.seconds_advect;
+    s_forces += st.seconds_forces;
+    s_project += st.seconds_project;
+    iterations += st.projection.solve.iterations;
+    worst_residual = std::max(worst_residual, st.projection.solve.relative_residual);
+    worst_divergence = std::max(worst_divergence, st.projection.divergence_after);
+    clamped += static_cast<double>(st.clamped);
+    t0 = std::chrono::steady_clock::now();
+    tracker.advance(solver_->velocity(), now, dt);
+    s_tracker += seconds_since(t0);
+    now += dt;
+    ++fa.substeps;
+    if (t_end - now < 1e-9 * dt_frame) now = t_end;
+  }
+  fa.seconds = {{"cell_materials", s_materials}, {"fluid_advect", s_advect}, {"fluid_forces", s_forces},
+                {"fluid_project", s_project}, {"advect", s_tracker}};
+  const fluid::FluidStepStats& last = solver_->last_step();
+  fa.fluid = {{"pressure_iterations", iterations},
+              {"worst_relative_residual", worst_residual},
+              {"worst_divergence", worst_divergence},
+              {"bfecc_clamped", clamped},
+              {"max_speed", solver_->max_speed()},
+              {"unknowns", static_cast<double>(last.projection.unknowns)},
+              {"stored_blocks", static_cast<double>(last.stored_blocks)},
+              {"core_blocks", static_cast<double>(last.core_blocks)},
+              {"memory_mb", solver_->memory_bytes() / 1048576.0}};
+  return fa;
 }
 
 }  // namespace meniscus::pipeline

@@ -1,13 +1,47 @@
-// The scene's velocity source as a field the tracker can sample.
+// The scene's velocity source and how it advances the tracker over one frame: an analytic
+// field in fixed or CFL-limited substeps, or the fluid solver coupled to the tracker each
+// substep (DESIGN.md "one frame, as data": u = source.step(tracker.material_field(), dt)).
 #pragma once
 
 #include <memory>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include "pipeline/scene_desc.hpp"
+#include "tracker/cell_materials.hpp"
+#include "tracker/surface_tracker.hpp"
 #include "tracker/velocity_field.hpp"
 
 namespace meniscus::pipeline {
 
 std::unique_ptr<tracker::VelocityField> make_velocity_field(const SceneDesc& scene);
+
+/// What advancing one frame cost and did.
+struct FrameAdvance {
+  int substeps = 0;
+  std::vector<std::pair<std::string, double>> seconds;  ///< stage -> seconds
+  std::vector<std::pair<std::string, double>> fluid;    ///< fluid figures (empty without the solver)
+};
+
+class VelocitySource {
+ public:
+  /// Builds the analytic field or the fluid solver (with the solids' face fractions).
+  explicit VelocitySource(const SceneDesc& scene);
+  ~VelocitySource();
+  /// Moves the tracker from t to t + dt_frame.
+  FrameAdvance advance_frame(tracker::SurfaceTracker& tracker, double t, double dt_frame);
+
+ private:
+  const SceneDesc& scene_;
+  std::unique_ptr<tracker::VelocityField> field_;
+  std::optional<tracker::CellMaterialSampler> sampler_;
+  std::optional<fluid::FluidSolver> solver_;
+};
+
+/// The fluid grid of a scene: `fluid_resolution` cells (default half the scene's) along the
+/// domain's longest axis, at least 2 along every axis, starting at the domain's minimum.
+tracker::CellGrid fluid_grid(const SceneDesc& scene);
 
 }  // namespace meniscus::pipeline

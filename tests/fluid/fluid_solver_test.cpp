@@ -167,7 +167,10 @@ struct Coupled {
 TEST(FluidSolver, RayleighTaylorGrowsAtTheLinearRate) {
   const double dx = 1.0 / 32, a0 = 0.004, width = 1.0;
   const CellGrid g = box_grid(Vec3(width, 2, 4 * dx), dx);
-  tracker::SurfaceMesh heavy = tracker::make_box(Vec3(0, 1, 0), Vec3(width, 2, 4 * dx), dx / 2, kFirstLiquid);
+  // Two liquids sharing the perturbed interface: the same lattice gives both copies the same
+  // vertices, which then move identically.
+  tracker::SurfaceMesh heavy = tracker::make_box(Vec3(0, 1, 0), Vec3(width, 2, 4 * dx), dx / 2, kFirstLiquid + 1);
+  heavy.append(tracker::make_box(Vec3(0, 0, 0), Vec3(width, 1, 4 * dx), dx / 2, kFirstLiquid));
   const double k = 2 * M_PI / width;
   std::vector<int> interface;
   for (int v = 0; v < heavy.vertex_count(); ++v) {
@@ -179,7 +182,7 @@ TEST(FluidSolver, RayleighTaylorGrowsAtTheLinearRate) {
   }
   FluidOptions opt;
   Coupled sim{tracker::SurfaceTracker(std::move(heavy)), tracker::CellMaterialSampler(g),
-              FluidSolver(g, {0, 1.0, 3.0}, SolidFractions(g, nullptr, false), opt)};
+              FluidSolver(g, {0, 1.0, 1.0, 3.0}, SolidFractions(g, nullptr, false), opt)};
   const auto amplitude = [&] {
     double lo = 1e9, hi = -1e9;
     for (int v : interface) lo = std::min(lo, sim.tracker.mesh().positions()[v][1]), hi = std::max(hi, sim.tracker.mesh().positions()[v][1]);

@@ -62,8 +62,18 @@ const BadCase kCases[] = {
      }, "/bodies/1/height: expected a height inside the domain"},
     {"misspelled velocity type", [](json& j) { j["velocity"]["type"] = "curl_nosie"; },
      R"(/velocity/type: "curl_nosie" is not one of "rotation", "enright", "curl_noise", "fluid"; did you mean "curl_noise"?)"},
-    {"fluid not yet built", [](json& j) { j["velocity"] = {{"type", "fluid"}}; },
-     "/velocity/type: \"fluid\" needs the multi-phase fluid solver"},
+    {"fluid resolution too coarse", [](json& j) { j["velocity"] = {{"type", "fluid"}, {"resolution", 3}}; },
+     "/velocity/resolution: 3 is too coarse; expected 0 (half the scene's) or 8..512"},
+    {"misspelt fluid key", [](json& j) { j["velocity"] = {{"type", "fluid"}, {"gravty", {0, -9.81, 0}}}; },
+     R"(/velocity/gravty: unknown key; did you mean "gravity"?)"},
+    {"unknown force type", [](json& j) {
+       j["velocity"] = {{"type", "fluid"}, {"forces", {{{"type", "vortex"}}}}};
+     }, R"(/velocity/forces/0/type: "vortex" is not one of "rotation")"},
+    {"force that ends before it starts", [](json& j) {
+       j["velocity"] = {{"type", "fluid"}, {"forces", {{{"type", "rotation"}, {"start", 2}, {"end", 1}}}}};
+     }, "/velocity/forces/0/end: expected end > start"},
+    {"negative gravity start", [](json& j) { j["velocity"] = {{"type", "fluid"}, {"gravity_start", -1}}; },
+     "/velocity/gravity_start:"},
     {"rls layer", [](json& j) {
        j["bodies"][1] = {{"shape", "layer"}, {"height", 0.2}, {"material", "oil"}, {"representation", "rls"}};
      }, "/bodies/1/representation: \"rls\" is for bodies inside the domain"},

@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <fstream>
 
+#include "pipeline/mesh_io.hpp"
 #include "render/image.hpp"
 #include "scene_test_util.hpp"
 
@@ -167,6 +168,50 @@ TEST(Cli, CheckFlagRunsClean) {
   const auto scene = dir.write("s.json", testing::small_scene().dump());
   const Result r = run("run " + scene.string() + " --check -q --threads 1 -o " + (dir.path() / "c").string());
   EXPECT_EQ(r.code, 0) << r.output;
+}
+
+// Water sloshing in a glass under tilted gravity, driven by the fluid solver: the frames,
+// meshes and the solver's figures are written, the water stays inside the glass, and the
+// meshes do not depend on the thread count.
+TEST(Cli, FluidSceneInAGlassIsDeterministicAndStaysInTheGlass) {
+  testing::TempDir dir;
+  auto j = testing::small_scene();
+  j["materials"] = nlohmann::json::parse(R"([
+    {"name": "glass", "kind": "solid"},
+    {"name": "water", "kind": "liquid", "density": 1000}])");
+  j["bodies"] = nlohmann::json::parse(R"([
+    {"shape": "glass", "center": [0.5, 0.05, 0.5], "radius": 0.35, "height": 0.7, "wall": 0.06, "base": 0.06,
+     "material": "glass"},
+    {"shape": "cylinder", "center": [0.5, 0.11, 0.5], "radius": 0.29, "height": 0.3, "material": "water"}])");
+  j["velocity"] = nlohmann::json::parse(R"({"type": "fluid", "resolution": 24, "gravity": [-4, -9.81, 0]})");
+  j["time"] = {{"fps", 24}, {"frames", 5}};
+  const auto scene = dir.write("glass.json", j.dump());
+  for (int threads : {1, 2}) {
+    const auto out = dir.path() / ("t" + std::to_string(threads));
+    const Result r = run("run " + scene.string() + " -q --threads " + std::to_string(threads) + " -o " + out.string());
+    ASSERT_EQ(r.code, 0) << r.output;
+  }
+  for (int f = 0; f < 5; ++f) {
+    const std::string name = "mesh/water_000" + std::to_string(f) + ".ply";
+    std::ifstream a(dir.path() / "t1" / name, std::ios::binary), b(dir.path() / "t2" / name, std::ios::binary);
+    const std::string sa{std::istreambuf_iterator<char>(a), {}}, sb{std::istreambuf_iterator<char>(b), {}};
+    ASSERT_FALSE(sa.empty());
+    EXPECT_EQ(sa, sb) << name << " differs between 1 and 2 threads";
+  }
+  std::ifstream stats(dir.path() / "t1" / "stats.jsonl");
+  std::string line, last;
+  while (std::getline(stats, line)) last = line;
+  const auto js = nlohmann::json::parse(last);
+  ASSERT_TRUE(js.contains("fluid")) << last;
+  EXPECT_GT(js["fluid"]["max_speed"].get<double>(), 0.05);
+  EXPECT_LT(js["fluid"]["worst_relative_residual"].get<double>(), 1e-5);
+  EXPECT_GT(js["seconds"]["fluid_project"].get<double>(), 0.0);
+  // The water's mesh stays within the glass's inner radius (plus a fluid cell of grazing).
+  const tracker::SurfaceMesh water = load_mesh_file(dir.path() / "t1" / "mesh/water_0004.ply", tracker::kFirstLiquid);
+  double worst = 0;
+  for (const auto& p : water.positions()) worst = std::max(worst, std::hypot(p.x() - 0.5, p.z() - 0.5));
+  EXPECT_LT(worst, 0.29 + 1.0 / 24) << "water left the glass";
+  EXPECT_GT(worst, 0.2);
 }
 
 }  // namespace

@@ -4,6 +4,7 @@ add_library(meniscus_fluid STATIC
   mac_velocity.cpp
   advect_velocity.cpp
   solid_fractions.cpp
+  fluid_materials.cpp
   mic_pcg.cpp
   pressure_projection.cpp
   fluid_solver.cpp)

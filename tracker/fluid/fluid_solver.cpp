@@ -104,11 +104,12 @@ void FluidSolver::apply_forces(double t, double dt) {
     if (t >= f.start && t < f.end) active.push_back(&f);
   }
   const BlockLayout& L = vel_.layout;
+  const Vec3 gravity = t >= options_.gravity_start ? options_.gravity : Vec3::Zero();
   tbb::parallel_for(0, L.stored_count(), [&](int s) {
     for (long o = long(s) * BlockLayout::kCells; o < long(s + 1) * BlockLayout::kCells; ++o) {
       const Ijk p = L.point(o);
       for (int a = 0; a < 3; ++a) {
-        double acc = options_.gravity[a];
+        double acc = gravity[a];
         if (!active.empty()) {
           const Vec3 x = vel_.face_position(a, p);
           for (const ForceField* f : active) acc += f->strength * f->axis.normalized().cross(x - f->center)[a];
@@ -160,8 +161,12 @@ void FluidSolver::extrapolate(const std::array<std::vector<std::uint8_t>, 3>& va
   }
 }
 
-void FluidSolver::step(const tracker::CellMaterials& materials, double t, double dt) {
+void FluidSolver::step(const tracker::CellMaterials& materials_in, double t, double dt) {
   MENISCUS_CHECK(dt > 0 && std::isfinite(dt), "fluid step needs a positive dt");
+  const FluidMaterials phases = fluid_materials(materials_in, solids_, options_.materials);
+  const tracker::CellMaterials& materials = phases.cells;
+  stats_.gap_cells = phases.gap_cells;
+  stats_.sliver_cells = phases.sliver_cells;
   update_layout(materials);
   auto t0 = std::chrono::steady_clock::now();
   stats_.clamped = advect_velocity(vel_, dt, options_.advection);
@@ -175,7 +180,7 @@ void FluidSolver::step(const tracker::CellMaterials& materials, double t, double
   in.density = &density_;
   in.solids = &solids_;
   in.core = &core_;
-  in.gravity = options_.gravity;
+  in.gravity = t >= options_.gravity_start ? options_.gravity : Vec3::Zero();
   std::array<std::vector<std::uint8_t>, 3> valid;
   stats_.projection = project(vel_, pressure_, in, dt, options_.pressure, &valid);
   extrapolate(valid);
@@ -194,7 +199,14 @@ double FluidSolver::max_speed() const {
 
 double FluidSolver::stable_dt() const {
   const double reach = options_.cfl * grid_.dx;
-  return reach / (max_speed() + std::sqrt(reach * options_.gravity.norm()) + 1e-12);
+  double accel = options_.gravity.norm();
+  for (const auto& f : options_.forces) {
+    // |strength| times the largest lever arm within the domain.
+    const Vec3 lo = grid_.first_center, hi = grid_.center(grid_.n[0] - 1, grid_.n[1] - 1, grid_.n[2] - 1);
+    const Vec3 arm = (f.center - lo).cwiseAbs().cwiseMax((f.center - hi).cwiseAbs());
+    accel += std::abs(f.strength) * arm.norm();
+  }
+  return reach / (max_speed() + std::sqrt(reach * accel) + 1e-12);
 }
 
 size_t FluidSolver::memory_bytes() const {

@@ -10,6 +10,7 @@
 
 #include "tracker/cell_materials.hpp"
 #include "tracker/fluid/advect_velocity.hpp"
+#include "tracker/fluid/fluid_materials.hpp"
 #include "tracker/fluid/mac_velocity.hpp"
 #include "tracker/fluid/mic_pcg.hpp"
 #include "tracker/fluid/pressure_projection.hpp"
@@ -29,9 +30,11 @@ struct ForceField {
 
 struct FluidOptions {
   Vec3 gravity{0, -9.81, 0};
+  double gravity_start = 0;  ///< gravity acts from this time on (the paper's Fig. 15 stirs without it first)
   int band_blocks = 1;  ///< blocks of 8^3 cells kept around every liquid cell
   double cfl = 1.0;     ///< largest travel per substep, in fluid cells
   AdvectVelocityOptions advection;
+  FluidMaterialsOptions materials;
   PcgOptions pressure;
   std::vector<ForceField> forces;
   int extrapolation_layers = BlockLayout::kSize + 2;
@@ -43,6 +46,7 @@ struct FluidStepStats {
   ProjectionStats projection;
   long clamped = 0;       ///< BFECC values sent back to first order
   int stored_blocks = 0, core_blocks = 0;
+  int gap_cells = 0, sliver_cells = 0;  ///< see fluid_materials
 };
 
 class FluidSolver {

@@ -13,6 +13,12 @@ SolidFractions::SolidFractions(const CellGrid& grid, const SolidSdf& sdf, bool o
   if (!sdf) return;
   const int s = std::max(1, samples_per_axis);
   const size_t count = size_t(grid.n[0] + 1) * (grid.n[1] + 1) * (grid.n[2] + 1);
+  center_solid_.assign(grid.count(), 0);
+  tbb::parallel_for(0, grid.n[2], [&](int k) {
+    for (int j = 0; j < grid.n[1]; ++j) {
+      for (int i = 0; i < grid.n[0]; ++i) center_solid_[grid.index(i, j, k)] = sdf(grid.center(i, j, k)) < 0;
+    }
+  });
   for (int a = 0; a < 3; ++a) {
     fraction_[a].assign(count, 1.0f);
     const int u = (a + 1) % 3, w = (a + 2) % 3;

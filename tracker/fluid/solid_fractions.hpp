@@ -4,6 +4,7 @@
 // keeps the system symmetric positive definite and lets no liquid through the walls.
 #pragma once
 
+#include <cstdint>
 #include <functional>
 #include <vector>
 
@@ -32,14 +33,19 @@ class SolidFractions {
     return fraction_[a].empty() ? 1.0 : fraction_[a][index(i, j, k)];
   }
   bool open_top() const { return open_top_; }
+  /// Whether the centre of cell (i, j, k) lies inside a solid.
+  bool center_in_solid(int i, int j, int k) const {
+    return !center_solid_.empty() && center_solid_[(size_t(k) * grid_.n[1] + j) * grid_.n[0] + i];
+  }
   bool has_solids() const { return !fraction_[0].empty(); }
-  size_t memory_bytes() const { return 3 * fraction_[0].size() * sizeof(float); }
+  size_t memory_bytes() const { return 3 * fraction_[0].size() * sizeof(float) + center_solid_.size(); }
 
  private:
   size_t index(int i, int j, int k) const { return (size_t(k) * (grid_.n[1] + 1) + j) * (grid_.n[0] + 1) + i; }
   CellGrid grid_;
   bool open_top_ = false;
   std::array<std::vector<float>, 3> fraction_;  // per face lattice point, (n + 1)^3
+  std::vector<std::uint8_t> center_solid_;      // per cell
 };
 
 }  // namespace meniscus::fluid
