@@ -10,3 +10,6 @@ target_link_libraries(bench_voxelize PRIVATE meniscus_tracker benchmark::benchma
 
 add_executable(render_bench render_bench.cpp)
 target_link_libraries(render_bench PRIVATE meniscus_pipeline embree)
+
+add_executable(fluid_bench fluid_bench.cpp)
+target_link_libraries(fluid_bench PRIVATE meniscus_fluid)

@@ -202,7 +202,7 @@ InitialSurfaces build_initial_surfaces(const SceneDesc& scene) {
   for (const Body& b : bodies) {
     if (!b.alive) continue;
     if (b.material->kind == MaterialKind::solid) {
-      out.solids.push_back({b.desc->material, b.mesh.material_mesh(b.material->id)});
+      out.solids.push_back({b.desc->material, b.mesh.material_mesh(b.material->id), b.desc->shape});
       continue;
     }
     if (b.material->kind != MaterialKind::liquid) continue;  // air is the background medium

@@ -17,6 +17,7 @@ namespace meniscus::pipeline {
 struct SolidMesh {
   int material = 0;  ///< index into SceneDesc::materials
   tracker::MaterialMesh mesh;
+  BodyShape shape = BodyShape::mesh;  ///< the body it came from
 };
 
 struct InitialSurfaces {

@@ -66,7 +66,7 @@ RunResult run_scene(const SceneDesc& scene, const RunOptions& opt) {
   if (opt.check) check_mesh(init.liquids, "building the bodies");
 
   tracker::SurfaceTracker tracker(std::move(init.liquids), std::move(init.rls), scene.tracker.options);
-  VelocitySource velocity(scene);
+  VelocitySource velocity(scene, init.solids);
   std::optional<render::Preview> preview;
   if (scene.output.preview) preview.emplace(scene.output.preview_options);
   StatsLog stats(out / "stats.jsonl", scene.time.frames);

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <memory>
 
 #include "pipeline/body_shapes.hpp"
 #include "tracker/fluid/analytic_fields.hpp"
@@ -16,11 +17,40 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
+// Inside test of a closed solid mesh on a lattice of half the fluid spacing, by the tracker's
+// grid-scanning voxelization, as a sign-only distance (+-dx/4): the face fractions supersample
+// it, and a face sample takes the nearest lattice point.
+fluid::SolidSdf voxelized_solid(const tracker::MaterialMesh& mesh, const tracker::CellGrid& fluid) {
+  tracker::CellGrid g;
+  g.dx = 0.5 * fluid.dx;
+  g.first_center = fluid.first_center - Vec3::Constant(0.25 * fluid.dx);
+  for (int a = 0; a < 3; ++a) g.n[a] = 2 * fluid.n[a];
+  tracker::SurfaceMesh s;
+  tracker::MaterialMesh m = mesh;
+  m.material = tracker::kFirstLiquid;
+  s.append(m);
+  const tracker::CellMaterials cm = tracker::CellMaterialSampler(g).sample(s, std::nullopt);
+  auto inside = std::make_shared<std::vector<std::uint8_t>>(g.count());
+  for (int c = 0; c < g.count(); ++c) (*inside)[c] = cm.material[c] != tracker::kAir;
+  return [g, inside](const Vec3& x) {
+    tracker::Ijk c;
+    for (int a = 0; a < 3; ++a) {
+      c[a] = std::clamp(static_cast<int>(std::lround((x[a] - g.first_center[a]) / g.dx)), 0, g.n[a] - 1);
+    }
+    return (*inside)[g.index(c[0], c[1], c[2])] ? -0.5 * g.dx : 0.5 * g.dx;
+  };
+}
+
 // Union of the solid bodies as one signed distance, or nothing without solids.
-fluid::SolidSdf solid_sdf(const SceneDesc& scene) {
-  std::vector<std::function<double(const Vec3&)>> parts;
+fluid::SolidSdf solid_sdf(const SceneDesc& scene, const std::vector<SolidMesh>& solids, const tracker::CellGrid& g) {
+  std::vector<fluid::SolidSdf> parts;
   for (const BodyDesc& b : scene.bodies) {
-    if (scene.materials[b.material].kind == MaterialKind::solid) parts.push_back(body_sdf(b, scene.domain));
+    if (scene.materials[b.material].kind == MaterialKind::solid && b.shape != BodyShape::mesh) {
+      parts.push_back(body_sdf(b, scene.domain));
+    }
+  }
+  for (const SolidMesh& s : solids) {
+    if (s.shape == BodyShape::mesh) parts.push_back(voxelized_solid(s.mesh, g));
   }
   if (parts.empty()) return nullptr;
   return [parts](const Vec3& x) {
@@ -69,11 +99,12 @@ tracker::CellGrid fluid_grid(const SceneDesc& scene) {
   return g;
 }
 
-VelocitySource::VelocitySource(const SceneDesc& scene) : scene_(scene), field_(make_velocity_field(scene)) {
+VelocitySource::VelocitySource(const SceneDesc& scene, const std::vector<SolidMesh>& solids)
+    : scene_(scene), field_(make_velocity_field(scene)) {
   if (scene.velocity.type != VelocityType::fluid) return;
   const tracker::CellGrid g = fluid_grid(scene);
   sampler_.emplace(g);
-  solver_.emplace(g, phase_densities(scene), fluid::SolidFractions(g, solid_sdf(scene), scene.velocity.open_top),
+  solver_.emplace(g, phase_densities(scene), fluid::SolidFractions(g, solid_sdf(scene, solids, g), scene.velocity.open_top),
                   scene.velocity.fluid);
 }
 

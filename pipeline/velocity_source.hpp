@@ -9,6 +9,7 @@
 #include <utility>
 #include <vector>
 
+#include "pipeline/initial_surfaces.hpp"
 #include "pipeline/scene_desc.hpp"
 #include "tracker/cell_materials.hpp"
 #include "tracker/surface_tracker.hpp"
@@ -27,8 +28,9 @@ struct FrameAdvance {
 
 class VelocitySource {
  public:
-  /// Builds the analytic field or the fluid solver (with the solids' face fractions).
-  explicit VelocitySource(const SceneDesc& scene);
+  /// Builds the analytic field or the fluid solver, whose containers are the scene's solids
+  /// (analytic shapes by their signed distance, mesh files by voxelization).
+  VelocitySource(const SceneDesc& scene, const std::vector<SolidMesh>& solids);
   ~VelocitySource();
   /// Moves the tracker from t to t + dt_frame.
   FrameAdvance advance_frame(tracker::SurfaceTracker& tracker, double t, double dt_frame);

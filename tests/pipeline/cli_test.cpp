@@ -6,6 +6,7 @@
 
 #include "pipeline/mesh_io.hpp"
 #include "render/image.hpp"
+#include "tracker/primitive_meshes.hpp"
 #include "scene_test_util.hpp"
 
 namespace meniscus::pipeline {
@@ -212,6 +213,36 @@ TEST(Cli, FluidSceneInAGlassIsDeterministicAndStaysInTheGlass) {
   for (const auto& p : water.positions()) worst = std::max(worst, std::hypot(p.x() - 0.5, p.z() - 0.5));
   EXPECT_LT(worst, 0.29 + 1.0 / 24) << "water left the glass";
   EXPECT_GT(worst, 0.2);
+}
+
+// The same glass as a mesh file (voxelized into face fractions) holds the water too.
+TEST(Cli, FluidSceneInAMeshFileGlass) {
+  testing::TempDir dir;
+  const tracker::SurfaceMesh glass = tracker::make_lathe(
+      Vec3(0.5, 0.05, 0.5), {{0, 0}, {0.35, 0}, {0.35, 0.7}, {0.29, 0.7}, {0.29, 0.06}, {0, 0.06}}, 96, tracker::kSolid);
+  const auto bytes = encode_ply(glass.material_mesh(tracker::kSolid));
+  std::ofstream(dir.path() / "glass.ply", std::ios::binary).write(reinterpret_cast<const char*>(bytes.data()), bytes.size());
+  auto j = testing::small_scene();
+  j["materials"] = nlohmann::json::parse(R"([
+    {"name": "glass", "kind": "solid"},
+    {"name": "water", "kind": "liquid", "density": 1000}])");
+  j["bodies"] = nlohmann::json::parse(R"([
+    {"shape": "mesh", "file": "glass.ply", "material": "glass"},
+    {"shape": "cylinder", "center": [0.5, 0.11, 0.5], "radius": 0.29, "height": 0.3, "material": "water"}])");
+  j["velocity"] = nlohmann::json::parse(R"({"type": "fluid", "resolution": 24, "gravity": [-4, -9.81, 0]})");
+  j["time"] = {{"fps", 24}, {"frames", 5}};
+  const auto scene = dir.write("glass.json", j.dump());
+  const Result r = run("run " + scene.string() + " -q -o " + (dir.path() / "out").string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  const tracker::SurfaceMesh water =
+      load_mesh_file(dir.path() / "out" / "mesh/water_0004.ply", tracker::kFirstLiquid);
+  double worst = 0, lowest = 1;
+  for (const auto& p : water.positions()) {
+    worst = std::max(worst, std::hypot(p.x() - 0.5, p.z() - 0.5));
+    lowest = std::min(lowest, p.y());
+  }
+  EXPECT_LT(worst, 0.29 + 1.0 / 24) << "water left the glass";
+  EXPECT_GT(lowest, 0.11 - 1.0 / 24) << "water went through the base";
 }
 
 }  // namespace

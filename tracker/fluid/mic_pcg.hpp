@@ -1,8 +1,9 @@
 // Conjugate gradients preconditioned by modified incomplete Cholesky, MIC(0) (Bridson 2015,
-// ch. 5), for the 7-point pressure system. The preconditioner is factored per slab of
-// unknowns, ignoring couplings between slabs, so slabs run in parallel; the slabs and the
-// order of every sum are fixed by the grid, not by the thread count, so the result is the
-// same for any number of threads.
+// ch. 5), for the 7-point pressure system. The triangular solves of the preconditioner run
+// as a wavefront over grid lines: line (j, k) needs only lines (j - 1, k) and (j, k - 1), so
+// all lines with the same j + k go in parallel, and every value is computed exactly as the
+// sequential solve computes it. Sums run over fixed chunks in a fixed order: the result is
+// the same for any number of threads.
 #pragma once
 
 #include <array>
@@ -11,15 +12,19 @@
 namespace meniscus::fluid {
 
 /// A symmetric 7-point matrix: diagonal and, per axis, the couplings to the lower and upper
-/// neighbour (matrix entry -w, w >= 0). Unknowns are numbered so that a lower neighbour has
-/// a smaller index.
+/// neighbour (matrix entry -w, w >= 0). Unknowns are numbered along grid lines of x, lines in
+/// (z, y) order, so a lower neighbour has a smaller index.
 struct PoissonSystem {
   std::vector<double> diag;
   std::array<std::vector<int>, 3> lo, hi;  ///< neighbour unknown or -1
   std::array<std::vector<double>, 3> w_lo, w_hi;
-  std::vector<int> slab_start;  ///< slabs [slab_start[s], slab_start[s + 1]); last entry = size
+  /// Line l holds unknowns [line_start[l], line_start[l + 1]); waves[w] .. waves[w + 1] index
+  /// into wave_lines, the lines of one wavefront (equal j + k).
+  std::vector<int> line_start, wave_start, wave_lines;
   int size() const { return static_cast<int>(diag.size()); }
   void resize(int n);
+  /// Groups lines into wavefronts from each line's (j, k).
+  void set_lines(const std::vector<int>& start, const std::vector<std::array<int, 2>>& jk);
 };
 
 struct PcgOptions {

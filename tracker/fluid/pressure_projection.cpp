@@ -1,10 +1,11 @@
-// Assembly of the 7-point system over core cells in (z, y, x) order, slabs of one block
-// layer, the solve, and the pressure-gradient update of the faces.
+// Assembly of the 7-point system over core cells in (z, y, x) order, the solve, and the
+// pressure-gradient update of the faces.
 #include "tracker/fluid/pressure_projection.hpp"
 
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 
 #include "tracker/check.hpp"
@@ -83,15 +84,21 @@ ProjectionStats project(MacVelocity& vel, std::vector<double>& pressure, const P
   const CellGrid& g = L.grid();
   const Context cx{vel, in, g};
   ProjectionStats st;
+  using Clock = std::chrono::steady_clock;
+  const auto since = [](Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); };
+  auto t0 = Clock::now();
   st.divergence_before = max_divergence(vel, in);
 
-  // Number the solved cells in (z, y, x) order; slabs are layers of blocks.
+  // Number the solved cells in (z, y, x) order, grouped in lines along x for the
+  // preconditioner's wavefronts.
   std::vector<int> unknown(L.value_count(), -1);
   std::vector<long> cell_of;
+  std::vector<int> line_start;
+  std::vector<std::array<int, 2>> line_jk;
   PoissonSystem A;
   for (int k = 0; k < g.n[2]; ++k) {
-    if (k % BlockLayout::kSize == 0) A.slab_start.push_back(static_cast<int>(cell_of.size()));
     for (int j = 0; j < g.n[1]; ++j) {
+      const size_t first = cell_of.size();
       for (int i = 0; i < g.n[0]; ++i) {
         if (!cx.solved(i, j, k)) continue;
         const long o = L.offset(i, j, k);
@@ -99,12 +106,14 @@ ProjectionStats project(MacVelocity& vel, std::vector<double>& pressure, const P
         unknown[o] = static_cast<int>(cell_of.size());
         cell_of.push_back(o);
       }
+      if (cell_of.size() > first) line_start.push_back(static_cast<int>(first)), line_jk.push_back({j, k});
     }
   }
-  A.slab_start.push_back(static_cast<int>(cell_of.size()));
+  line_start.push_back(static_cast<int>(cell_of.size()));
   const int n = static_cast<int>(cell_of.size());
   st.unknowns = n;
   A.resize(n);
+  A.set_lines(line_start, line_jk);
   std::vector<double> b(n, 0.0), x(n, 0.0);
   std::vector<std::uint8_t> dirichlet(n, 0);
   const double scale = g.dx / dt;
@@ -145,7 +154,11 @@ ProjectionStats project(MacVelocity& vel, std::vector<double>& pressure, const P
     mean /= n;
     for (double& v : b) v -= mean;
   }
+  st.seconds_build = since(t0);
+  t0 = Clock::now();
   st.solve = solve_pcg(A, b, x, options);
+  st.seconds_solve = since(t0);
+  t0 = Clock::now();
 
   if (pressure.size() != L.value_count()) pressure.assign(L.value_count(), 0.0);
   for (int r = 0; r < n; ++r) pressure[cell_of[r]] = x[r];
@@ -180,6 +193,7 @@ ProjectionStats project(MacVelocity& vel, std::vector<double>& pressure, const P
     }
   });
   st.divergence_after = max_divergence(vel, in);
+  st.seconds_update = since(t0);
   return st;
 }
 

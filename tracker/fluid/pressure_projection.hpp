@@ -27,6 +27,7 @@ struct ProjectionStats {
   PcgResult solve;
   double divergence_before = 0;  ///< max |div u| over solved cells, 1/s
   double divergence_after = 0;
+  double seconds_build = 0, seconds_solve = 0, seconds_update = 0;
 };
 
 /// Makes `vel` divergence-free over the solved cells. `pressure` (cells, laid out like the
