@@ -14,7 +14,26 @@ double box_sdf(const Vec3& x, const Vec3& lo, const Vec3& hi) {
   return q.cwiseMax(0.0).norm() + std::min(q.maxCoeff(), 0.0);
 }
 
+// Cavity of two spheres on a vertical axis joined by a neck cylinder between their centres.
+double double_bulb_cavity(const BodyDesc& b, const Vec3& x) {
+  const Vec3 lo = b.center - Vec3(0, 0.5 * b.height, 0), hi = b.center + Vec3(0, 0.5 * b.height, 0);
+  const double rr = std::hypot(x.x() - b.center.x(), x.z() - b.center.z());
+  const double dr = rr - b.neck, dy = std::abs(x.y() - b.center.y()) - 0.5 * b.height;
+  const double neck = std::hypot(std::max(dr, 0.0), std::max(dy, 0.0)) + std::min(std::max(dr, dy), 0.0);
+  return std::min({(x - lo).norm() - b.radius, (x - hi).norm() - b.radius, neck});
+}
+
 }  // namespace
+
+double double_bulb_radius(const BodyDesc& b, double y, double grow) {
+  const double R = b.radius + grow, y1 = b.center.y() - 0.5 * b.height, y2 = b.center.y() + 0.5 * b.height;
+  double r = -1;
+  for (const double yc : {y1, y2}) {
+    if (std::abs(y - yc) <= R) r = std::max(r, std::sqrt(std::max(0.0, R * R - (y - yc) * (y - yc))));
+  }
+  if (y >= y1 && y <= y2) r = std::max(r, b.neck + grow);
+  return r;
+}
 
 std::function<double(const Vec3&)> body_sdf(const BodyDesc& b, const Aabb& domain) {
   switch (b.shape) {
@@ -48,6 +67,12 @@ std::function<double(const Vec3&)> body_sdf(const BodyDesc& b, const Aabb& domai
           return std::hypot(std::max(dr, 0.0), std::max(dy, 0.0)) + std::min(std::max(dr, dy), 0.0);
         };
         return std::max(cylinder(r, c.y(), c.y() + h), -cylinder(r - w, c.y() + bt, c.y() + 2 * h));
+      };
+    case BodyShape::double_bulb:
+      // The shell between the cavity and the cavity grown by the wall.
+      return [b](const Vec3& x) {
+        const double c = double_bulb_cavity(b, x);
+        return std::max(-c, c - b.wall);
       };
     case BodyShape::mesh:
       break;

@@ -11,4 +11,7 @@ namespace meniscus::pipeline {
 /// Every analytic shape (for a glass: the solid of its walls and base); not mesh files.
 std::function<double(const Vec3&)> body_sdf(const BodyDesc& body, const Aabb& domain);
 
+/// Radius of the double bulb's cavity (offset by `grow`) at height y, or -1 outside it.
+double double_bulb_radius(const BodyDesc& body, double y, double grow);
+
 }  // namespace meniscus::pipeline

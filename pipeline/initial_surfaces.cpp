@@ -146,6 +146,27 @@ InitialSurfaces build_initial_surfaces(const SceneDesc& scene) {
         }
         break;
       }
+      case BodyShape::double_bulb: {
+        // Outer silhouette up from the bottom pole, inner silhouette back down: the lathe makes
+        // the shell's two closed surfaces (its segments along the axis make none).
+        const double reach = d.radius + d.wall, ylo = d.center.y() - 0.5 * d.height;
+        const int steps = std::max(16, static_cast<int>(std::ceil((d.height + 2 * reach) / (0.5 * edge))));
+        std::vector<std::array<double, 2>> profile;
+        for (const double grow : {d.wall, 0.0}) {
+          const double y0 = ylo - d.radius - grow, y1 = ylo + d.height + d.radius + grow;
+          std::vector<std::array<double, 2>> side;
+          for (int s = 0; s <= steps; ++s) {
+            const double y = y0 + (y1 - y0) * s / steps;
+            side.push_back({s == 0 || s == steps ? 0.0 : std::max(0.0, double_bulb_radius(d, y, grow)), y - d.center.y()});
+          }
+          if (grow == 0.0) std::reverse(side.begin(), side.end());
+          profile.insert(profile.end(), side.begin(), side.end());
+        }
+        const int segments = std::clamp(static_cast<int>(std::ceil(2 * 3.14159265358979 * reach / edge)), 12, 1024);
+        b.mesh = tracker::make_lathe(d.center, profile, segments, mat.id);
+        b.inside = [](const Vec3&) { return false; };  // a container: it never carves
+        break;
+      }
       case BodyShape::mesh: {
         auto mesh = load_body_mesh(d, mat, dom, diag);
         if (!mesh) continue;

@@ -38,7 +38,7 @@ struct MaterialDesc {
   int priority = 0;
 };
 
-enum class BodyShape { sphere, box, layer, mesh, slotted_sphere, cylinder, glass };
+enum class BodyShape { sphere, box, layer, mesh, slotted_sphere, cylinder, glass, double_bulb };
 enum class Representation { mesh, rls };
 
 struct BodyDesc {
@@ -50,9 +50,12 @@ struct BodyDesc {
   double radius = 0.0;         ///< sphere, slotted_sphere
   double slot_width = 0.0;     ///< slotted_sphere: slot across x, centred on the centre
   double slot_depth = 0.0;     ///< slotted_sphere: from the bottom (lowest y) upwards
-  double wall = 0.0, base = 0.0;  ///< glass: wall and bottom thickness
+  double wall = 0.0, base = 0.0;  ///< glass: wall and bottom thickness; double_bulb: wall
+  double neck = 0.0;  ///< double_bulb: radius of the passage between the bulbs' cavities
   Vec3 min = Vec3::Zero(), max = Vec3::Zero();  ///< box
-  double height = 0.0;  ///< layer: fill of the domain below this y; cylinder, glass: extent up from `center`
+  /// layer: fill of the domain below this y; cylinder, glass: extent up from `center`;
+  /// double_bulb: distance between the two bulbs' centres, `center` midway between them
+  double height = 0.0;
   std::filesystem::path file;                   ///< mesh, resolved against the scene's folder
   double scale = 1.0;                           ///< mesh
   Vec3 translate = Vec3::Zero();                ///< mesh

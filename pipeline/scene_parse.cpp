@@ -111,7 +111,7 @@ void parse_bodies(ObjectReader& top, SceneDesc& scene, Diagnostics& diag, const 
     BodyDesc b;
     b.pointer = ptr;
     const auto shape =
-        r.required_choice("shape", {"sphere", "box", "layer", "mesh", "slotted_sphere", "cylinder", "glass"});
+        r.required_choice("shape", {"sphere", "box", "layer", "mesh", "slotted_sphere", "cylinder", "glass", "double_bulb"});
     const MaterialDesc* body_material = nullptr;
     if (auto name = r.required_string("material")) {
       const MaterialDesc* m = scene.find_material(*name);
@@ -197,6 +197,20 @@ void parse_bodies(ObjectReader& top, SceneDesc& scene, Diagnostics& diag, const 
         bounds.extend(b.center - Vec3(b.radius, 0, b.radius));
         bounds.extend(b.center + Vec3(b.radius, b.height, b.radius));
       }
+    } else if (shape == "double_bulb") {
+      b.shape = BodyShape::double_bulb;
+      b.center = r.required_vec3("center").value_or(Vec3::Zero());
+      b.radius = r.required_number("radius", positive()).value_or(0.0);
+      b.height = r.required_number("height", positive()).value_or(0.0);
+      b.neck = r.required_number("neck", positive()).value_or(0.0);
+      b.wall = r.required_number("wall", positive()).value_or(0.0);
+      if (b.radius > 0 && b.neck > b.radius) r.error("neck", "expected neck <= radius");
+      if (body_material && body_material->kind != MaterialKind::solid) {
+        r.error("shape", "a double_bulb is a container; expected a solid material, not \"" + body_material->name + "\"");
+      }
+      const double reach = b.radius + b.wall;
+      bounds.extend(b.center - Vec3(reach, 0.5 * b.height + reach, reach));
+      bounds.extend(b.center + Vec3(reach, 0.5 * b.height + reach, reach));
     } else if (shape == "mesh") {
       b.shape = BodyShape::mesh;
       if (auto f = r.required_string("file")) b.file = (base / *f).lexically_normal();
@@ -204,7 +218,7 @@ void parse_bodies(ObjectReader& top, SceneDesc& scene, Diagnostics& diag, const 
       b.translate = r.vec3("translate", Vec3::Zero());
     }
     if (shape) r.finish();  // with an unknown shape, its keys would only add noise
-    if (b.shape == BodyShape::glass && b.representation == Representation::rls) {
+    if ((b.shape == BodyShape::glass || b.shape == BodyShape::double_bulb) && b.representation == Representation::rls) {
       r.error("representation", "\"rls\" is for liquid bodies; a glass needs \"mesh\"");
     }
     check_inside_domain(r, shape == "box" ? "max" : "center", bounds, scene.domain);

@@ -142,6 +142,27 @@ TEST(FluidSolver, NoFlowThroughContainerWalls) {
   EXPECT_LT(worst, 0.75 * wall) << "a particle went " << worst << " into the wall";
 }
 
+// A sealed container (two spherical bulbs joined by a neck, the paper's Fig. 15) in a closed
+// domain: the air inside it and the air outside are two separate pure-Neumann regions, each
+// with its own pressure constant. Water resting in the lower bulb stays at rest.
+TEST(FluidSolver, WaterRestsInASealedDoubleBulb) {
+  const CellGrid g = box_grid(Vec3(1, 1, 1), 1.0 / 32);
+  const Vec3 lo(0.5, 0.32, 0.5), hi(0.5, 0.68, 0.5);
+  const double R = 0.17, neck = 0.06, wall = 0.07;
+  const auto cavity = [&](const Vec3& x) {
+    const double rr = std::hypot(x[0] - 0.5, x[2] - 0.5);
+    const double dr = rr - neck, dy = std::abs(x[1] - 0.5) - 0.18;
+    const double n = std::hypot(std::max(dr, 0.0), std::max(dy, 0.0)) + std::min(std::max(dr, dy), 0.0);
+    return std::min({(x - lo).norm() - R, (x - hi).norm() - R, n});
+  };
+  const auto shell = [&](const Vec3& x) { return std::max(-cavity(x), cavity(x) - wall); };
+  const auto mat = [&](const Vec3& x) { return cavity(x) < 0 && x[1] < 0.3 ? kFirstLiquid : kAir; };
+  const CellMaterials cm = analytic_materials(g, mat, [](const Vec3& x) { return x[1] - 0.3; });
+  FluidSolver solver(g, {0, 1.2, 1000}, SolidFractions(g, shell, false), FluidOptions{});
+  for (int s = 0; s < 50; ++s) solver.step(cm, s * 0.01, 0.01);
+  EXPECT_LT(solver.max_speed(), 1e-3 * std::sqrt(9.81 * 1.0)) << solver.max_speed();
+}
+
 }  // namespace
 }  // namespace meniscus::fluid
 

@@ -4,6 +4,7 @@
 
 #include <numbers>
 
+#include "pipeline/body_shapes.hpp"
 #include "pipeline/initial_surfaces.hpp"
 #include "scene_test_util.hpp"
 #include "tracker/mesh_validate.hpp"
@@ -170,6 +171,49 @@ TEST(InitialSurfaces, MeshFileBodiesAreLoadedPlacedAndChecked) {
     EXPECT_NE(e.messages()[2].find("/bodies/2: the transformed mesh extends outside the domain"),
               std::string::npos);
   }
+}
+
+}  // namespace
+}  // namespace meniscus::pipeline
+
+namespace meniscus::pipeline {
+namespace {
+
+// The two connected spherical bulbs of the paper's Fig. 15: the rendered mesh is a closed
+// shell whose volume matches the signed distance the fluid solver uses for its walls.
+TEST(InitialSurfaces, DoubleBulbMeshAgreesWithItsSignedDistance) {
+  const SceneDesc scene = scene_with(json::parse(R"([
+    {"shape": "double_bulb", "center": [0.5, 0.5, 0.5], "radius": 0.18, "height": 0.36, "neck": 0.06, "wall": 0.05,
+     "material": "glass", "edge_length": 0.008}])"));
+  const InitialSurfaces s = build_initial_surfaces(scene);
+  ASSERT_EQ(s.solids.size(), 1u);
+  tracker::SurfaceMesh shell;
+  shell.append(s.solids[0].mesh);
+  const auto rep = tracker::validate(shell);
+  ASSERT_TRUE(rep.ok()) << rep.first_defect();
+  // Volume of {sdf < 0} by midpoint quadrature on a fine lattice.
+  const auto sdf = body_sdf(scene.bodies[0], scene.domain);
+  const int n = 200;
+  double inside = 0;
+  for (int k = 0; k < n; ++k)
+    for (int j = 0; j < n; ++j)
+      for (int i = 0; i < n; ++i) inside += sdf(Vec3((i + 0.5) / n, (j + 0.5) / n, (k + 0.5) / n)) < 0;
+  const double v_sdf = inside / (double(n) * n * n);
+  EXPECT_NEAR(rep.materials[0].volume, v_sdf, 0.03 * v_sdf);
+  // A point in each cavity and in the neck is open; a point in the wall is solid.
+  EXPECT_GT(sdf(Vec3(0.5, 0.32, 0.5)), 0);
+  EXPECT_GT(sdf(Vec3(0.5, 0.5, 0.5)), 0);
+  EXPECT_GT(sdf(Vec3(0.5, 0.68, 0.5)), 0);
+  EXPECT_LT(sdf(Vec3(0.5 + 0.2, 0.32, 0.5)), 0);
+}
+
+TEST(InitialSurfaces, DoubleBulbIsAContainer) {
+  json j = testing::small_scene();
+  j["bodies"] = json::parse(R"([
+    {"shape": "double_bulb", "center": [0.5, 0.5, 0.5], "radius": 0.18, "height": 0.36, "neck": 0.06, "wall": 0.05,
+     "material": "water"}])");
+  EXPECT_NE(testing::parse_errors(j.dump()).find("/bodies/0/shape: a double_bulb is a container; expected a solid material"),
+            std::string::npos);
 }
 
 }  // namespace

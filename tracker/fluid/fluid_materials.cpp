@@ -49,7 +49,10 @@ FluidMaterials fluid_materials(const tracker::CellMaterials& in, const SolidFrac
           }
           MaterialId lo_m = -1, hi_m = -1;
           const int lo = bound(t - 1, lo_m), hi = bound(e, hi_m);
-          if (e - t <= options.max_gap_cells && (lo == 2 || hi == 2) && lo != 0 && hi != 0) {
+          // Liquid-liquid: any direction. Liquid-wall: sideways, or a film under the liquid (the
+          // wall below it); not the air under an overhanging wall above a liquid's surface.
+          const bool fills = lo == 2 && hi == 2 ? true : (lo == 2 && hi == 1) ? a != 1 : (lo == 1 && hi == 2);
+          if (e - t <= options.max_gap_cells && fills) {
             const MaterialId fill = lo == 2 ? lo_m : hi_m;
             for (int q = t; q < e; ++q) {
               const tracker::Ijk cq = cell_at(q);

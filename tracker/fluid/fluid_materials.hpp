@@ -2,8 +2,8 @@
 // field must not hold pockets of air that the grid cannot carry, since an air cell inside a
 // liquid is 1000 times lighter than its surroundings and the projection flings it about.
 // Short runs of air between liquid and liquid (gaps between two meshes, pockets in folds the
-// topology pass has not yet resolved) or between liquid and a wall (films under a liquid
-// resting on a container) become the liquid; cells whose centre lies inside a solid take the
+// topology pass has not yet resolved) or between liquid and a wall (beside it, or a film
+// under a liquid resting on a container; +y is up) become the liquid; cells whose centre lies inside a solid take the
 // phase of their most open neighbour outside it.
 #pragma once
 

@@ -183,6 +183,27 @@ void FluidSolver::step(const tracker::CellMaterials& materials_in, double t, dou
   in.gravity = t >= options_.gravity_start ? options_.gravity : Vec3::Zero();
   std::array<std::vector<std::uint8_t>, 3> valid;
   stats_.projection = project(vel_, pressure_, in, dt, options_.pressure, &valid);
+  if (options_.extrapolate_slivers && solids_.has_solids()) {
+    // Faces of cells whose centre is inside a solid carry little flux and are loosely held by
+    // the projection; what they hold would be advected into the open cells next step and
+    // read by the tracker's vertices by the wall. They take their open neighbours' velocity.
+    const BlockLayout& L = vel_.layout;
+    for (int a = 0; a < 3; ++a) {
+      tbb::parallel_for(0, L.stored_count(), [&](int s) {
+        for (long o = long(s) * BlockLayout::kCells; o < long(s + 1) * BlockLayout::kCells; ++o) {
+          if (!valid[a][o]) continue;
+          const Ijk p = L.point(o);
+          Ijk d = p;
+          --d[a];
+          const auto in_solid = [&](const Ijk& c) {
+            return c[0] >= 0 && c[1] >= 0 && c[2] >= 0 && c[0] < grid_.n[0] && c[1] < grid_.n[1] && c[2] < grid_.n[2] &&
+                   solids_.center_in_solid(c[0], c[1], c[2]);
+          };
+          if (in_solid(p) || in_solid(d)) valid[a][o] = 0;
+        }
+      });
+    }
+  }
   extrapolate(valid);
   stats_.seconds_project = seconds_since(t0);
 }

@@ -38,6 +38,7 @@ struct FluidOptions {
   PcgOptions pressure;
   std::vector<ForceField> forces;
   int extrapolation_layers = BlockLayout::kSize + 2;
+  bool extrapolate_slivers = true;  ///< faces of cells centred in solids take their open neighbours' velocity
 };
 
 /// What the last step did, for the frame statistics and the benchmarks.

@@ -146,13 +146,37 @@ ProjectionStats project(MacVelocity& vel, std::vector<double>& pressure, const P
       }
     }
   });
-  // A closed domain full of incompressible phases: p is defined up to a constant and the
-  // compatibility condition sum(b) = 0 holds only to round-off; remove the mean.
-  if (std::none_of(dirichlet.begin(), dirichlet.end(), [](std::uint8_t d) { return d; }) && n > 0) {
-    double mean = 0;
-    for (double v : b) mean += v;
-    mean /= n;
-    for (double& v : b) v -= mean;
+  // A region of incompressible phases closed on all sides (the inside of a sealed container,
+  // a closed domain) has p defined up to a constant, and its compatibility condition
+  // sum(b) = 0 holds only to round-off: remove the mean of b over each such region. Regions
+  // are the connected components of the couplings, numbered in index order.
+  {
+    std::vector<int> parent(n);
+    for (int r = 0; r < n; ++r) parent[r] = r;
+    const auto find = [&](int r) {
+      while (parent[r] != r) r = parent[r] = parent[parent[r]];
+      return r;
+    };
+    for (int r = 0; r < n; ++r) {
+      for (int a = 0; a < 3; ++a) {
+        if (A.lo[a][r] < 0) continue;
+        const int x1 = find(r), x2 = find(A.lo[a][r]);
+        if (x1 != x2) parent[std::max(x1, x2)] = std::min(x1, x2);
+      }
+    }
+    std::vector<double> sum(n, 0.0);
+    std::vector<int> count(n, 0);
+    std::vector<std::uint8_t> open_region(n, 0);
+    for (int r = 0; r < n; ++r) {
+      const int c = find(r);
+      sum[c] += b[r];
+      ++count[c];
+      if (dirichlet[r]) open_region[c] = 1;
+    }
+    for (int r = 0; r < n; ++r) {
+      const int c = find(r);
+      if (!open_region[c]) b[r] -= sum[c] / count[c];
+    }
   }
   st.seconds_build = since(t0);
   t0 = Clock::now();
