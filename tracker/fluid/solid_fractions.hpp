@@ -27,9 +27,13 @@ class SolidFractions {
 
   /// Open fraction of face (i, j, k) of axis a (the low-a face of cell (i, j, k)), in [0, 1].
   double open(int a, int i, int j, int k) const {
-    const int c = a == 0 ? i : a == 1 ? j : k;
+    const int ijk[3] = {i, j, k};
+    for (int d = 0; d < 3; ++d) {
+      if (d != a && (ijk[d] < 0 || ijk[d] >= grid_.n[d])) return 0.0;  // not a face of the domain
+    }
+    const int c = ijk[a];
     if (c <= 0) return 0.0;
-    if (c >= grid_.n[a]) return a == 1 && open_top_ ? 1.0 : 0.0;
+    if (c >= grid_.n[a]) return c == grid_.n[a] && a == 1 && open_top_ ? 1.0 : 0.0;
     return fraction_[a].empty() ? 1.0 : fraction_[a][index(i, j, k)];
   }
   bool open_top() const { return open_top_; }
