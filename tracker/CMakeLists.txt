@@ -19,6 +19,7 @@ add_library(meniscus_tracker STATIC
   material_estimate.cpp
   cell_test.cpp
   cell_materials.cpp
+  mesh_quality.cpp
   advect_mesh.cpp
   surface_tracker.cpp)
 target_include_directories(meniscus_tracker PUBLIC ${PROJECT_SOURCE_DIR})

@@ -1,0 +1,45 @@
+// Mesh quality improvement of S (paper §7, as El Topo does it, Brochu & Bridson 2009): edge
+// split of long edges, edge collapse of short ones, Delaunay edge flips, tangential smoothing,
+// and singular-vertex pinch, on the closed per-material meshes of S. Each material's mesh has
+// its own vertices, so no operation can join two materials. The two coincident copies of a
+// liquid-liquid contact interface stay consistent: vertices at the same position in two
+// materials are twins, and every operation on one copy is applied to the other as well, or to
+// neither.
+#pragma once
+
+#include <functional>
+
+#include "tracker/surface_mesh.hpp"
+
+namespace meniscus::tracker {
+
+struct MeshQualityOptions {
+  double h = 1.0;               ///< grid spacing the lengths below are relative to
+  double min_edge = 0.5;        ///< collapse edges shorter than min_edge * h
+  double max_edge = 1.5;        ///< split edges longer than max_edge * h
+  double feature_angle = 40.0;  ///< degrees; sharper dihedral angles are features: no flip across,
+                                ///< no collapse that moves a feature vertex
+  double max_volume_change = 0.02;  ///< per operation, in h^3
+  double smoothing = 0.5;       ///< tangential smoothing weight per pass (0: off)
+  int passes = 3;               ///< rounds of split, collapse, flip, smooth
+  bool split = true, collapse = true, flip = true;
+  /// Called with the whole mesh after every operation (and smoothing sweep): for tests and
+  /// --check style validation; slow.
+  std::function<void(const SurfaceMesh&)> after_operation;
+};
+
+struct MeshQualityStats {
+  int splits = 0, collapses = 0, flips = 0, smoothed = 0, pinches = 0;
+  int rejected = 0;           ///< candidate operations refused by a check
+  double volume_change = 0;   ///< sum over operations of |dV| (signed-volume change), in volume units
+};
+
+/// Improves S in place. After it, every material's mesh is still closed, manifold and oriented
+/// if it was before; twins still coincide.
+MeshQualityStats improve_mesh_quality(SurfaceMesh& mesh, const MeshQualityOptions& options);
+
+/// Splits vertices whose incident triangles form several fans (a singular vertex, where two
+/// sheets of one material touch at a point) into one vertex per fan. Returns how many were added.
+int pinch_singular_vertices(SurfaceMesh& mesh);
+
+}  // namespace meniscus::tracker
