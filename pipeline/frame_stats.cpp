@@ -19,6 +19,11 @@ std::string FrameStats::to_json_line() const {
   nlohmann::ordered_json secs = nlohmann::ordered_json::object();
   for (const auto& [stage, s] : seconds) secs[stage] = s;
   j["seconds"] = secs;
+  if (!quality.empty()) {
+    nlohmann::ordered_json q = nlohmann::ordered_json::object();
+    for (const auto& [key, v] : quality) q[key] = v;
+    j["quality"] = q;
+  }
   if (!fluid.empty()) {
     nlohmann::ordered_json f = nlohmann::ordered_json::object();
     for (const auto& [key, v] : fluid) f[key] = v;

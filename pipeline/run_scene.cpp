@@ -89,6 +89,11 @@ RunResult run_scene(const SceneDesc& scene, const RunOptions& opt) {
       }
       st.seconds = advance.seconds;
       st.fluid = advance.fluid;
+      if (frame > 0 && scene.tracker.options.mesh_quality) {
+        const tracker::MeshQualityStats& q = tracker.last_quality();
+        st.quality = {{"splits", q.splits}, {"collapses", q.collapses}, {"flips", q.flips},
+                      {"smoothed", q.smoothed}, {"pinches", q.pinches}, {"rejected", q.rejected}};
+      }
       watch.lap();
       const bool draws = preview || scene.output.render ||
                          (scene.output.turntable_frames > 0 && frame == scene.output.turntable_frame);

@@ -309,6 +309,20 @@ void parse_tracker(ObjectReader& top, SceneDesc& scene) {
                                                           : tracker::RlsScheme::bfecc;
   t.rls_band.band = r.number("rls_band", t.rls_band.band, {1.0, 16.0, false});
   t.options.rls_redistance = r.boolean("rls_redistance", t.options.rls_redistance);
+  auto& q = t.options.quality;
+  q.h = scene.h();
+  ObjectReader qr = r.object("quality");
+  if (qr.valid()) {
+    t.options.mesh_quality = qr.boolean("enabled", true);
+    q.min_edge = qr.number("min_edge", q.min_edge, {0.0, 10.0, false});
+    q.max_edge = qr.number("max_edge", q.max_edge, {0.0, 100.0, true});
+    if (q.max_edge < 2 * q.min_edge) qr.error("max_edge", "expected max_edge >= 2 min_edge (a split edge must not be collapsible)");
+    q.feature_angle = qr.number("feature_angle", q.feature_angle, {0.0, 180.0, false});
+    q.max_volume_change = qr.number("max_volume_change", q.max_volume_change, non_negative());
+    q.smoothing = qr.number("smoothing", q.smoothing, {0.0, 1.0, false});
+    q.passes = qr.integer("passes", q.passes, 0, 100);
+    qr.finish();
+  }
   r.finish();
 }
 

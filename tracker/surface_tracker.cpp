@@ -5,6 +5,7 @@
 #include <map>
 
 #include "tracker/advect_mesh.hpp"
+#include "tracker/mesh_quality.hpp"
 #include "tracker/redistance_rls.hpp"
 #include "tracker/region_rearrange.hpp"
 #include "tracker/rls_contour.hpp"
@@ -20,6 +21,10 @@ void SurfaceTracker::advance(const VelocityField& u, double t, double dt) {
 }
 
 void SurfaceTracker::improve_and_convert() {
+  if (options_.mesh_quality && mesh_.triangle_count() > 0) {
+    last_quality_ = improve_mesh_quality(mesh_, options_.quality);
+    last_quality_.pinches += pinch_singular_vertices(mesh_);
+  }
   if (!rls_ || rls_->region_count() <= 1) return;
   if (options_.rls_redistance) redistance_rls(*rls_);
   rearrange_regions(*rls_);
