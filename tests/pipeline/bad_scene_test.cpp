@@ -72,6 +72,10 @@ const BadCase kCases[] = {
     {"force that ends before it starts", [](json& j) {
        j["velocity"] = {{"type", "fluid"}, {"forces", {{{"type", "rotation"}, {"start", 2}, {"end", 1}}}}};
      }, "/velocity/forces/0/end: expected end > start"},
+    {"quality lengths that would fight", [](json& j) { j["tracker"] = {{"quality", {{"min_edge", 0.9}, {"max_edge", 1.2}}}}; },
+     "/tracker/quality/max_edge: expected max_edge >= 2 min_edge"},
+    {"misspelt quality key", [](json& j) { j["tracker"] = {{"quality", {{"smothing", 0.3}}}}; },
+     R"(/tracker/quality/smothing: unknown key; did you mean "smoothing"?)"},
     {"negative gravity start", [](json& j) { j["velocity"] = {{"type", "fluid"}, {"gravity_start", -1}}; },
      "/velocity/gravity_start:"},
     {"rls layer", [](json& j) {

@@ -207,6 +207,8 @@ TEST(Cli, FluidSceneInAGlassIsDeterministicAndStaysInTheGlass) {
   EXPECT_GT(js["fluid"]["max_speed"].get<double>(), 0.05);
   EXPECT_LT(js["fluid"]["worst_relative_residual"].get<double>(), 1e-5);
   EXPECT_GT(js["seconds"]["fluid_project"].get<double>(), 0.0);
+  ASSERT_TRUE(js.contains("quality")) << last;  // the mesh quality pass ran
+  EXPECT_GT(js["quality"]["smoothed"].get<double>(), 0.0);
   // The water's mesh stays within the glass's inner radius (plus a fluid cell of grazing).
   const tracker::SurfaceMesh water = load_mesh_file(dir.path() / "t1" / "mesh/water_0004.ply", tracker::kFirstLiquid);
   double worst = 0;
