@@ -13,3 +13,6 @@ target_link_libraries(render_bench PRIVATE meniscus_pipeline embree)
 
 add_executable(fluid_bench fluid_bench.cpp)
 target_link_libraries(fluid_bench PRIVATE meniscus_fluid)
+
+add_executable(mesh_scenarios mesh_scenarios.cpp)
+target_link_libraries(mesh_scenarios PRIVATE meniscus_fluid meniscus_render)
