@@ -3,7 +3,7 @@
 // sphere with RK3 vertex advection and the quality pass after every step. The topology pass
 // (§5-§6) is not part of these runs yet. Prints volume change, triangle counts, time per step by
 // stage, and writes previews to out/bench/.
-//   build/bench/mesh_scenarios [enright|zalesak|all] [--quick | --res N]
+//   build/bench/mesh_scenarios [enright|zalesak|enright3|all] [--quick | --res N]
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -21,6 +21,7 @@
 #include "tracker/primitive_meshes.hpp"
 #include "tracker/regional_level_set.hpp"
 #include "tracker/rls_contour.hpp"
+#include "tracker/voxelize.hpp"
 
 namespace {
 
@@ -155,17 +156,68 @@ void zalesak(bool quick, int only) {
   }
 }
 
+// Overlap volume between materials: finest-level nodes of a fully refined grid of spacing h
+// where two materials' meshes both claim the point (intra-intersecting states), times h^3.
+double overlap_volume(const tracker::SurfaceMesh& mesh, double h) {
+  tracker::Srg grid(unit(), h);
+  grid.refine(std::vector<std::uint8_t>(grid.cell_count(), tracker::Srg::kFinest));
+  const tracker::Voxelization vox = tracker::voxelize(mesh, grid);
+  int n = 0;
+  for (const auto& s : vox.states[tracker::Srg::kFinest]) n += s.kind == tracker::NodeState::Kind::intra_intersecting;
+  return n * h * h * h;
+}
+
+// Three materials in touching cubes side by side along x (the shared faces are coincident
+// copies), through the Enright flow: per-material volume change and overlap after the passes.
+void enright3(bool quick, int only) {
+  const int res = only ? only : quick ? 32 : 64;
+  const double h = 1.0 / res;
+  std::printf("\nThree-material Enright (touching cubes of 0.1 at x = 0.2 / 0.3 / 0.4, y, z from 0.3), %d^3, T = 3, dt = 0.01\n", res);
+  tracker::SurfaceMesh mesh;
+  for (int m = 0; m < 3; ++m) {
+    mesh.append(tracker::make_box(Vec3(0.2 + 0.1 * m, 0.3, 0.3), Vec3(0.3 + 0.1 * m, 0.4, 0.4), h, tracker::kFirstLiquid + m));
+  }
+  const fluid::EnrightField u(unit(), 3.0);
+  tracker::MeshQualityOptions q;
+  q.h = h;
+  q.passes = 1;
+  const auto volumes = [&] {
+    std::vector<double> v;
+    for (const auto& r : tracker::validate(mesh).materials) v.push_back(r.volume);
+    return v;
+  };
+  const std::vector<double> v0 = volumes();
+  const double fine = h / 2;
+  std::printf("| t | volume change per material %% | overlap (h^3, measured at h/2) | triangles | valid |\n|---|---|---|---|---|\n");
+  double worst_overlap = 0;
+  for (int i = 0; i < 300; ++i) {
+    tracker::advect_mesh(mesh, u, i * 0.01, 0.01);
+    tracker::improve_mesh_quality(mesh, q);
+    if ((i + 1) % 30 == 0) {
+      const double ov = overlap_volume(mesh, fine) / (h * h * h);
+      worst_overlap = std::max(worst_overlap, ov);
+      const std::vector<double> v = volumes();
+      const auto rep = tracker::validate(mesh);
+      std::printf("| %.1f | %+.3f / %+.3f / %+.3f | %.2f | %d | %s |\n", (i + 1) * 0.01, 100 * (v[0] / v0[0] - 1),
+                  100 * (v[1] / v0[1] - 1), 100 * (v[2] / v0[2] - 1), ov, mesh.triangle_count(), rep.ok() ? "yes" : "no");
+      std::fflush(stdout);
+    }
+  }
+  std::printf("largest overlap %.2f h^3 (a sheet of one fine node has about 0.125 h^3 per node)\n", worst_overlap);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   const std::string what = argc > 1 ? argv[1] : "all";
   const bool quick = argc > 2 && std::string(argv[2]) == "--quick";
   const int only = argc > 3 && std::string(argv[2]) == "--res" ? std::atoi(argv[3]) : 0;
-  if (what != "all" && what != "enright" && what != "zalesak") {
-    std::fprintf(stderr, "usage: mesh_scenarios [enright|zalesak|all] [--quick | --res N]\n");
+  if (what != "all" && what != "enright" && what != "zalesak" && what != "enright3") {
+    std::fprintf(stderr, "usage: mesh_scenarios [enright|zalesak|enright3|all] [--quick | --res N]\n");
     return 2;
   }
   if (what == "all" || what == "enright") enright(quick, only);
   if (what == "all" || what == "zalesak") zalesak(quick, only);
+  if (what == "all" || what == "enright3") enright3(quick, only);
   return 0;
 }
