@@ -2,6 +2,7 @@
 #include <tbb/global_control.h>
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <cstdio>
 #include <iostream>
 #include <memory>
@@ -32,7 +33,12 @@ void print_summary(const SceneDesc& s, const InitialSurfaces& init) {
   std::printf("\n  %zu bodies: %d liquid mesh triangles, %d RLS regions, %zu solid meshes\n", s.bodies.size(),
               init.liquids.triangle_count(), init.rls ? init.rls->region_count() - 1 : 0, init.solids.size());
   std::printf("  %d frames at %g fps; grids need about %.1f MiB\n", s.time.frames, s.time.fps,
-              estimate_grid_bytes(s.domain, s.resolution) / 1048576.0);
+              (estimate_grid_bytes(s.domain, s.resolution) +
+               (s.velocity.type == VelocityType::fluid
+                    ? estimate_fluid_bytes(s.domain, s.velocity.fluid_resolution > 0 ? s.velocity.fluid_resolution
+                                                                                     : std::max(8, s.resolution / 2))
+                    : 0)) /
+                  1048576.0);
   for (const auto& w : init.warnings) std::printf("  warning: %s\n", w.c_str());
 }
 

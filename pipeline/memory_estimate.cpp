@@ -3,6 +3,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <string>
@@ -18,6 +19,14 @@ std::uint64_t estimate_grid_bytes(const tracker::Aabb& domain, int resolution) {
     coarse *= std::ceil(size[a] / (2 * h));
   }
   return static_cast<std::uint64_t>(128.0 * coarse + 16.0 * fine);
+}
+
+std::uint64_t estimate_fluid_bytes(const tracker::Aabb& domain, int fluid_resolution) {
+  const tracker::Vec3 size = domain.size();
+  const double dx = size.maxCoeff() / fluid_resolution;
+  double cells = 1.0;
+  for (int a = 0; a < 3; ++a) cells *= std::max(2.0, std::ceil(size[a] / dx - 1e-6));
+  return static_cast<std::uint64_t>(220.0 * cells);
 }
 
 std::uint64_t available_memory_bytes() {

@@ -257,9 +257,17 @@ void parse_velocity(ObjectReader& top, SceneDesc& scene, Diagnostics& diag) {
   } else if (type == "fluid") {
     v.type = VelocityType::fluid;
     auto& o = v.fluid;
-    v.fluid_resolution = r.integer("resolution", 0, 0, 512);
+    v.fluid_resolution = r.integer("resolution", 0, 0, 2048);
     if (v.fluid_resolution != 0 && v.fluid_resolution < 8) {
-      r.error("resolution", std::to_string(v.fluid_resolution) + " is too coarse; expected 0 (half the scene's) or 8..512");
+      r.error("resolution", std::to_string(v.fluid_resolution) + " is too coarse; expected 0 (half the scene's) or 8..2048");
+    } else if (!scene.domain.empty()) {
+      const int res = v.fluid_resolution > 0 ? v.fluid_resolution : std::max(8, scene.resolution / 2);
+      const std::uint64_t need = estimate_fluid_bytes(scene.domain, res);
+      const std::uint64_t have = available_memory_bytes();
+      if (need > have) {
+        r.error("resolution", "a fluid grid of " + std::to_string(res) + " would need about " + gib(need) + " but " +
+                                  gib(have) + " is available; expected a lower resolution");
+      }
     }
     o.gravity = r.vec3("gravity", o.gravity);
     v.open_top = r.boolean("open_top", v.open_top);

@@ -63,7 +63,9 @@ const BadCase kCases[] = {
     {"misspelled velocity type", [](json& j) { j["velocity"]["type"] = "curl_nosie"; },
      R"(/velocity/type: "curl_nosie" is not one of "rotation", "enright", "curl_noise", "fluid"; did you mean "curl_noise"?)"},
     {"fluid resolution too coarse", [](json& j) { j["velocity"] = {{"type", "fluid"}, {"resolution", 3}}; },
-     "/velocity/resolution: 3 is too coarse; expected 0 (half the scene's) or 8..512"},
+     "/velocity/resolution: 3 is too coarse; expected 0 (half the scene's) or 8..2048"},
+    {"fluid grid beyond the machine's memory", [](json& j) { j["velocity"] = {{"type", "fluid"}, {"resolution", 2048}}; },
+     "/velocity/resolution: a fluid grid of 2048 would need about"},
     {"misspelt fluid key", [](json& j) { j["velocity"] = {{"type", "fluid"}, {"gravty", {0, -9.81, 0}}}; },
      R"(/velocity/gravty: unknown key; did you mean "gravity"?)"},
     {"unknown force type", [](json& j) {
