@@ -8,6 +8,7 @@
 #include <GL/gl.h>
 #include <GL/glext.h>
 
+#include <algorithm>
 #include <cmath>
 #include <initializer_list>
 #include <vector>
@@ -299,12 +300,22 @@ Image Preview::render(const RenderScene& scene, const Camera& camera) {
   glBindVertexArray(gl_->vao);
   set_common(gl_->program);
   bool any_transparent = false;
+  // Touching liquids keep coincident copies of their contact surface: without an order they
+  // z-fight. The higher-priority medium (the one the path tracer sees there) is drawn in front.
+  std::vector<int> priorities;
+  for (const RenderMaterial& mat : scene.materials) priorities.push_back(mat.priority);
+  std::sort(priorities.begin(), priorities.end());
+  priorities.erase(std::unique(priorities.begin(), priorities.end()), priorities.end());
+  glEnable(GL_POLYGON_OFFSET_FILL);
   for (const RenderMesh& m : scene.meshes) {
     if (m.triangles.empty()) continue;
     if (transparent(m)) {
       any_transparent = true;
       continue;
     }
+    const int rank = static_cast<int>(std::lower_bound(priorities.begin(), priorities.end(),
+                                                       scene.materials.at(m.material).priority) - priorities.begin());
+    glPolygonOffset(0.0f, -2.0f * rank);
     draw(gl_->program, m);
   }
   glBindFramebuffer(GL_READ_FRAMEBUFFER, gl_->ms_fbo);
@@ -323,6 +334,9 @@ Image Preview::render(const RenderScene& scene, const Camera& camera) {
     glBlendFunci(0, GL_ONE, GL_ONE);
     glBlendFunci(1, GL_ZERO, GL_ONE_MINUS_SRC_COLOR);
     set_common(gl_->oit_program);
+    // Behind any coincident opaque surface (the transparent liquid's copy of its contact with
+    // an opaque one is hidden by it).
+    glPolygonOffset(1.0f, 4.0f);
     for (const RenderMesh& m : scene.meshes) {
       if (!m.triangles.empty() && transparent(m)) draw(gl_->oit_program, m);
     }
@@ -340,6 +354,7 @@ Image Preview::render(const RenderScene& scene, const Camera& camera) {
     glDrawArrays(GL_TRIANGLES, 0, 3);
     glDepthMask(GL_TRUE);
   }
+  glDisable(GL_POLYGON_OFFSET_FILL);
   glBindFramebuffer(GL_READ_FRAMEBUFFER, gl_->fbo);
   std::vector<unsigned char> rgba(static_cast<size_t>(w) * h * 4);
   glPixelStorei(GL_PACK_ALIGNMENT, 1);
