@@ -13,6 +13,7 @@
 #include <numbers>
 #include <string>
 
+#include "bench/bench_preview.hpp"
 #include "render/preview.hpp"
 #include "tracker/advect_mesh.hpp"
 #include "tracker/fluid/analytic_fields.hpp"
@@ -40,13 +41,7 @@ void write_preview(const tracker::SurfaceMesh& mesh, const std::string& file, co
   for (const auto& p : mesh.positions()) m.positions.push_back(p.cast<float>());
   for (const auto& t : mesh.triangles()) m.triangles.push_back({std::uint32_t(t.v[0]), std::uint32_t(t.v[1]), std::uint32_t(t.v[2])});
   scene.meshes.push_back(std::move(m));
-  scene.camera.position = eye.cast<float>();
-  scene.camera.look_at = at.cast<float>();
-  scene.camera.fov_deg = 30;
-  render::Preview preview({480, 360, 4, false});
-  const auto png = render::encode_png(preview.render(scene));
-  std::filesystem::create_directories(std::filesystem::path(file).parent_path());
-  std::ofstream(file, std::ios::binary).write(reinterpret_cast<const char*>(png.data()), png.size());
+  bench::write_preview_png(std::move(scene), file, eye, at);
 }
 
 double area(const tracker::SurfaceMesh& m) {

@@ -13,6 +13,7 @@
 #include <random>
 #include <string>
 
+#include "bench/bench_preview.hpp"
 #include "render/preview.hpp"
 #include "tracker/advect_rls.hpp"
 #include "tracker/fluid/analytic_fields.hpp"
@@ -57,13 +58,7 @@ void write_preview(const tracker::RegionalLevelSet& rls, const std::string& file
     for (const auto& t : r.mesh.triangles) m.triangles.push_back({std::uint32_t(t[0]), std::uint32_t(t[1]), std::uint32_t(t[2])});
     scene.meshes.push_back(std::move(m));
   }
-  scene.camera.position = eye.cast<float>();
-  scene.camera.look_at = at.cast<float>();
-  scene.camera.fov_deg = 30;
-  render::Preview preview({480, 360, 4, false});
-  const auto png = render::encode_png(preview.render(scene));
-  std::filesystem::create_directories(std::filesystem::path(file).parent_path());
-  std::ofstream(file, std::ios::binary).write(reinterpret_cast<const char*>(png.data()), png.size());
+  bench::write_preview_png(std::move(scene), file, eye, at);
 }
 
 double seconds_since(std::chrono::steady_clock::time_point t0) {
