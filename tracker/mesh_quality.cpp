@@ -160,15 +160,16 @@ struct Work {
     int t1, t2;
     if (!edge(a, b, t1, t2)) return false;
     c = opposite(t1, a, b), d = opposite(t2, a, b);
+    // The Delaunay test first: most edges pass it, and it is the cheapest check.
+    if (require_delaunay && angle_at(pos[c], pos[a], pos[b]) + angle_at(pos[d], pos[b], pos[a]) <= 3.14159265358979 + 1e-6) {
+      return false;
+    }
     if (c == d || vt[a].size() <= 3 || vt[b].size() <= 3) return false;
     for (int t : vt[c]) {
       if (contains(t, d)) return false;  // (c, d) exists already
     }
     const Vec3 n1 = normal(t1), n2 = normal(t2);
     if (n1.dot(n2) < cos_feature * n1.norm() * n2.norm()) return false;  // a feature
-    if (require_delaunay && angle_at(pos[c], pos[a], pos[b]) + angle_at(pos[d], pos[b], pos[a]) <= 3.14159265358979 + 1e-6) {
-      return false;
-    }
     const Vec3 m1 = (pos[d] - pos[a]).cross(pos[c] - pos[a]), m2 = (pos[b] - pos[d]).cross(pos[c] - pos[d]);
     const Vec3 avg = n1 + n2;
     if (m1.dot(avg) <= 0 || m2.dot(avg) <= 0) return false;  // would fold
