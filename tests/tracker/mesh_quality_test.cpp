@@ -154,8 +154,8 @@ TEST(MeshQuality, ShearedSphereKeepsEdgeLengthsInRangeAndAnglesOpen) {
   o.h = h;
   const double v0 = material_volume(m, kFirstLiquid);
   const Shear shear;
-  for (int step = 0; step < 20; ++step) {
-    advect_mesh(m, shear, 0, 0.05);  // total strain 1
+  for (int step = 0; step < 40; ++step) {
+    advect_mesh(m, shear, 0, 0.05);  // total strain 2
     improve_mesh_quality(m, o);
   }
   ASSERT_TRUE(validate(m).ok()) << validate(m).first_defect();
