@@ -26,13 +26,7 @@ using tracker::Vec3;
 
 double now() { return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count(); }
 
-CellGrid unit_grid(int n) {
-  CellGrid g;
-  g.dx = 1.0 / n;
-  g.first_center = Vec3::Constant(0.5 * g.dx);
-  g.n = {n, n, n};
-  return g;
-}
+CellGrid box_grid(const Vec3& size, int n) { return CellGrid::covering(tracker::Aabb{Vec3::Zero(), size}, 1.0 / n); }
 
 // Water below 0.4 with a tilted top, oil to 0.75, air above: the tilt makes the flow.
 tracker::SurfaceMesh layered_liquids(double edge) {
@@ -53,7 +47,7 @@ struct SolveFigures {
 // last pressure), cold (from zero) and with plain CG, all on the same right-hand side.
 SolveFigures pressure_solve(int n, int threads) {
   tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
-  const CellGrid g = unit_grid(n);
+  const CellGrid g = box_grid(Vec3::Ones(), n);
   tracker::SurfaceMesh mesh = layered_liquids(1.0 / n);
   const tracker::CellMaterialSampler sampler(g);
   const tracker::CellMaterials cm = sampler.sample(mesh, std::nullopt);
@@ -117,11 +111,7 @@ void solve_table(bool quick) {
 // Oil drop rising in water under air, coupled to the tracker: seconds per substep by stage.
 void frame_split(bool quick) {
   const int n = quick ? 32 : 64;
-  const CellGrid g = [&] {
-    CellGrid c = unit_grid(n);
-    c.n[1] = n * 5 / 4;
-    return c;
-  }();
+  const CellGrid g = box_grid(Vec3(1, 1.25, 1), n);
   const double edge = 0.5 / n;
   tracker::SurfaceMesh mesh = tracker::make_box(Vec3(0, 0, 0), Vec3(1, 1.0, 1), edge, tracker::kFirstLiquid);
   const tracker::SurfaceMesh drop = tracker::make_icosphere(Vec3(0.5, 0.3, 0.5), 0.16, edge, tracker::kFirstLiquid + 1);

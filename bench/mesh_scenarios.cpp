@@ -4,7 +4,6 @@
 // (§5-§6) is not part of these runs yet. Prints volume change, triangle counts, time per step by
 // stage, and writes previews to out/bench/.
 //   build/bench/mesh_scenarios [enright|zalesak|enright3|all] [--quick | --res N]
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -22,16 +21,13 @@
 #include "tracker/primitive_meshes.hpp"
 #include "tracker/regional_level_set.hpp"
 #include "tracker/rls_contour.hpp"
+#include "tracker/stopwatch.hpp"
 #include "tracker/voxelize.hpp"
 
 namespace {
 
 using namespace meniscus;
 using tracker::Vec3;
-
-double seconds_since(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-}
 
 void write_preview(const tracker::SurfaceMesh& mesh, const std::string& file, const Vec3& eye, const Vec3& at) {
   render::RenderScene scene;
@@ -85,12 +81,11 @@ void enright(bool quick, int only) {
     int tris[5] = {mesh.triangle_count(), 0, 0, 0, 0};
     double v_half = 0, a_half = 0, s_adv = 0, s_q = 0;
     for (int i = 0; i < steps; ++i) {
-      auto t0 = std::chrono::steady_clock::now();
+      tracker::Stopwatch watch;
       tracker::advect_mesh(mesh, u, i * 0.01, 0.01);
-      s_adv += seconds_since(t0);
-      t0 = std::chrono::steady_clock::now();
+      s_adv += watch.lap();
       tracker::improve_mesh_quality(mesh, q);
-      s_q += seconds_since(t0);
+      s_q += watch.lap();
       const int done = i + 1;
       if (done % 75 == 0) tris[done / 75] = mesh.triangle_count();
       if (done == steps / 2) {
@@ -139,9 +134,9 @@ void zalesak(bool quick, int only) {
     double s_q = 0;
     for (int i = 0; i < steps; ++i) {
       tracker::advect_mesh(mesh, u, i * dt, dt);
-      const auto t0 = std::chrono::steady_clock::now();
+      tracker::Stopwatch watch;
       tracker::improve_mesh_quality(mesh, q);
-      s_q += seconds_since(t0);
+      s_q += watch.lap();
     }
     double worst = 0;
     for (const Vec3& p : mesh.positions()) worst = std::max(worst, std::abs(sdf(p)));

@@ -1,7 +1,6 @@
 // Frame loop of `meniscus run` (DESIGN.md "one frame, as data").
 #include "pipeline/run_scene.hpp"
 
-#include <chrono>
 #include <cmath>
 #include <optional>
 
@@ -17,6 +16,7 @@
 #include "render/path_tracer.hpp"
 #include "render/preview.hpp"
 #include "tracker/check.hpp"
+#include "tracker/stopwatch.hpp"
 #include "tracker/mesh_validate.hpp"
 #include "tracker/surface_tracker.hpp"
 
@@ -25,18 +25,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-class Stopwatch {
- public:
-  double lap() {
-    const auto now = std::chrono::steady_clock::now();
-    const double s = std::chrono::duration<double>(now - last_).count();
-    last_ = now;
-    return s;
-  }
-
- private:
-  std::chrono::steady_clock::time_point last_ = std::chrono::steady_clock::now();
-};
 
 void check_mesh(const tracker::SurfaceMesh& mesh, const std::string& when) {
   const auto report = tracker::validate(mesh);
@@ -76,7 +64,7 @@ RunResult run_scene(const SceneDesc& scene, const RunOptions& opt) {
   const double frame_dt = 1.0 / scene.time.fps;
   for (int frame = 0; frame <= last_frame; ++frame) {
     if (frame >= opt.first_frame) {
-      Stopwatch watch;
+      tracker::Stopwatch watch;
       FrameStats st;
       st.frame = frame;
       st.time = t;
@@ -146,15 +134,11 @@ RunResult run_scene(const SceneDesc& scene, const RunOptions& opt) {
     }
     if (frame == last_frame) break;
     // Advance one frame interval.
-    Stopwatch watch;
     advance = velocity.advance_frame(tracker, t, frame_dt);
     t = (frame + 1) * frame_dt;
+    tracker::Stopwatch watch;
     tracker.improve_and_convert();
-    advance.seconds.emplace_back("improve", watch.lap() - [&] {
-      double s = 0;
-      for (const auto& [k, v] : advance.seconds) s += v;
-      return s;
-    }());
+    advance.seconds.emplace_back("improve", watch.lap());
     if (opt.check) check_mesh(tracker.mesh(), "advection to frame " + std::to_string(frame + 1));
   }
   progress.finish();

@@ -3,19 +3,15 @@
 #include "pipeline/velocity_source.hpp"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <memory>
 
 #include "pipeline/body_shapes.hpp"
 #include "tracker/fluid/analytic_fields.hpp"
+#include "tracker/stopwatch.hpp"
 
 namespace meniscus::pipeline {
 namespace {
-
-double seconds_since(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-}
 
 // Inside test of a closed solid mesh on a lattice of half the fluid spacing, by the tracker's
 // grid-scanning voxelization, as a sign-only distance (+-dx/4): the face fractions supersample
@@ -91,12 +87,7 @@ std::unique_ptr<tracker::VelocityField> make_velocity_field(const SceneDesc& sce
 tracker::CellGrid fluid_grid(const SceneDesc& scene) {
   const int res = scene.velocity.fluid_resolution > 0 ? scene.velocity.fluid_resolution
                                                       : std::max(8, scene.resolution / 2);
-  tracker::CellGrid g;
-  const Vec3 size = scene.domain.size();
-  g.dx = size.maxCoeff() / res;
-  for (int a = 0; a < 3; ++a) g.n[a] = std::max(2, static_cast<int>(std::ceil(size[a] / g.dx - 1e-6)));
-  g.first_center = scene.domain.min + Vec3::Constant(0.5 * g.dx);
-  return g;
+  return tracker::CellGrid::covering(scene.domain, scene.domain.size().maxCoeff() / res);
 }
 
 VelocitySource::VelocitySource(const SceneDesc& scene, const std::vector<SolidMesh>& solids)
@@ -119,10 +110,10 @@ FrameAdvance VelocitySource::advance_frame(tracker::SurfaceTracker& tracker, dou
       const double travel = tracker.max_speed(*field_, t) * dt_frame;
       n = std::max(n, static_cast<int>(std::ceil(travel / (scene_.time.cfl * scene_.h()))));
     }
-    const auto t0 = std::chrono::steady_clock::now();
+    tracker::Stopwatch watch;
     for (int s = 0; s < n; ++s) tracker.advance(*field_, t + s * dt_frame / n, dt_frame / n);
     fa.substeps = n;
-    fa.seconds.emplace_back("advect", seconds_since(t0));
+    fa.seconds.emplace_back("advect", watch.lap());
     return fa;
   }
   // Fluid: CFL-limited substeps (and at least time.substeps of them), each reading the
@@ -137,9 +128,9 @@ FrameAdvance VelocitySource::advance_frame(tracker::SurfaceTracker& tracker, dou
     const double remaining = t_end - now;
     const double limit = std::min(dt_max, solver_->stable_dt());
     const double dt = remaining / std::max(1.0, std::ceil(remaining / limit - 1e-9));
-    auto t0 = std::chrono::steady_clock::now();
+    tracker::Stopwatch watch;
     const tracker::CellMaterials cm = sampler_->sample(tracker.mesh(), tracker.rls());
-    s_materials += seconds_since(t0);
+    s_materials += watch.lap();
     solver_->step(cm, now, dt);
     const fluid::FluidStepStats& st = solver_->last_step();
     s_advect += st.seconds_advect;
@@ -149,9 +140,9 @@ FrameAdvance VelocitySource::advance_frame(tracker::SurfaceTracker& tracker, dou
     worst_residual = std::max(worst_residual, st.projection.solve.relative_residual);
     worst_divergence = std::max(worst_divergence, st.projection.divergence_after);
     clamped += static_cast<double>(st.clamped);
-    t0 = std::chrono::steady_clock::now();
+    watch.lap();
     tracker.advance(solver_->velocity(), now, dt);
-    s_tracker += seconds_since(t0);
+    s_tracker += watch.lap();
     now += dt;
     ++fa.substeps;
     if (t_end - now < 1e-9 * dt_frame) now = t_end;

@@ -5,7 +5,9 @@
 // regions (§3.3) override it inside themselves.
 #pragma once
 
+#include <algorithm>
 #include <array>
+#include <cmath>
 #include <optional>
 #include <vector>
 
@@ -22,6 +24,14 @@ struct CellGrid {
   double dx = 1.0;
   Ijk n{0, 0, 0};
 
+  /// Cells of edge dx from box.min that cover the box (at least 2 per axis).
+  static CellGrid covering(const Aabb& box, double dx) {
+    CellGrid g;
+    g.dx = dx;
+    g.first_center = box.min + Vec3::Constant(0.5 * dx);
+    for (int a = 0; a < 3; ++a) g.n[a] = std::max(2, static_cast<int>(std::ceil(box.size()[a] / dx - 1e-6)));
+    return g;
+  }
   int count() const { return n[0] * n[1] * n[2]; }
   int index(int i, int j, int k) const { return (k * n[1] + j) * n[0] + i; }
   Vec3 center(int i, int j, int k) const { return first_center + dx * Vec3(i, j, k); }

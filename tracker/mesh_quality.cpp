@@ -242,7 +242,6 @@ struct Work {
   void collapse(int a, int b, const Vec3& p) {
     int t1, t2;
     edge(a, b, t1, t2);
-    const int c = opposite(t1, a, b), d = opposite(t2, a, b);
     for (int t : {t1, t2}) {
       tri_dead[t] = 1;
       for (int v : tri[t]) unlink(v, t);
@@ -256,7 +255,6 @@ struct Work {
     vt[b].clear();
     vert_dead[b] = 1;
     pos[a] = p;
-    (void)c, (void)d;
     ++stats.collapses;
   }
   bool try_collapse(int a, int b) {

@@ -21,13 +21,7 @@ using tracker::kAir;
 using tracker::kFirstLiquid;
 using tracker::MaterialId;
 
-CellGrid box_grid(const Vec3& size, double dx) {
-  CellGrid g;
-  g.dx = dx;
-  g.first_center = Vec3::Constant(0.5 * dx);
-  for (int a = 0; a < 3; ++a) g.n[a] = static_cast<int>(std::lround(size[a] / dx));
-  return g;
-}
+CellGrid box_grid(const Vec3& size, double dx) { return CellGrid::covering(tracker::Aabb{Vec3::Zero(), size}, dx); }
 
 // Materials from a level-set description: material(x), and a signed function whose zero set
 // is the interface, for the crossings (linear interpolation between cell centres).

@@ -10,13 +10,7 @@
 namespace meniscus::tracker {
 namespace {
 
-CellGrid unit_grid(int n) {
-  CellGrid g;
-  g.dx = 1.0 / n;
-  g.first_center = Vec3::Constant(0.5 * g.dx);
-  g.n = {n, n, n};
-  return g;
-}
+CellGrid unit_grid(int n) { return CellGrid::covering(Aabb{Vec3::Zero(), Vec3::Ones()}, 1.0 / n); }
 
 TEST(CellMaterials, SphereCellsAndCrossingsMatchTheAnalyticSphere) {
   const CellGrid g = unit_grid(32);

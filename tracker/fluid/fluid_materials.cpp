@@ -70,7 +70,6 @@ FluidMaterials fluid_materials(const tracker::CellMaterials& in, const SolidFrac
   // cells deep in a wall, to a sliver cell already given one (a few layers, in a fixed order).
   if (solids.has_solids()) {
     std::vector<std::uint8_t> known(g.count(), 0);
-    for (int c = 0; c < g.count(); ++c) known[c] = 1;
     for (int k = 0; k < g.n[2]; ++k)
       for (int j = 0; j < g.n[1]; ++j)
         for (int i = 0; i < g.n[0]; ++i) known[g.index(i, j, k)] = !wall(i, j, k);

@@ -5,17 +5,13 @@
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 
 #include "tracker/check.hpp"
+#include "tracker/stopwatch.hpp"
 
 namespace meniscus::fluid {
 namespace {
-
-double seconds_since(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-}
 
 // Box dilation of block flags by r blocks.
 std::vector<std::uint8_t> dilate(const BlockLayout& L, const std::vector<std::uint8_t>& in, int r) {
@@ -168,13 +164,11 @@ void FluidSolver::step(const tracker::CellMaterials& materials_in, double t, dou
   stats_.gap_cells = phases.gap_cells;
   stats_.sliver_cells = phases.sliver_cells;
   update_layout(materials);
-  auto t0 = std::chrono::steady_clock::now();
+  tracker::Stopwatch watch;
   stats_.clamped = advect_velocity(vel_, dt, options_.advection);
-  stats_.seconds_advect = seconds_since(t0);
-  t0 = std::chrono::steady_clock::now();
+  stats_.seconds_advect = watch.lap();
   apply_forces(t, dt);
-  stats_.seconds_forces = seconds_since(t0);
-  t0 = std::chrono::steady_clock::now();
+  stats_.seconds_forces = watch.lap();
   ProjectionInput in;
   in.materials = &materials;
   in.density = &density_;
@@ -183,29 +177,28 @@ void FluidSolver::step(const tracker::CellMaterials& materials_in, double t, dou
   in.gravity = t >= options_.gravity_start ? options_.gravity : Vec3::Zero();
   std::array<std::vector<std::uint8_t>, 3> valid;
   stats_.projection = project(vel_, pressure_, in, dt, options_.pressure, &valid);
-  if (options_.extrapolate_slivers && solids_.has_solids()) {
-    // Faces of cells whose centre is inside a solid carry little flux and are loosely held by
-    // the projection; what they hold would be advected into the open cells next step and
-    // read by the tracker's vertices by the wall. They take their open neighbours' velocity.
-    const BlockLayout& L = vel_.layout;
-    for (int a = 0; a < 3; ++a) {
-      tbb::parallel_for(0, L.stored_count(), [&](int s) {
-        for (long o = long(s) * BlockLayout::kCells; o < long(s + 1) * BlockLayout::kCells; ++o) {
-          if (!valid[a][o]) continue;
-          const Ijk p = L.point(o);
-          Ijk d = p;
-          --d[a];
-          const auto in_solid = [&](const Ijk& c) {
-            return c[0] >= 0 && c[1] >= 0 && c[2] >= 0 && c[0] < grid_.n[0] && c[1] < grid_.n[1] && c[2] < grid_.n[2] &&
-                   solids_.center_in_solid(c[0], c[1], c[2]);
-          };
-          if (in_solid(p) || in_solid(d)) valid[a][o] = 0;
-        }
-      });
-    }
-  }
+  if (options_.extrapolate_slivers) invalidate_sliver_faces(valid);
   extrapolate(valid);
-  stats_.seconds_project = seconds_since(t0);
+  stats_.seconds_project = watch.lap();
+}
+
+// Faces of cells whose centre is inside a solid carry little flux and are loosely held by the
+// projection; what they hold would be advected into the open cells next step and read by the
+// tracker's vertices by the wall. They take their open neighbours' velocity instead.
+void FluidSolver::invalidate_sliver_faces(std::array<std::vector<std::uint8_t>, 3>& valid) const {
+  if (!solids_.has_solids()) return;
+  const BlockLayout& L = vel_.layout;
+  for (int a = 0; a < 3; ++a) {
+    tbb::parallel_for(0, L.stored_count(), [&](int s) {
+      for (long o = long(s) * BlockLayout::kCells; o < long(s + 1) * BlockLayout::kCells; ++o) {
+        if (!valid[a][o]) continue;
+        const Ijk p = L.point(o);
+        Ijk d = p;
+        --d[a];
+        if (solids_.center_in_solid(p[0], p[1], p[2]) || solids_.center_in_solid(d[0], d[1], d[2])) valid[a][o] = 0;
+      }
+    });
+  }
 }
 
 double FluidSolver::max_speed() const {

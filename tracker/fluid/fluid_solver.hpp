@@ -79,6 +79,7 @@ class FluidSolver {
  private:
   void update_layout(const tracker::CellMaterials& materials);
   void apply_forces(double t, double dt);
+  void invalidate_sliver_faces(std::array<std::vector<std::uint8_t>, 3>& valid) const;
   void extrapolate(const std::array<std::vector<std::uint8_t>, 3>& valid);
 
   CellGrid grid_;

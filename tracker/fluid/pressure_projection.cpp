@@ -5,10 +5,10 @@
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 
 #include "tracker/check.hpp"
+#include "tracker/stopwatch.hpp"
 
 namespace meniscus::fluid {
 namespace {
@@ -84,9 +84,7 @@ ProjectionStats project(MacVelocity& vel, std::vector<double>& pressure, const P
   const CellGrid& g = L.grid();
   const Context cx{vel, in, g};
   ProjectionStats st;
-  using Clock = std::chrono::steady_clock;
-  const auto since = [](Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); };
-  auto t0 = Clock::now();
+  tracker::Stopwatch watch;
   st.divergence_before = max_divergence(vel, in);
 
   // Number the solved cells in (z, y, x) order, grouped in lines along x for the
@@ -178,11 +176,9 @@ ProjectionStats project(MacVelocity& vel, std::vector<double>& pressure, const P
       if (!open_region[c]) b[r] -= sum[c] / count[c];
     }
   }
-  st.seconds_build = since(t0);
-  t0 = Clock::now();
+  st.seconds_build = watch.lap();
   st.solve = solve_pcg(A, b, x, options);
-  st.seconds_solve = since(t0);
-  t0 = Clock::now();
+  st.seconds_solve = watch.lap();
 
   if (pressure.size() != L.value_count()) pressure.assign(L.value_count(), 0.0);
   for (int r = 0; r < n; ++r) pressure[cell_of[r]] = x[r];
@@ -217,7 +213,7 @@ ProjectionStats project(MacVelocity& vel, std::vector<double>& pressure, const P
     }
   });
   st.divergence_after = max_divergence(vel, in);
-  st.seconds_update = since(t0);
+  st.seconds_update = watch.lap();
   return st;
 }
 

@@ -37,9 +37,12 @@ class SolidFractions {
     return fraction_[a].empty() ? 1.0 : fraction_[a][index(i, j, k)];
   }
   bool open_top() const { return open_top_; }
-  /// Whether the centre of cell (i, j, k) lies inside a solid.
+  /// Whether the centre of cell (i, j, k) lies inside a solid (false outside the grid).
   bool center_in_solid(int i, int j, int k) const {
-    return !center_solid_.empty() && center_solid_[(size_t(k) * grid_.n[1] + j) * grid_.n[0] + i];
+    if (center_solid_.empty() || i < 0 || j < 0 || k < 0 || i >= grid_.n[0] || j >= grid_.n[1] || k >= grid_.n[2]) {
+      return false;
+    }
+    return center_solid_[(size_t(k) * grid_.n[1] + j) * grid_.n[0] + i];
   }
   bool has_solids() const { return !fraction_[0].empty(); }
   size_t memory_bytes() const { return 3 * fraction_[0].size() * sizeof(float) + center_solid_.size(); }
