@@ -18,6 +18,10 @@ add_library(meniscus_tracker STATIC
   mesh_distance.cpp
   material_estimate.cpp
   cell_test.cpp
+  clip_mesh.cpp
+  stitch.cpp
+  remesh.cpp
+  topology_pass.cpp
   cell_materials.cpp
   mesh_quality.cpp
   advect_mesh.cpp

@@ -19,7 +19,7 @@ int estimate_materials(MaterialField& field, const Srg& grid, const Voxelization
       if (rls) {
         const int r = rls->sample(x).code;
         if (r > 0) {
-          v = {rls->region(r).material, 0.0};
+          v = {rls->region(r).material, v.d};
           ++decided;
           return;
         }
@@ -34,12 +34,12 @@ int estimate_materials(MaterialField& field, const Srg& grid, const Voxelization
         }
         if (n > 0) {
           const RlsValue m = weighted_sum(std::span(terms.data(), n));
-          v = {m.code, 0.0};
+          v = {m.code, v.d};
           ++decided;
           return;
         }
       }
-      v = {vox.states[l][i].material, 0.0};
+      v = {vox.states[l][i].material, v.d};
       ++decided;
     });
   }

@@ -16,7 +16,7 @@ struct PreviousMaterials {
   const MaterialField* field = nullptr;
 };
 
-/// Fills every node of `field` whose material is -1. `back_trace` maps a node position to
+/// Fills every node of `field` whose material is -1 (keeping its d). `back_trace` maps a node position to
 /// where its material came from over the topology period. Nodes the previous field cannot
 /// decide (no previous pass, or only undecided neighbours there) take the voxelized state's
 /// material (the smallest member of the queue). Returns how many nodes were decided.

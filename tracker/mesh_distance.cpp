@@ -57,7 +57,7 @@ MaterialField material_field(const SurfaceMesh& mesh, const Srg& grid, const Vox
       } else if (s.kind == NodeState::Kind::empty) {
         out[l][i] = {kAir, any.distance(p, radius)};
       } else {
-        out[l][i] = {-1, 0.0};  // for material estimation
+        out[l][i] = {-1, any.distance(p, radius)};  // material estimation decides m
       }
     });
   }

@@ -20,7 +20,8 @@ std::vector<std::uint8_t> mesh_band_levels(const SurfaceMesh& mesh, const Srg& g
                                            std::vector<std::uint8_t> levels);
 
 /// (m, d_S) per node and level. Nodes in valid states take their material (air when empty);
-/// invalid nodes keep material -1 until material estimation decides (§5.2). d_S is exact
+/// invalid nodes keep material -1 until material estimation decides (§5.2), with d the distance
+/// to the nearest mesh of any material. d_S is exact
 /// within `radius` and `radius` beyond it.
 using MaterialField = RegionalLevelSet::LevelValues;
 MaterialField material_field(const SurfaceMesh& mesh, const Srg& grid, const Voxelization& vox, double radius);

@@ -5,6 +5,8 @@
 #include <map>
 
 #include "tracker/advect_mesh.hpp"
+#include "tracker/check.hpp"
+#include "tracker/mesh_validate.hpp"
 #include "tracker/mesh_quality.hpp"
 #include "tracker/redistance_rls.hpp"
 #include "tracker/region_rearrange.hpp"
@@ -18,6 +20,59 @@ SurfaceTracker::SurfaceTracker(SurfaceMesh initial, std::optional<RegionalLevelS
 void SurfaceTracker::advance(const VelocityField& u, double t, double dt) {
   advect_mesh(mesh_, u, t, dt);
   if (rls_ && rls_->region_count() > 1) advect_rls(*rls_, u, t, dt, options_.rls_advection);
+  period_ += dt;
+  if (options_.topology && options_.topology_substeps > 0 && ++substeps_ % options_.topology_substeps == 0) {
+    topology_pass(&u, t + dt);
+  }
+}
+
+namespace {
+
+void add(TopologyStats& sum, const TopologyStats& s) {
+  sum.voxelize_seconds += s.voxelize_seconds;
+  sum.estimate_seconds += s.estimate_seconds;
+  sum.cell_test_seconds += s.cell_test_seconds;
+  sum.remesh_seconds += s.remesh_seconds;
+  sum.cells_tested += s.cells_tested;
+  sum.complex_cells += s.complex_cells;
+  sum.regions += s.regions;
+  sum.invalid_nodes += s.invalid_nodes;
+  sum.ridging_edges += s.ridging_edges;
+  sum.ditching_edges += s.ditching_edges;
+  RemeshStats& r = sum.remesh;
+  r.cells += s.remesh.cells;
+  r.growth_rounds += s.remesh.growth_rounds;
+  r.holes_filled += s.remesh.holes_filled;
+  r.triangles_removed += s.remesh.triangles_removed;
+  r.triangles_added += s.remesh.triangles_added;
+  if (s.remesh.reverted) {
+    r.reverted = true;
+    r.failure = s.remesh.failure;
+  }
+}
+
+}  // namespace
+
+void SurfaceTracker::topology_pass(const VelocityField* u, double t) {
+  const double period = period_;
+  std::function<Vec3(const Vec3&)> back_trace;
+  if (u) back_trace = [u, t, period](const Vec3& x) { return Vec3(x - period * u->at(x, t)); };
+  const TopologyStats s = tracker::resolve_topology(mesh_, options_.quality.h, options_.topology_options,
+                                                    back_trace, memory_);
+  add(pending_, s);
+  period_ = 0.0;
+  ++passes_;
+  if (options_.check) {
+    const MeshReport report = validate(mesh_);
+    MENISCUS_CHECK(report.ok(), "--check after topology pass " + std::to_string(passes_) + ": " + report.first_defect());
+  }
+}
+
+TopologyStats SurfaceTracker::resolve_topology(const VelocityField* u, double t) {
+  if (options_.topology && options_.topology_substeps == 0 && mesh_.triangle_count() > 0) topology_pass(u, t);
+  TopologyStats out = pending_;
+  pending_ = {};
+  return out;
 }
 
 void SurfaceTracker::improve_and_convert() {

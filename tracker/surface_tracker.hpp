@@ -1,7 +1,7 @@
 // The tracker's step and frame driver (paper Alg. 1): the explicit surface S advected by RK3
-// and the regional level sets advected on the SRG. The topology pass (§5, §6) and the quality
-// pass (§7) join it later; of §7 it runs the mesh quality operations and the RLS region
-// rearrangement.
+// and the regional level sets advected on the SRG; the topology pass of S (§5, §6.1 type-1:
+// voxelize, estimate, cell test, remesh) every topology period; then the §7 events it has so
+// far: mesh quality operations and RLS region rearrangement.
 #pragma once
 
 #include <optional>
@@ -11,6 +11,7 @@
 #include "tracker/mesh_quality.hpp"
 #include "tracker/regional_level_set.hpp"
 #include "tracker/surface_mesh.hpp"
+#include "tracker/topology_pass.hpp"
 #include "tracker/velocity_field.hpp"
 
 namespace meniscus::tracker {
@@ -26,6 +27,12 @@ struct TrackerOptions {
   bool rls_redistance = true;  ///< restore d to a distance once per frame
   bool mesh_quality = true;    ///< run the §7 edge operations on S once per frame
   MeshQualityOptions quality;  ///< its lengths are relative to quality.h (the builder sets the grid's h)
+  bool topology = true;        ///< run topology passes on S (§5, §6.1); grid spacing quality.h
+  /// Topology period: 0 runs one pass per frame (resolve_topology), N > 0 one pass every N
+  /// substeps inside advance(). §6.1 allows slight intersections in between.
+  int topology_substeps = 0;
+  TopologyOptions topology_options;
+  bool check = false;          ///< validate S after every topology pass; stop at the first defect
 };
 
 class SurfaceTracker {
@@ -36,6 +43,10 @@ class SurfaceTracker {
 
   /// Moves the surface by the velocity u from time t to t + dt (§4).
   void advance(const VelocityField& u, double t, double dt);
+  /// The per-frame topology pass (with topology_substeps == 0; otherwise the passes already ran
+  /// in advance()). `u` at time t back-traces node materials over the period (may be null).
+  /// Returns the statistics of the passes since the previous call, summed.
+  TopologyStats resolve_topology(const VelocityField* u = nullptr, double t = 0.0);
   /// Per-frame events of §7 that run after the topology pass: mesh quality operations, RLS
   /// redistancing and region rearrangement.
   void improve_and_convert();
@@ -47,12 +58,18 @@ class SurfaceTracker {
   const std::optional<RegionalLevelSet>& rls() const { return rls_; }
   /// What the last quality pass did.
   const MeshQualityStats& last_quality() const { return last_quality_; }
+  int topology_passes() const { return passes_; }
 
  private:
   SurfaceMesh mesh_;
   std::optional<RegionalLevelSet> rls_;
   TrackerOptions options_;
   MeshQualityStats last_quality_;
+  void topology_pass(const VelocityField* u, double t);
+  TopologyMemory memory_;
+  TopologyStats pending_;  // summed over the passes since resolve_topology() last returned
+  double period_ = 0.0;    // time since the last pass
+  int substeps_ = 0, passes_ = 0;
 };
 
 }  // namespace meniscus::tracker

@@ -1,0 +1,185 @@
+// Type-1 remeshing and stitching (§6.1, Alg. 1-2): merges, contacts that do not merge,
+// inside-out folds and triple junctions, with the invariants checked after every pass.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+#include <set>
+
+#include "tracker/clip_mesh.hpp"
+#include "tracker/mesh_validate.hpp"
+#include "tracker/primitive_meshes.hpp"
+#include "tracker/topology_pass.hpp"
+#include "tracker/triangle_grid.hpp"
+#include "tracker/voxelize.hpp"
+
+namespace meniscus::tracker {
+namespace {
+
+Aabb testing_unit_box() {
+  Aabb b;
+  b.extend(Vec3::Zero());
+  b.extend(Vec3::Ones());
+  return b;
+}
+
+constexpr double kH = 1.0 / 64;
+
+double sphere_volume(double r) { return 4.0 / 3.0 * std::numbers::pi * r * r * r; }
+
+void expect_valid(const SurfaceMesh& s, const std::string& when) {
+  const MeshReport r = validate(s);
+  ASSERT_TRUE(r.ok()) << when << ": " << r.first_defect();
+}
+
+// Nodes of a grid of spacing h/2 over the unit cube that lie inside two or more materials, and
+// how many of them are deeper than `depth` inside (farther than that from every surface).
+struct Overlap {
+  int nodes = 0, deep = 0;
+  double volume = 0;
+};
+Overlap overlap(const SurfaceMesh& s, double h, double depth) {
+  Srg g(testing_unit_box(), h / 2);
+  std::vector<std::uint8_t> levels = mesh_band_levels(s, g, 2.0, {});
+  for (auto& l : levels) l = l ? Srg::kFinest : 0;  // sample at h/2 near S only
+  g.refine(levels);
+  const Voxelization vox = voxelize(s, g);
+  MaterialMesh all;
+  for (const Triangle& t : s.triangles()) all.triangles.push_back(t.v);
+  const TriangleGrid bins(s.positions(), all.triangles, h);
+  Overlap o;
+  for (int i = 0; i < g.node_count(Srg::kFinest); ++i) {
+    if (vox.states[Srg::kFinest][i].kind != NodeState::Kind::intra_intersecting) continue;
+    ++o.nodes;
+    if (bins.distance(g.node_position(Srg::kFinest, i), depth) >= depth) ++o.deep;
+  }
+  o.volume = o.nodes * std::pow(h / 2, 3);
+  return o;
+}
+
+int invalid_nodes(const SurfaceMesh& s, double h) {
+  Srg g(testing_unit_box(), h);
+  g.refine(mesh_band_levels(s, g, 4.0, {}));
+  const Voxelization vox = voxelize(s, g);
+  int n = 0;
+  for (const NodeState& st : vox.states[1]) {
+    n += st.kind == NodeState::Kind::self_intersecting || st.kind == NodeState::Kind::intra_intersecting;
+  }
+  return n;
+}
+
+// Vertices of material a that have a twin (a vertex of b at the same position).
+int coincident_vertices(const SurfaceMesh& s, MaterialId a, MaterialId b) {
+  std::set<std::array<double, 3>> at_b;
+  for (int v = 0; v < s.vertex_count(); ++v) {
+    if (s.vertex_materials()[v] == b) at_b.insert({s.positions()[v][0], s.positions()[v][1], s.positions()[v][2]});
+  }
+  int n = 0;
+  for (int v = 0; v < s.vertex_count(); ++v) {
+    if (s.vertex_materials()[v] == a) n += at_b.count({s.positions()[v][0], s.positions()[v][1], s.positions()[v][2]});
+  }
+  return n;
+}
+
+TEST(ClipMesh, CutsAlongCellFacesAndLeavesAnOpenBoundaryOnThem) {
+  const SurfaceMesh s = make_icosphere({0.5, 0.5, 0.5}, 0.3, 0.03, kFirstLiquid);
+  MarkedCells cells(Vec3::Zero(), 1.0 / 16);
+  cells.insert({8, 12, 8});  // a cell the sphere's top passes through
+  cells.insert({9, 12, 8});
+  const ClipResult c = clip_out_cells(s, cells);
+  EXPECT_GT(c.triangles_removed, 0);
+  const MeshReport r = validate(c.mesh);
+  ASSERT_EQ(r.materials.size(), 1u);
+  EXPECT_GT(r.materials[0].boundary_edges, 0);
+  EXPECT_EQ(r.materials[0].nonmanifold_edges, 0);
+  EXPECT_EQ(r.materials[0].misoriented_edges, 0);
+  // No kept triangle reaches into a marked cell.
+  for (const Triangle& t : c.mesh.triangles()) {
+    const Vec3 m = (c.mesh.positions()[t.v[0]] + c.mesh.positions()[t.v[1]] + c.mesh.positions()[t.v[2]]) / 3.0;
+    EXPECT_FALSE(cells.contains(cells.cell_of(m)));
+  }
+}
+
+TEST(Remesh, OverlappingSpheresOfOneMaterialMerge) {
+  const double r = 0.2;
+  SurfaceMesh s = make_icosphere({0.5 - r + 0.02, 0.5, 0.5}, r, kH, kFirstLiquid);
+  s.append(make_icosphere({0.5 + r - 0.02, 0.5, 0.5}, r, kH, kFirstLiquid));
+  const double before = validate(s).materials[0].volume;
+  TopologyMemory memory;
+  const TopologyStats st = resolve_topology(s, kH, {}, {}, memory);
+  EXPECT_GT(st.complex_cells, 0);
+  EXPECT_FALSE(st.remesh.reverted) << st.remesh.failure;
+  expect_valid(s, "after the merge");
+  const MeshReport rep = validate(s);
+  ASSERT_EQ(rep.materials.size(), 1u);
+  EXPECT_EQ(rep.materials[0].component_volumes.size(), 1u) << "the spheres did not merge";
+  // The union's volume: two spheres minus the lens where they overlap.
+  const double d = 2 * r - 0.04;
+  const double lens = std::numbers::pi * (4 * r + d) * std::pow(2 * r - d, 2) / 12.0;
+  const double expected = 2 * sphere_volume(r) - lens;
+  EXPECT_NEAR(rep.materials[0].volume, expected, 0.02 * expected) << "before " << before;
+  EXPECT_EQ(invalid_nodes(s, kH), 0) << "the overlap is still there";
+}
+
+TEST(Remesh, OverlappingSpheresOfTwoMaterialsShareAContactInterface) {
+  const double r = 0.2;
+  SurfaceMesh s = make_icosphere({0.5 - r + 0.02, 0.5, 0.5}, r, kH, kFirstLiquid);
+  s.append(make_icosphere({0.5 + r - 0.02, 0.5, 0.5}, r, kH, kFirstLiquid + 1));
+  const Overlap before = overlap(s, kH, kH / 10);
+  ASSERT_GT(before.deep, 0);
+  TopologyMemory memory;
+  const TopologyStats st = resolve_topology(s, kH, {}, {}, memory);
+  EXPECT_FALSE(st.remesh.reverted) << st.remesh.failure;
+  expect_valid(s, "after the contact");
+  const MeshReport rep = validate(s);
+  ASSERT_EQ(rep.materials.size(), 2u);
+  for (const MaterialReport& m : rep.materials) {
+    EXPECT_EQ(m.component_volumes.size(), 1u);
+    EXPECT_NEAR(m.volume, sphere_volume(r), 0.03 * sphere_volume(r));
+  }
+  const Overlap after = overlap(s, kH, kH / 10);
+  EXPECT_LT(after.volume, 1e-3 * sphere_volume(r)) << after.nodes << " nodes inside both";
+  EXPECT_EQ(after.deep, 0);
+  std::printf("overlap nodes before %d (deep %d), after %d; coincident %d; cells %d, growth %d, holes %d\n",
+              before.nodes, before.deep, after.nodes, coincident_vertices(s, kFirstLiquid, kFirstLiquid + 1),
+              st.remesh.cells, st.remesh.growth_rounds, st.remesh.holes_filled);
+  EXPECT_GT(coincident_vertices(s, kFirstLiquid, kFirstLiquid + 1), 20) << "no shared contact interface";
+}
+
+TEST(Remesh, InsideOutFoldIsFoundAndRepaired) {
+  // Push the top cap of a sphere down through its bottom: between the two, nodes are inside
+  // twice or inside-out (self-intersecting states).
+  SurfaceMesh s = make_icosphere({0.5, 0.5, 0.5}, 0.2, kH, kFirstLiquid);
+  for (Vec3& p : s.mutable_positions()) {
+    if (p.y() > 0.5 + 0.1) p.y() -= 0.3;
+  }
+  ASSERT_GT(invalid_nodes(s, kH), 0);
+  TopologyMemory memory;
+  const TopologyStats st = resolve_topology(s, kH, {}, {}, memory);
+  EXPECT_GT(st.invalid_nodes, 0);
+  EXPECT_FALSE(st.remesh.reverted) << st.remesh.failure;
+  expect_valid(s, "after the fold");
+  EXPECT_EQ(invalid_nodes(s, kH), 0);
+  EXPECT_GT(validate(s).materials[0].volume, 0);
+}
+
+TEST(Remesh, ThreeMaterialsAtATripleJunctionStayClosed) {
+  const double r = 0.15;
+  SurfaceMesh s;
+  for (int k = 0; k < 3; ++k) {
+    const double a = 2 * std::numbers::pi * k / 3;
+    s.append(make_icosphere({0.5 + 0.16 * std::cos(a), 0.5 + 0.16 * std::sin(a), 0.5}, r, kH, kFirstLiquid + k));
+  }
+  TopologyMemory memory;
+  const TopologyStats st = resolve_topology(s, kH, {}, {}, memory);
+  EXPECT_GT(st.complex_cells, 0);
+  EXPECT_FALSE(st.remesh.reverted) << st.remesh.failure;
+  expect_valid(s, "after the triple junction");
+  const MeshReport rep = validate(s);
+  ASSERT_EQ(rep.materials.size(), 3u);
+  for (const MaterialReport& m : rep.materials) EXPECT_NEAR(m.volume, sphere_volume(r), 0.1 * sphere_volume(r));
+  EXPECT_EQ(overlap(s, kH, kH / 10).deep, 0);
+}
+
+}  // namespace
+}  // namespace meniscus::tracker

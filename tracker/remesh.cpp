@@ -1,0 +1,240 @@
+// Type-1 remeshing: node materials -> per-material marching cubes loops with Eq. 16 stencil
+// points -> clipped S + new triangles, stitched; the region grows until the stitch closes.
+#include "tracker/remesh.hpp"
+
+#include <algorithm>
+#include <set>
+#include <unordered_map>
+
+#include "tracker/cell_test.hpp"
+#include "tracker/clip_mesh.hpp"
+#include "tracker/marching_cubes.hpp"
+#include "tracker/mesh_validate.hpp"
+#include "tracker/stitch.hpp"
+
+namespace meniscus::tracker {
+namespace {
+
+constexpr int kMeshLevel = 1;
+
+MaterialId liquid_or_air(int code) { return code >= kFirstLiquid ? code : kAir; }
+
+Ijk corner_of(const Ijk& c, int corner) { return {c[0] + (corner & 1), c[1] + (corner >> 1 & 1), c[2] + (corner >> 2 & 1)}; }
+
+struct Attempt {
+  SurfaceMesh mesh;
+  StitchResult stitch;
+  int removed = 0;
+  int added = 0;
+  std::set<Ijk> grow;
+};
+
+// S without unreferenced vertices (those of removed triangles).
+SurfaceMesh compacted(const SurfaceMesh& s) {
+  std::vector<int> remap(s.vertex_count(), -1);
+  SurfaceMesh out;
+  for (const Triangle& t : s.triangles()) {
+    std::array<int, 3> v;
+    for (int k = 0; k < 3; ++k) {
+      int& r = remap[t.v[k]];
+      if (r < 0) r = out.add_vertex(s.positions()[t.v[k]], t.material);
+      v[k] = r;
+    }
+    out.add_triangle(v[0], v[1], v[2], t.material);
+  }
+  return out;
+}
+
+class Remesher {
+ public:
+  Remesher(const Srg& grid, const Voxelization& vox, const MaterialField& field, const RemeshOptions& opt)
+      : grid_(grid), vox_(vox), field_(field), opt_(opt) {}
+
+  bool remeshable(const Ijk& c) const {
+    for (int k = 0; k < 8; ++k) {
+      if (grid_.find_node(kMeshLevel, corner_of(c, k)) < 0) return false;
+    }
+    return true;
+  }
+
+  Attempt run(const SurfaceMesh& s, const MarkedCells& cells, bool fill_holes) const {
+    Attempt at;
+    ClipResult clip = clip_out_cells(s, cells);
+    at.removed = clip.triangles_removed;
+    at.mesh = std::move(clip.mesh);
+    const OpenBoundary boundary(at.mesh, cells);
+    const int before = at.mesh.triangle_count();
+    const CubeTopology& topo = cube_topology();
+    std::unordered_map<std::uint64_t, int> interior;  // edge id * 64 + material -> vertex
+    std::vector<PatchPolygon> polygons;
+    std::vector<std::array<std::int8_t, 3>> fan;
+    std::array<CubeLoop, 6> loops;
+    for (const Ijk& c : cells.sorted()) {
+      std::array<int, 8> nodes, codes;
+      for (int k = 0; k < 8; ++k) {
+        nodes[k] = grid_.find_node(kMeshLevel, corner_of(c, k));
+        codes[k] = liquid_or_air(field_[kMeshLevel][nodes[k]].code);
+      }
+      std::array<int, 8> liquids = codes;
+      std::sort(liquids.begin(), liquids.end());
+      for (int i = 0; i < 8; ++i) {
+        const MaterialId x = liquids[i];
+        if (x < kFirstLiquid || (i > 0 && liquids[i - 1] == x)) continue;
+        const int n = contour_cube(codes, x, loops);
+        for (int l = 0; l < n; ++l) {
+          const CubeLoop& loop = loops[l];
+          std::array<std::int64_t, 12> key{};
+          std::array<int, 12> vertex{};
+          for (int i_e = 0; i_e < loop.size; ++i_e) {
+            const int e = loop.edges[i_e];
+            const int ca = topo.edge_corners[e][0], cb = topo.edge_corners[e][1];
+            const int axis = (ca ^ cb) == 1 ? 0 : ((ca ^ cb) == 2 ? 1 : 2);
+            const Ijk lower = corner_of(c, ca);
+            const std::uint64_t id = MarkedCells::edge_id(lower, axis);
+            key[e] = static_cast<std::int64_t>(id);
+            vertex[e] = stencil(at, boundary, cells, interior, id, lower, axis, nodes[ca], nodes[cb], x);
+          }
+          PatchPolygon pg;
+          pg.material = x;
+          bool on_boundary = false;
+          for (int i_e = 0; i_e < loop.size; ++i_e) {
+            const int e0 = loop.edges[i_e], e1 = loop.edges[(i_e + 1) % loop.size];
+            int face = -1;
+            for (int f = 0; f < 6 && face < 0; ++f) {
+              const auto& fe = topo.face_edges[f];
+              if (std::count(fe.begin(), fe.end(), e0) && std::count(fe.begin(), fe.end(), e1)) face = f;
+            }
+            Ijk nb = c;
+            nb[face / 2] += face % 2 ? 1 : -1;
+            const bool boundary_face = !cells.contains(nb);
+            on_boundary |= boundary_face;
+            pg.vertices.push_back(vertex[e0]);
+            pg.faces.push_back(static_cast<std::int8_t>(boundary_face ? face : -1));
+            pg.cells.push_back(c);
+          }
+          if (on_boundary) {
+            polygons.push_back(std::move(pg));
+            continue;
+          }
+          // Inside the region: the fan follows the lattice edge ids, so the passes of two
+          // materials over one interface make the same triangles, reversed.
+          fan.clear();
+          triangulate_loop(loop, key, fan);
+          for (const auto& t : fan) at.mesh.add_triangle(vertex[t[0]], vertex[t[1]], vertex[t[2]], x);
+        }
+      }
+    }
+    at.stitch = stitch(at.mesh, boundary, polygons, cells, fill_holes);
+    at.grow.insert(at.stitch.grow.begin(), at.stitch.grow.end());
+    at.added = at.mesh.triangle_count() - before;
+    return at;
+  }
+
+ private:
+  // The stencil point of material x on a lattice edge (Alg. 2).
+  int stencil(Attempt& at, const OpenBoundary& boundary, const MarkedCells& cells,
+              std::unordered_map<std::uint64_t, int>& interior, std::uint64_t id, const Ijk& lower, int axis,
+              int na, int nb, MaterialId x) const {
+    const int u = (axis + 1) % 3, w = (axis + 2) % 3;
+    bool on_boundary = false;
+    for (int d = 0; d < 4; ++d) {
+      Ijk c = lower;
+      c[u] -= d & 1;
+      c[w] -= d >> 1;
+      if (!cells.contains(c)) on_boundary = true;
+    }
+    if (on_boundary) {
+      // S is kept beyond the boundary face: its crossing is the stencil point (stitched later).
+      const int v = boundary.vertex_on_edge(id, x);
+      if (v >= 0) return v;
+      for (int d = 0; d < 4; ++d) {
+        Ijk c = lower;
+        c[u] -= d & 1;
+        c[w] -= d >> 1;
+        if (!cells.contains(c)) at.grow.insert(c);
+      }
+    }
+    auto [it, inserted] = interior.try_emplace(id * 64 + x, -1);
+    if (!inserted) return it->second;
+    const RlsValue& fa = field_[kMeshLevel][na];
+    const RlsValue& fb = field_[kMeshLevel][nb];
+    const MaterialId other = liquid_or_air(fa.code) == x ? liquid_or_air(fb.code) : liquid_or_air(fa.code);
+    double t = -1.0;
+    if (other == kAir && !classify_edge(vox_, na, nb, axis).ridging) {
+      // x against air with one crossing of x: the crossing itself.
+      const auto& st = vox_.start[kMeshLevel][axis];
+      int count = 0;
+      for (int k = st[na]; k < st[na + 1]; ++k) {
+        const EdgeCrossing& e = vox_.crossings[kMeshLevel][axis][k];
+        if (e.material == x) {
+          ++count;
+          t = e.t;
+        }
+      }
+      if (count != 1) t = -1.0;
+    }
+    if (t < 0) {
+      // Eq. 16: the interface between the two nodes' materials, from their distances to their
+      // own surfaces; the same point for either material's pass.
+      const double sum = double(fa.d) + double(fb.d);
+      t = sum > 0 ? fa.d / sum : 0.5;
+    }
+    t = std::clamp(t, opt_.min_fraction, 1.0 - opt_.min_fraction);
+    const Vec3 pa = grid_.node_position(kMeshLevel, na), pb = grid_.node_position(kMeshLevel, nb);
+    it->second = at.mesh.add_vertex(pa + t * (pb - pa), x);
+    return it->second;
+  }
+
+  const Srg& grid_;
+  const Voxelization& vox_;
+  const MaterialField& field_;
+  const RemeshOptions& opt_;
+};
+
+}  // namespace
+
+RemeshStats remesh_cells(SurfaceMesh& mesh, const Srg& grid, const Voxelization& vox, const MaterialField& field,
+                         const std::vector<Ijk>& marked, const RemeshOptions& options) {
+  RemeshStats stats;
+  if (marked.empty()) return stats;
+  const Remesher remesher(grid, vox, field, options);
+  MarkedCells cells(grid.origin(), grid.spacing(kMeshLevel));
+  for (const Ijk& c : marked) {
+    if (remesher.remeshable(c)) cells.insert(c);
+  }
+  Attempt at;
+  for (int round = 0;; ++round) {
+    const bool last = round >= options.max_growth_rounds;
+    at = remesher.run(mesh, cells, last && options.fill_holes);
+    if ((at.stitch.unmatched == 0 && at.grow.empty()) || last) break;
+    int grown = 0;
+    for (const Ijk& c : at.grow) {
+      if (!cells.contains(c) && remesher.remeshable(c)) {
+        cells.insert(c);
+        ++grown;
+      }
+    }
+    if (grown == 0) {
+      // Nothing left to grow into: go straight to the last resort.
+      if (!options.fill_holes) break;
+      at = remesher.run(mesh, cells, true);
+      break;
+    }
+    ++stats.growth_rounds;
+  }
+  stats.cells = cells.size();
+  stats.holes_filled = at.stitch.holes_filled;
+  stats.triangles_removed = at.removed;
+  stats.triangles_added = at.added;
+  SurfaceMesh result = compacted(at.mesh);
+  const MeshReport report = validate(result);
+  if (!report.ok()) {
+    stats.reverted = true;
+    stats.failure = report.first_defect();
+    return stats;
+  }
+  mesh = std::move(result);
+  return stats;
+}
+
+}  // namespace meniscus::tracker

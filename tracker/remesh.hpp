@@ -1,0 +1,41 @@
+// Type-1 remeshing (paper §6.1, Alg. 1-2, Eq. 16): inside the marked 2h cells, S is replaced
+// by marching cubes surfaces of each material built from the node materials; stencil points
+// are S's crossings where they are valid and the interface position of Eq. 16 on ridging
+// edges, ditching edges and edges S does not cross once. The clipped S and the new surface
+// are stitched along the region boundary; a region whose stitch does not close grows.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "tracker/mesh_distance.hpp"
+#include "tracker/srg.hpp"
+#include "tracker/surface_mesh.hpp"
+#include "tracker/voxelize.hpp"
+
+namespace meniscus::tracker {
+
+struct RemeshOptions {
+  int max_growth_rounds = 6;  ///< times a region may grow because its stitch did not close
+  bool fill_holes = true;     ///< last resort: triangulate holes that still do not close
+  /// New stencil points stay at least this fraction of an edge away from its nodes, so no
+  /// triangle collapses onto a node.
+  double min_fraction = 0.02;
+};
+
+struct RemeshStats {
+  int cells = 0;            ///< 2h cells remeshed, after growth
+  int growth_rounds = 0;    ///< tries that grew the region
+  int holes_filled = 0;     ///< last-resort hole triangulations
+  int triangles_removed = 0;
+  int triangles_added = 0;
+  bool reverted = false;    ///< the result was not closed and manifold: S was left as it was
+  std::string failure;      ///< why, when reverted
+};
+
+/// Remeshes the level-1 cells `marked` (min-corner coordinates) of `grid`. `field` holds every
+/// level-1 node's material (after material estimation) and d_S.
+RemeshStats remesh_cells(SurfaceMesh& mesh, const Srg& grid, const Voxelization& vox, const MaterialField& field,
+                         const std::vector<Ijk>& marked, const RemeshOptions& options = {});
+
+}  // namespace meniscus::tracker

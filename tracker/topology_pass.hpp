@@ -1,0 +1,42 @@
+// One topology pass of the explicit surface (paper §5 and §6.1, Alg. 1 without RLS coupling):
+// voxelize S on an SRG refined around it, estimate the materials of invalid nodes (Eq. 11),
+// run the cell test with its flood fill, and remesh the marked regions (type-1).
+#pragma once
+
+#include <functional>
+#include <memory>
+
+#include "tracker/cell_test.hpp"
+#include "tracker/mesh_distance.hpp"
+#include "tracker/remesh.hpp"
+
+namespace meniscus::tracker {
+
+struct TopologyOptions {
+  double band = 6.0;     ///< refined band around S for voxelization and the flood fill, in h
+  RemeshOptions remesh;
+};
+
+struct TopologyStats {
+  double voxelize_seconds = 0, estimate_seconds = 0, cell_test_seconds = 0, remesh_seconds = 0;
+  int cells_tested = 0;    ///< 2h cells in the band
+  int complex_cells = 0;   ///< marked by ridging edges, before the flood fill
+  int regions = 0;
+  int invalid_nodes = 0;   ///< self- or intra-intersecting nodes (material estimated)
+  int ridging_edges = 0, ditching_edges = 0;
+  RemeshStats remesh;
+  double fraction_remeshed() const { return cells_tested ? double(remesh.cells) / cells_tested : 0.0; }
+};
+
+/// What a pass keeps for the next one's material estimation (G_old and its field).
+struct TopologyMemory {
+  std::unique_ptr<Srg> grid;
+  MaterialField field;
+};
+
+/// Runs one pass on S with finest spacing h (the mesh level is 2h). `back_trace` maps a node
+/// position to where its material was at the previous pass (identity if empty).
+TopologyStats resolve_topology(SurfaceMesh& mesh, double h, const TopologyOptions& options,
+                               const std::function<Vec3(const Vec3&)>& back_trace, TopologyMemory& memory);
+
+}  // namespace meniscus::tracker
