@@ -10,6 +10,9 @@ namespace meniscus::tracker {
 namespace {
 
 constexpr int kMeshLevel = 1;
+// Two copies of a contact interface that cross by less than this fraction of the edge (0.1 h)
+// are a contact, not a ridge (§5.3: sums close to 2h are not marked).
+constexpr float kContactTolerance = 0.05f;
 
 bool invalid(const NodeState& s) {
   return s.kind == NodeState::Kind::self_intersecting || s.kind == NodeState::Kind::intra_intersecting;
@@ -41,7 +44,7 @@ EdgeClass classify_edge(const Voxelization& vox, int node, int next, int axis) {
     if (cross[k].material == a && ta < 0) ta = cross[k].t;
     if (cross[k].material == b) tb = cross[k].t;
   }
-  if (ta < 0 || tb < 0 || ta > tb) {
+  if (ta < 0 || tb < 0 || ta > tb + kContactTolerance) {
     e.ridging = true;
   } else if (ta < tb) {
     e.ditching = true;
@@ -49,46 +52,96 @@ EdgeClass classify_edge(const Voxelization& vox, int node, int next, int axis) {
   return e;
 }
 
-CellTestResult cell_test(const Srg& grid, const Voxelization& vox) {
-  CellTestResult out;
-  auto node_at = [&](const Ijk& p) { return grid.find_node(kMeshLevel, p); };
-  auto cell_exists = [&](const Ijk& c) {
-    for (int a = 0; a < 3; ++a) {
-      if (c[a] < 0 || c[a] >= 2 * grid.cells()[a]) return false;
-    }
-    return grid.cell_level(grid.cell_index({c[0] / 2, c[1] / 2, c[2] / 2})) >= kMeshLevel;
-  };
-  // Classify each edge once: keyed by (lower node, axis).
-  std::map<std::pair<int, int>, EdgeClass> memo;
-  auto edge = [&](const Ijk& lower, int axis) -> EdgeClass {
-    const int a = node_at(lower);
+namespace {
+
+// Edge classes on demand, each edge classified once, and the flood fill over them.
+class EdgeTable {
+ public:
+  EdgeTable(const Srg& grid, const Voxelization& vox) : grid_(grid), vox_(vox) {}
+
+  EdgeClass edge(const Ijk& lower, int axis) {
+    const int a = grid_.find_node(kMeshLevel, lower);
     Ijk up = lower;
     ++up[axis];
-    const int b = node_at(up);
+    const int b = grid_.find_node(kMeshLevel, up);
     if (a < 0 || b < 0) return {};
-    auto [it, inserted] = memo.try_emplace({a, axis});
+    auto [it, inserted] = memo_.try_emplace({a, axis});
     if (inserted) {
-      it->second = classify_edge(vox, a, b, axis);
-      out.ridging_edges += it->second.ridging;
-      out.ditching_edges += it->second.ditching;
-      out.multi_crossed_edges += it->second.multi_crossed;
+      it->second = classify_edge(vox_, a, b, axis);
+      ridging += it->second.ridging;
+      ditching += it->second.ditching;
+      multi_crossed += it->second.multi_crossed;
     }
     return it->second;
-  };
-  // The four edges of a cell face (axis `a`, side s), and all twelve edges of a cell.
-  auto face_edges = [&](const Ijk& cell, int a, int s, auto&& f) {
+  }
+  // The four edges of a cell face (axis `a`, side s).
+  template <class F>
+  void face_edges(const Ijk& cell, int a, int s, F&& f) {
     const int u = (a + 1) % 3, w = (a + 2) % 3;
     for (int k = 0; k < 2; ++k) {
       Ijk p = cell;
       p[a] += s;
       p[w] += k;
-      f(p, u);
+      f(edge(p, u));
       p = cell;
       p[a] += s;
       p[u] += k;
-      f(p, w);
+      f(edge(p, w));
     }
-  };
+  }
+  bool cell_exists(const Ijk& c) const {
+    for (int a = 0; a < 3; ++a) {
+      if (c[a] < 0 || c[a] >= 2 * grid_.cells()[a]) return false;
+    }
+    return grid_.cell_level(grid_.cell_index({c[0] / 2, c[1] / 2, c[2] / 2})) >= kMeshLevel;
+  }
+  // Wherever a face between a marked and an unmarked cell has an invalid edge, the region
+  // goes beyond it. Returns how often a needed cell lay outside the refined band.
+  int flood(std::set<Ijk>& marked) {
+    int blocked = 0;
+    std::deque<Ijk> queue(marked.begin(), marked.end());
+    while (!queue.empty()) {
+      const Ijk cell = queue.front();
+      queue.pop_front();
+      for (int a = 0; a < 3; ++a) {
+        for (int s = 0; s < 2; ++s) {
+          Ijk nb = cell;
+          nb[a] += s ? 1 : -1;
+          if (marked.count(nb)) continue;
+          bool simple = true;
+          face_edges(cell, a, s, [&](const EdgeClass& e) { simple &= !e.ridging && !e.multi_crossed; });
+          if (simple) continue;
+          if (!cell_exists(nb)) {
+            ++blocked;
+            continue;
+          }
+          marked.insert(nb);
+          queue.push_back(nb);
+        }
+      }
+    }
+    return blocked;
+  }
+  int ridging = 0, ditching = 0, multi_crossed = 0;
+
+ private:
+  const Srg& grid_;
+  const Voxelization& vox_;
+  std::map<std::pair<int, int>, EdgeClass> memo_;
+};
+
+}  // namespace
+
+std::vector<Ijk> grow_to_simple_faces(const Srg& grid, const Voxelization& vox, const std::vector<Ijk>& cells) {
+  EdgeTable table(grid, vox);
+  std::set<Ijk> marked(cells.begin(), cells.end());
+  table.flood(marked);
+  return {marked.begin(), marked.end()};
+}
+
+CellTestResult cell_test(const Srg& grid, const Voxelization& vox) {
+  CellTestResult out;
+  EdgeTable table(grid, vox);
   std::set<Ijk> marked;
   for (int c = 0; c < grid.cell_count(); ++c) {
     if (grid.cell_level(c) < kMeshLevel) continue;
@@ -98,40 +151,16 @@ CellTestResult cell_test(const Srg& grid, const Voxelization& vox) {
       ++out.cells_tested;
       bool complex = false;
       for (int a = 0; a < 3 && !complex; ++a) {
-        face_edges(cell, a, 0, [&](const Ijk& p, int axis) { complex |= edge(p, axis).ridging; });
-        face_edges(cell, a, 1, [&](const Ijk& p, int axis) { complex |= edge(p, axis).ridging; });
+        for (int s = 0; s < 2; ++s) table.face_edges(cell, a, s, [&](const EdgeClass& e) { complex |= e.ridging; });
       }
       if (complex) marked.insert(cell);
     }
   }
   out.complex_cells.assign(marked.begin(), marked.end());
-
-  // Flood fill: wherever a face between a marked and an unmarked cell has an invalid edge,
-  // the region must go beyond it.
-  std::deque<Ijk> queue(marked.begin(), marked.end());
-  while (!queue.empty()) {
-    const Ijk cell = queue.front();
-    queue.pop_front();
-    for (int a = 0; a < 3; ++a) {
-      for (int s = 0; s < 2; ++s) {
-        Ijk nb = cell;
-        nb[a] += s ? 1 : -1;
-        if (marked.count(nb)) continue;
-        bool simple = true;
-        face_edges(cell, a, s, [&](const Ijk& p, int axis) {
-          const EdgeClass e = edge(p, axis);
-          simple &= !e.ridging && !e.multi_crossed;
-        });
-        if (simple) continue;
-        if (!cell_exists(nb)) {
-          ++out.blocked_by_band;
-          continue;
-        }
-        marked.insert(nb);
-        queue.push_back(nb);
-      }
-    }
-  }
+  out.blocked_by_band = table.flood(marked);
+  out.ridging_edges = table.ridging;
+  out.ditching_edges = table.ditching;
+  out.multi_crossed_edges = table.multi_crossed;
   // Regions: 6-connected components, found in sorted order.
   std::set<Ijk> left = marked;
   while (!left.empty()) {

@@ -33,4 +33,8 @@ struct CellTestResult {
 
 CellTestResult cell_test(const Srg& grid, const Voxelization& vox);
 
+/// The flood fill alone: grows a set of level-1 cells until every face between a marked and an
+/// unmarked cell is topologically simple (or the band ends). Sorted.
+std::vector<Ijk> grow_to_simple_faces(const Srg& grid, const Voxelization& vox, const std::vector<Ijk>& cells);
+
 }  // namespace meniscus::tracker

@@ -105,6 +105,12 @@ int contour_cube(const std::array<int, 8>& codes, int x, std::array<CubeLoop, 6>
 
 void triangulate_loop(const CubeLoop& loop, const std::array<std::int64_t, 12>& key_of_edge,
                       std::vector<std::array<std::int8_t, 3>>& triangles) {
+  if (loop.size > 4) {
+    for (int i = 0; i < loop.size; ++i) {
+      triangles.push_back({loop.edges[i], loop.edges[(i + 1) % loop.size], static_cast<std::int8_t>(kLoopCentre)});
+    }
+    return;
+  }
   int start = 0;
   for (int i = 1; i < loop.size; ++i) {
     if (key_of_edge[loop.edges[i]] < key_of_edge[loop.edges[start]]) start = i;
@@ -113,6 +119,12 @@ void triangulate_loop(const CubeLoop& loop, const std::array<std::int64_t, 12>& 
     triangles.push_back({loop.edges[start], loop.edges[(start + i) % loop.size],
                          loop.edges[(start + i + 1) % loop.size]});
   }
+}
+
+std::vector<int> edges_by_key(const CubeLoop& loop, const std::array<std::int64_t, 12>& key_of_edge) {
+  std::vector<int> e(loop.edges.begin(), loop.edges.begin() + loop.size);
+  std::sort(e.begin(), e.end(), [&](int a, int b) { return key_of_edge[a] < key_of_edge[b]; });
+  return e;
 }
 
 }  // namespace meniscus::tracker

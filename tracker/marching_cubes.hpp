@@ -31,9 +31,19 @@ struct CubeLoop {
 /// or region codes); `x` is inside at corners whose code equals x. Returns the loop count.
 int contour_cube(const std::array<int, 8>& codes, int x, std::array<CubeLoop, 6>& loops);
 
-/// Triangulates a loop as a fan from its vertex with the smallest `key` (a global vertex id),
-/// so that the two passes over a shared interface produce the same triangles reversed.
+/// Index that triangulate_loop uses for a loop's centre: the mean of its vertices, summed in
+/// ascending key order so that every pass over the same loop puts it at the same point.
+constexpr int kLoopCentre = 12;
+
+/// Triangulates a loop so that the two passes over a shared interface produce the same
+/// triangles reversed: three or four vertices as a fan from the vertex with the smallest `key`
+/// (a global vertex id); longer loops as a fan around their centre (kLoopCentre), because a
+/// fan from one vertex can put a diagonal into a cube face, where the neighbouring cell's loop
+/// can put the same diagonal, and the surfaces would share an edge three or four times.
 void triangulate_loop(const CubeLoop& loop, const std::array<std::int64_t, 12>& key_of_edge,
                       std::vector<std::array<std::int8_t, 3>>& triangles);
+
+/// The loop's edges in ascending key order (the summation order of its centre).
+std::vector<int> edges_by_key(const CubeLoop& loop, const std::array<std::int64_t, 12>& key_of_edge);
 
 }  // namespace meniscus::tracker

@@ -38,9 +38,10 @@ class MarkedCells {
   double plane(int axis, int index) const { return origin_[axis] + spacing_ * index; }
   /// Lattice coordinate of x along an axis in cell units (floor gives the cell).
   double coordinate(int axis, double x) const { return (x - origin_[axis]) / spacing_; }
-  /// Id of the lattice edge from node `lower` to its +axis neighbour (coordinates below 2^20).
+  /// Id of the lattice edge from node `lower` to its +axis neighbour: 56 bits (coordinates
+  /// below 2^18 - 1), so that id * 64 + material still fits.
   static std::uint64_t edge_id(const Ijk& lower, int axis) {
-    return (((std::uint64_t(lower[2] + 1) << 40) | (std::uint64_t(lower[1] + 1) << 20) | std::uint64_t(lower[0] + 1))
+    return (((std::uint64_t(lower[2] + 1) << 36) | (std::uint64_t(lower[1] + 1) << 18) | std::uint64_t(lower[0] + 1))
             << 2) | std::uint64_t(axis);
   }
   Ijk cell_of(const Vec3& x) const {

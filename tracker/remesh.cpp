@@ -120,7 +120,14 @@ class Remesher {
           // materials over one interface make the same triangles, reversed.
           fan.clear();
           triangulate_loop(loop, key, fan);
-          for (const auto& t : fan) at.mesh.add_triangle(vertex[t[0]], vertex[t[1]], vertex[t[2]], x);
+          int centre = -1;
+          if (loop.size > 4) {
+            Vec3 sum = Vec3::Zero();
+            for (int e : edges_by_key(loop, key)) sum += at.mesh.positions()[vertex[e]];
+            centre = at.mesh.add_vertex(sum / loop.size, x);
+          }
+          auto corner = [&](int e) { return e == kLoopCentre ? centre : vertex[e]; };
+          for (const auto& t : fan) at.mesh.add_triangle(corner(t[0]), corner(t[1]), corner(t[2]), x);
         }
       }
     }
@@ -207,8 +214,13 @@ RemeshStats remesh_cells(SurfaceMesh& mesh, const Srg& grid, const Voxelization&
     const bool last = round >= options.max_growth_rounds;
     at = remesher.run(mesh, cells, last && options.fill_holes);
     if ((at.stitch.unmatched == 0 && at.grow.empty()) || last) break;
-    int grown = 0;
+    // Grow, then flood again: the new cells' other faces must be simple too.
+    std::vector<Ijk> wanted = cells.sorted();
     for (const Ijk& c : at.grow) {
+      if (!cells.contains(c) && remesher.remeshable(c)) wanted.push_back(c);
+    }
+    int grown = 0;
+    for (const Ijk& c : grow_to_simple_faces(grid, vox, wanted)) {
       if (!cells.contains(c) && remesher.remeshable(c)) {
         cells.insert(c);
         ++grown;

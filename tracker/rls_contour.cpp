@@ -65,7 +65,15 @@ std::vector<RegionMesh> contour_regions(const RegionalLevelSet& rls) {
             for (int l = 0; l < count; ++l) {
               tris.clear();
               triangulate_loop(loops[l], key, tris);
-              for (const auto& t : tris) mesh.triangles.push_back({vertex(t[0]), vertex(t[1]), vertex(t[2])});
+              int centre = -1;
+              if (loops[l].size > 4) {
+                Vec3 sum = Vec3::Zero();
+                for (int e : edges_by_key(loops[l], key)) sum += mesh.positions[vertex(e)];
+                centre = static_cast<int>(mesh.positions.size());
+                mesh.positions.push_back(sum / loops[l].size);
+              }
+              auto corner = [&](int e) { return e == kLoopCentre ? centre : vertex(e); };
+              for (const auto& t : tris) mesh.triangles.push_back({corner(t[0]), corner(t[1]), corner(t[2])});
             }
           }
         }

@@ -140,9 +140,6 @@ TEST(Remesh, OverlappingSpheresOfTwoMaterialsShareAContactInterface) {
   const Overlap after = overlap(s, kH, kH / 10);
   EXPECT_LT(after.volume, 1e-3 * sphere_volume(r)) << after.nodes << " nodes inside both";
   EXPECT_EQ(after.deep, 0);
-  std::printf("overlap nodes before %d (deep %d), after %d; coincident %d; cells %d, growth %d, holes %d\n",
-              before.nodes, before.deep, after.nodes, coincident_vertices(s, kFirstLiquid, kFirstLiquid + 1),
-              st.remesh.cells, st.remesh.growth_rounds, st.remesh.holes_filled);
   EXPECT_GT(coincident_vertices(s, kFirstLiquid, kFirstLiquid + 1), 20) << "no shared contact interface";
 }
 

@@ -1,0 +1,99 @@
+// Property test of the topology pass (§5, §6.1) with the quality pass (§7): seeded random
+// sphere packings of up to five materials stirred by curl noise. After every pass every
+// material's mesh is closed and manifold, nothing is NaN, and no material's surface lies
+// inside another material deeper than h/10.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "tracker/fluid/analytic_fields.hpp"
+#include "tracker/mesh_validate.hpp"
+#include "tracker/primitive_meshes.hpp"
+#include "tracker/surface_tracker.hpp"
+#include "tracker/triangle_grid.hpp"
+#include "tracker/voxelize.hpp"
+
+namespace meniscus::tracker {
+namespace {
+
+constexpr double kH = 1.0 / 32;
+
+Aabb unit_box() {
+  Aabb b;
+  b.extend(Vec3::Zero());
+  b.extend(Vec3::Ones());
+  return b;
+}
+
+SurfaceMesh packing(std::uint64_t seed, int materials) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> u(0, 1);
+  std::vector<std::pair<Vec3, double>> placed;
+  SurfaceMesh s;
+  for (int tries = 0; tries < 200 && placed.size() < 6; ++tries) {
+    const double r = 0.08 + 0.07 * u(rng);
+    const Vec3 c(0.2 + 0.6 * u(rng), 0.2 + 0.6 * u(rng), 0.2 + 0.6 * u(rng));
+    bool free = true;
+    for (const auto& [pc, pr] : placed) free &= (pc - c).norm() > pr + r + 2 * kH;
+    if (!free) continue;
+    placed.emplace_back(c, r);
+    s.append(make_icosphere(c, r, kH, kFirstLiquid + static_cast<int>(placed.size() - 1) % materials));
+  }
+  return s;
+}
+
+// Nodes at spacing h/2 near S that are inside two materials and farther than h/10 from
+// every surface.
+int deep_overlaps(const SurfaceMesh& s) {
+  Srg g(unit_box(), kH / 2);
+  std::vector<std::uint8_t> levels = mesh_band_levels(s, g, 2.0, {});
+  for (auto& l : levels) l = l ? Srg::kFinest : 0;
+  g.refine(levels);
+  const Voxelization vox = voxelize(s, g);
+  std::vector<std::array<int, 3>> tris;
+  for (const Triangle& t : s.triangles()) tris.push_back(t.v);
+  const TriangleGrid bins(s.positions(), tris, kH);
+  int deep = 0;
+  for (int i = 0; i < g.node_count(Srg::kFinest); ++i) {
+    if (vox.states[Srg::kFinest][i].kind != NodeState::Kind::intra_intersecting) continue;
+    deep += bins.distance(g.node_position(Srg::kFinest, i), kH / 10) >= kH / 10;
+  }
+  return deep;
+}
+
+class TopologyProperty : public ::testing::TestWithParam<int> {};
+
+TEST_P(TopologyProperty, InvariantsHoldAfterEveryPass) {
+  const int seed = GetParam();
+  const int materials = 2 + seed % 4;  // 2..5
+  TrackerOptions opt;
+  opt.quality.h = kH;
+  SurfaceTracker tracker(packing(seed, materials), std::nullopt, opt);
+  fluid::CurlNoiseOptions noise;
+  noise.seed = seed;
+  noise.amplitude = 0.3;
+  const fluid::CurlNoiseField u(unit_box(), noise);
+  double t = 0;
+  const double dt = 0.02;  // about h/3 per step at the typical speed
+  int remeshed = 0;
+  for (int pass = 0; pass < 50; ++pass) {
+    for (int s = 0; s < 2; ++s, t += dt) tracker.advance(u, t, dt);
+    const TopologyStats st = tracker.resolve_topology(&u, t);
+    remeshed += st.remesh.cells;
+    const std::string when = "seed " + std::to_string(seed) + ", pass " + std::to_string(pass);
+    EXPECT_FALSE(st.remesh.reverted) << when << ": " << st.remesh.failure;
+    tracker.improve_and_convert();
+    const MeshReport r = validate(tracker.mesh());
+    ASSERT_TRUE(r.ok()) << when << ": " << r.first_defect();
+    for (const Vec3& p : tracker.mesh().positions()) ASSERT_TRUE(p.allFinite()) << when;
+    ASSERT_EQ(deep_overlaps(tracker.mesh()), 0) << when;
+  }
+  EXPECT_GT(remeshed, 0) << "the flow never made a topology event";
+}
+
+// Four seeds of 50 passes: 200 topology passes in all.
+INSTANTIATE_TEST_SUITE_P(Seeds, TopologyProperty, ::testing::Values(1, 2, 3, 4));
+
+}  // namespace
+}  // namespace meniscus::tracker
