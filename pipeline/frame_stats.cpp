@@ -24,6 +24,11 @@ std::string FrameStats::to_json_line() const {
     for (const auto& [key, v] : quality) q[key] = v;
     j["quality"] = q;
   }
+  if (!topology.empty()) {
+    nlohmann::ordered_json q = nlohmann::ordered_json::object();
+    for (const auto& [key, v] : topology) q[key] = v;
+    j["topology"] = q;
+  }
   if (!fluid.empty()) {
     nlohmann::ordered_json f = nlohmann::ordered_json::object();
     for (const auto& [key, v] : fluid) f[key] = v;

@@ -25,6 +25,7 @@ struct FrameStats {
   std::vector<std::pair<std::string, double>> seconds;  ///< stage name -> seconds, in stage order
   std::vector<std::pair<std::string, double>> fluid;    ///< fluid solver figures of the frame's substeps
   std::vector<std::pair<std::string, double>> quality;  ///< mesh quality operations that led to this frame
+  std::vector<std::pair<std::string, double>> topology; ///< the topology pass that led to this frame
 
   std::string to_json_line() const;
 };

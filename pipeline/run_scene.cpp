@@ -53,7 +53,9 @@ RunResult run_scene(const SceneDesc& scene, const RunOptions& opt) {
   for (const auto& w : init.warnings) progress.message("warning: " + w);
   if (opt.check) check_mesh(init.liquids, "building the bodies");
 
-  tracker::SurfaceTracker tracker(std::move(init.liquids), std::move(init.rls), scene.tracker.options);
+  tracker::TrackerOptions tracker_options = scene.tracker.options;
+  tracker_options.check = opt.check;  // also after passes that run between frames
+  tracker::SurfaceTracker tracker(std::move(init.liquids), std::move(init.rls), tracker_options);
   VelocitySource velocity(scene, init.solids);
   std::optional<render::Preview> preview;
   if (scene.output.preview) preview.emplace(scene.output.preview_options);
@@ -61,6 +63,7 @@ RunResult run_scene(const SceneDesc& scene, const RunOptions& opt) {
 
   double t = 0.0;
   FrameAdvance advance;
+  std::vector<std::pair<std::string, double>> topology;
   const double frame_dt = 1.0 / scene.time.fps;
   for (int frame = 0; frame <= last_frame; ++frame) {
     if (frame >= opt.first_frame) {
@@ -82,6 +85,7 @@ RunResult run_scene(const SceneDesc& scene, const RunOptions& opt) {
         st.quality = {{"splits", q.splits}, {"collapses", q.collapses}, {"flips", q.flips},
                       {"smoothed", q.smoothed}, {"pinches", q.pinches}, {"rejected", q.rejected}};
       }
+      st.topology = topology;
       watch.lap();
       const bool draws = preview || scene.output.render ||
                          (scene.output.turntable_frames > 0 && frame == scene.output.turntable_frame);
@@ -137,6 +141,19 @@ RunResult run_scene(const SceneDesc& scene, const RunOptions& opt) {
     advance = velocity.advance_frame(tracker, t, frame_dt);
     t = (frame + 1) * frame_dt;
     tracker::Stopwatch watch;
+    if (scene.tracker.options.topology) {
+      const tracker::TopologyStats ts = tracker.resolve_topology(&velocity.field(), t);
+      advance.seconds.emplace_back("topology", watch.lap());
+      const tracker::RemeshStats& rm = ts.remesh;
+      topology = {{"voxelize_seconds", ts.voxelize_seconds}, {"estimate_seconds", ts.estimate_seconds},
+                  {"cell_test_seconds", ts.cell_test_seconds}, {"remesh_seconds", ts.remesh_seconds},
+                  {"cells_tested", ts.cells_tested}, {"complex_cells", ts.complex_cells},
+                  {"regions", ts.regions}, {"invalid_nodes", ts.invalid_nodes},
+                  {"cells_remeshed", rm.cells}, {"fraction_remeshed", ts.fraction_remeshed()},
+                  {"growth_rounds", rm.growth_rounds}, {"holes_filled", rm.holes_filled},
+                  {"reverted", rm.reverted ? 1.0 : 0.0}};
+      if (opt.check) check_mesh(tracker.mesh(), "the topology pass to frame " + std::to_string(frame + 1));
+    }
     tracker.improve_and_convert();
     advance.seconds.emplace_back("improve", watch.lap());
     if (opt.check) check_mesh(tracker.mesh(), "advection to frame " + std::to_string(frame + 1));

@@ -331,6 +331,16 @@ void parse_tracker(ObjectReader& top, SceneDesc& scene) {
     q.passes = qr.integer("passes", q.passes, 0, 100);
     qr.finish();
   }
+  ObjectReader tr = r.object("topology");
+  if (tr.valid()) {
+    t.options.topology = tr.boolean("enabled", true);
+    t.options.topology_substeps = tr.integer("every_substeps", 0, 0, 1000000);
+    auto& to = t.options.topology_options;
+    to.band = tr.number("band", to.band, {2.0, 32.0, false});
+    to.remesh.max_growth_rounds = tr.integer("max_growth", to.remesh.max_growth_rounds, 0, 1000);
+    to.remesh.fill_holes = tr.boolean("fill_holes", to.remesh.fill_holes);
+    tr.finish();
+  }
   r.finish();
 }
 

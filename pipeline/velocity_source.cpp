@@ -101,6 +101,10 @@ VelocitySource::VelocitySource(const SceneDesc& scene, const std::vector<SolidMe
 
 VelocitySource::~VelocitySource() = default;
 
+const tracker::VelocityField& VelocitySource::field() const {
+  return solver_ ? static_cast<const tracker::VelocityField&>(solver_->velocity()) : *field_;
+}
+
 FrameAdvance VelocitySource::advance_frame(tracker::SurfaceTracker& tracker, double t, double dt_frame) {
   FrameAdvance fa;
   if (!solver_) {

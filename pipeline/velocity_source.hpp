@@ -34,6 +34,8 @@ class VelocitySource {
   ~VelocitySource();
   /// Moves the tracker from t to t + dt_frame.
   FrameAdvance advance_frame(tracker::SurfaceTracker& tracker, double t, double dt_frame);
+  /// The velocity now: the analytic field, or the solver's latest (for back-tracing).
+  const tracker::VelocityField& field() const;
 
  private:
   const SceneDesc& scene_;
