@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <deque>
 #include <map>
+#include <numeric>
 #include <set>
 
 namespace meniscus::tracker {
@@ -132,6 +133,67 @@ class EdgeTable {
 
 }  // namespace
 
+std::vector<Ijk> thin_neck_cells(const SurfaceMesh& mesh, const Srg& grid, const Voxelization& vox) {
+  const auto& tris = mesh.triangles();
+  const auto& pos = mesh.positions();
+  // Connected components (through shared vertices) and their boxes in cell units.
+  std::vector<int> parent(mesh.vertex_count());
+  std::iota(parent.begin(), parent.end(), 0);
+  auto root = [&](int v) {
+    while (parent[v] != v) v = parent[v] = parent[parent[v]];
+    return v;
+  };
+  for (const Triangle& t : tris) {
+    parent[root(t.v[0])] = root(t.v[1]);
+    parent[root(t.v[1])] = root(t.v[2]);
+  }
+  const double s = grid.spacing(kMeshLevel);
+  auto cell_of = [&](const Vec3& p) {
+    const Vec3 q = (p - grid.origin()) / s;
+    return Ijk{static_cast<int>(std::floor(q[0])), static_cast<int>(std::floor(q[1])), static_cast<int>(std::floor(q[2]))};
+  };
+  std::map<int, std::pair<Ijk, Ijk>> box;  // component root -> cell range
+  for (int v = 0; v < mesh.vertex_count(); ++v) {
+    const Ijk c = cell_of(pos[v]);
+    auto [it, inserted] = box.try_emplace(root(v), c, c);
+    for (int a = 0; a < 3; ++a) {
+      it->second.first[a] = std::min(it->second.first[a], c[a]);
+      it->second.second[a] = std::max(it->second.second[a], c[a]);
+    }
+  }
+  std::set<std::pair<Ijk, MaterialId>> candidates;
+  for (const Triangle& t : tris) {
+    const Ijk c = cell_of((pos[t.v[0]] + pos[t.v[1]] + pos[t.v[2]]) / 3.0);
+    const auto& [lo, hi] = box.at(root(t.v[0]));
+    bool reaches_out = false;
+    for (int a = 0; a < 3; ++a) reaches_out |= lo[a] < c[a] - 1 || hi[a] > c[a] + 1;
+    if (reaches_out) candidates.insert({c, t.material});
+  }
+  std::vector<Ijk> out;
+  for (const auto& [c, m] : candidates) {
+    bool thin = true;
+    for (int k = 0; k < 8 && thin; ++k) {
+      const int n = grid.find_node(kMeshLevel, {c[0] + (k & 1), c[1] + (k >> 1 & 1), c[2] + (k >> 2 & 1)});
+      if (n < 0) {
+        thin = false;
+        break;
+      }
+      const NodeState& st = vox.states[kMeshLevel][n];
+      thin = st.kind == NodeState::Kind::empty || (st.kind == NodeState::Kind::inside && st.material != m);
+      // The cell's twelve edges, as the three leaving each of the corners they start from.
+      for (int a = 0; a < 3 && thin; ++a) {
+        if (k >> a & 1) continue;
+        const auto& start = vox.start[kMeshLevel][a];
+        for (int q = start[n]; q < start[n + 1]; ++q) thin &= vox.crossings[kMeshLevel][a][q].material != m;
+      }
+    }
+    if (thin) out.push_back(c);
+  }
+  std::sort(out.begin(), out.end());
+  out.erase(std::unique(out.begin(), out.end()), out.end());
+  return out;
+}
+
 std::vector<Ijk> grow_to_simple_faces(const Srg& grid, const Voxelization& vox, const std::vector<Ijk>& cells) {
   EdgeTable table(grid, vox);
   std::set<Ijk> marked(cells.begin(), cells.end());
@@ -139,10 +201,13 @@ std::vector<Ijk> grow_to_simple_faces(const Srg& grid, const Voxelization& vox, 
   return {marked.begin(), marked.end()};
 }
 
-CellTestResult cell_test(const Srg& grid, const Voxelization& vox) {
+CellTestResult cell_test(const Srg& grid, const Voxelization& vox, const std::vector<Ijk>& also_marked) {
   CellTestResult out;
   EdgeTable table(grid, vox);
   std::set<Ijk> marked;
+  for (const Ijk& c : also_marked) {
+    if (table.cell_exists(c)) marked.insert(c);
+  }
   for (int c = 0; c < grid.cell_count(); ++c) {
     if (grid.cell_level(c) < kMeshLevel) continue;
     const Ijk bc = grid.cell_coord(c);

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "tracker/srg.hpp"
+#include "tracker/surface_mesh.hpp"
 #include "tracker/voxelize.hpp"
 
 namespace meniscus::tracker {
@@ -31,7 +32,15 @@ struct CellTestResult {
   int cells_tested = 0;
 };
 
-CellTestResult cell_test(const Srg& grid, const Voxelization& vox);
+/// Marks the cells incident to ridging edges, and the cells of `also_marked`, then floods.
+CellTestResult cell_test(const Srg& grid, const Voxelization& vox, const std::vector<Ijk>& also_marked = {});
+
+/// Cells that a material's surface passes through as a sub-cell neck: the cell holds triangles
+/// of a component that reaches beyond the cell's neighbours, yet none of its nodes is inside
+/// that material and none of its edges is crossed by it. Voxelization cannot see such a
+/// feature, so without marking it a neck stretched thinner than 2h would never pinch off
+/// (our addition to §5.3; closed droplets smaller than a cell are left alone).
+std::vector<Ijk> thin_neck_cells(const SurfaceMesh& mesh, const Srg& grid, const Voxelization& vox);
 
 /// The flood fill alone: grows a set of level-1 cells until every face between a marked and an
 /// unmarked cell is topologically simple (or the band ends). Sorted.

@@ -1,6 +1,8 @@
 // Alg. 1's detection and type-1 operation stages in order, each timed.
 #include "tracker/topology_pass.hpp"
 
+#include <cmath>
+
 #include "tracker/material_estimate.hpp"
 #include "tracker/stopwatch.hpp"
 #include "tracker/voxelize.hpp"
@@ -16,6 +18,8 @@ TopologyStats resolve_topology(SurfaceMesh& mesh, double h, const TopologyOption
   const double pad = (options.band + 8.0) * h;
   domain.min -= Vec3::Constant(pad);
   domain.max += Vec3::Constant(pad);
+  // The lattice stays where it was from pass to pass: its origin on a multiple of 4h.
+  for (int a = 0; a < 3; ++a) domain.min[a] = 4 * h * std::floor(domain.min[a] / (4 * h));
   auto grid = std::make_unique<Srg>(domain, h);
   grid->refine(mesh_band_levels(mesh, *grid, options.band, {}));
   const Voxelization vox = voxelize(mesh, *grid);
@@ -30,7 +34,9 @@ TopologyStats resolve_topology(SurfaceMesh& mesh, double h, const TopologyOption
   }
   stats.estimate_seconds = clock.lap();
 
-  const CellTestResult test = cell_test(*grid, vox);
+  const std::vector<Ijk> necks = options.split_thin_necks ? thin_neck_cells(mesh, *grid, vox) : std::vector<Ijk>{};
+  stats.thin_necks = static_cast<int>(necks.size());
+  const CellTestResult test = cell_test(*grid, vox, necks);
   stats.cells_tested = test.cells_tested;
   stats.complex_cells = static_cast<int>(test.complex_cells.size());
   stats.regions = static_cast<int>(test.regions.size());

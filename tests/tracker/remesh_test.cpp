@@ -9,6 +9,7 @@
 #include "tracker/clip_mesh.hpp"
 #include "tracker/mesh_validate.hpp"
 #include "tracker/primitive_meshes.hpp"
+#include "tracker/surface_tracker.hpp"
 #include "tracker/topology_pass.hpp"
 #include "tracker/triangle_grid.hpp"
 #include "tracker/voxelize.hpp"
@@ -176,6 +177,60 @@ TEST(Remesh, ThreeMaterialsAtATripleJunctionStayClosed) {
   ASSERT_EQ(rep.materials.size(), 3u);
   for (const MaterialReport& m : rep.materials) EXPECT_NEAR(m.volume, sphere_volume(r), 0.1 * sphere_volume(r));
   EXPECT_EQ(overlap(s, kH, kH / 10).deep, 0);
+}
+
+// Extensional flow about a vertical axis: stretches along y, thins towards the axis.
+class StretchField final : public VelocityField {
+ public:
+  explicit StretchField(const Vec3& c) : c_(c) {}
+  Vec3 at(const Vec3& x, double) const override {
+    const Vec3 d = x - c_;
+    return {-0.5 * d.x(), d.y(), -0.5 * d.z()};
+  }
+
+ private:
+  Vec3 c_;
+};
+
+TEST(Remesh, DumbbellNeckStretchedThinnerThan2hSplits) {
+  // Two bulbs joined by a neck of radius 1.4 h whose axis runs between lattice lines.
+  const Vec3 c(0.5 + kH, 0.5, 0.5 + kH);
+  const double R = 0.1, L = 0.12, neck = 1.4 * kH;
+  std::vector<std::array<double, 2>> profile;
+  const int n = 160;
+  for (int i = 0; i <= n; ++i) {
+    const double y = -L - R + (2 * (L + R)) * i / n;
+    double r = 0;
+    for (double yc : {-L, L}) r = std::max(r, std::sqrt(std::max(0.0, R * R - (y - yc) * (y - yc))));
+    if (std::abs(y) < L) r = std::max(r, neck);
+    profile.push_back({(i == 0 || i == n) ? 0.0 : r, y});
+  }
+  SurfaceMesh s = make_lathe(c, profile, 96, kFirstLiquid);
+  expect_valid(s, "the dumbbell");
+  ASSERT_EQ(validate(s).materials[0].component_volumes.size(), 1u);
+  TrackerOptions opt;
+  opt.quality.h = kH;
+  SurfaceTracker tracker(std::move(s), std::nullopt, opt);
+  const StretchField u(c);
+  double t = 0;
+  int split_at = -1;
+  for (int pass = 0; pass < 25 && split_at < 0; ++pass) {
+    for (int k = 0; k < 2; ++k, t += 0.02) tracker.advance(u, t, 0.02);
+    const TopologyStats st = tracker.resolve_topology(&u, t);
+    EXPECT_FALSE(st.remesh.reverted) << st.remesh.failure;
+    tracker.improve_and_convert();
+    expect_valid(tracker.mesh(), "pass " + std::to_string(pass));
+    if (validate(tracker.mesh()).materials[0].component_volumes.size() == 2) split_at = pass;
+  }
+  ASSERT_GE(split_at, 0) << "the neck never pinched off";
+  // It pinched once the neck's diameter fell to about 2h (radius 1.4 h e^(-t/2)), not before.
+  const double radius = neck * std::exp(-0.5 * t);
+  EXPECT_LT(radius, 1.1 * kH);
+  EXPECT_GT(radius, 0.6 * kH);
+  const MeshReport rep = validate(tracker.mesh());
+  const auto& parts = rep.materials[0].component_volumes;
+  EXPECT_NEAR(parts[0], parts[1], 0.05 * parts[0]);
+  EXPECT_GT(parts[0], 0.9 * sphere_volume(R));
 }
 
 }  // namespace
