@@ -14,7 +14,8 @@ double box_sdf(const Vec3& x, const Vec3& lo, const Vec3& hi) {
   return q.cwiseMax(0.0).norm() + std::min(q.maxCoeff(), 0.0);
 }
 
-// Cavity of two spheres on a vertical axis joined by a neck cylinder between their centres.
+// Cavity of two spheres on a vertical axis joined by a neck cylinder between their centres
+// (also the dumbbell body).
 double double_bulb_cavity(const BodyDesc& b, const Vec3& x) {
   const Vec3 lo = b.center - Vec3(0, 0.5 * b.height, 0), hi = b.center + Vec3(0, 0.5 * b.height, 0);
   const double rr = std::hypot(x.x() - b.center.x(), x.z() - b.center.z());
@@ -74,6 +75,8 @@ std::function<double(const Vec3&)> body_sdf(const BodyDesc& b, const Aabb& domai
         const double c = double_bulb_cavity(b, x);
         return std::max(-c, c - b.wall);
       };
+    case BodyShape::dumbbell:
+      return [b](const Vec3& x) { return double_bulb_cavity(b, x); };
     case BodyShape::mesh:
       break;
   }

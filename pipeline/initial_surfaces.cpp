@@ -167,6 +167,19 @@ InitialSurfaces build_initial_surfaces(const SceneDesc& scene) {
         b.inside = [](const Vec3&) { return false; };  // a container: it never carves
         break;
       }
+      case BodyShape::dumbbell: {
+        const double ylo = d.center.y() - 0.5 * d.height - d.radius, yhi = d.center.y() + 0.5 * d.height + d.radius;
+        const int steps = std::max(16, static_cast<int>(std::ceil((yhi - ylo) / (0.5 * edge))));
+        std::vector<std::array<double, 2>> profile;
+        for (int s = 0; s <= steps; ++s) {
+          const double y = ylo + (yhi - ylo) * s / steps;
+          profile.push_back({s == 0 || s == steps ? 0.0 : std::max(0.0, double_bulb_radius(d, y, 0.0)), y - d.center.y()});
+        }
+        const int segments = std::clamp(static_cast<int>(std::ceil(2 * 3.14159265358979 * d.radius / edge)), 12, 1024);
+        b.mesh = tracker::make_lathe(d.center, profile, segments, mat.id);
+        b.inside = [sdf = body_sdf(d, dom)](const Vec3& p) { return sdf(p) < 0; };
+        break;
+      }
       case BodyShape::mesh: {
         auto mesh = load_body_mesh(d, mat, dom, diag);
         if (!mesh) continue;

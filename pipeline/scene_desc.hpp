@@ -38,7 +38,7 @@ struct MaterialDesc {
   int priority = 0;
 };
 
-enum class BodyShape { sphere, box, layer, mesh, slotted_sphere, cylinder, glass, double_bulb };
+enum class BodyShape { sphere, box, layer, mesh, slotted_sphere, cylinder, glass, double_bulb, dumbbell };
 enum class Representation { mesh, rls };
 
 struct BodyDesc {
@@ -51,7 +51,7 @@ struct BodyDesc {
   double slot_width = 0.0;     ///< slotted_sphere: slot across x, centred on the centre
   double slot_depth = 0.0;     ///< slotted_sphere: from the bottom (lowest y) upwards
   double wall = 0.0, base = 0.0;  ///< glass: wall and bottom thickness; double_bulb: wall
-  double neck = 0.0;  ///< double_bulb: radius of the passage between the bulbs' cavities
+  double neck = 0.0;  ///< double_bulb: radius of the passage between the bulbs' cavities; dumbbell: of its neck
   Vec3 min = Vec3::Zero(), max = Vec3::Zero();  ///< box
   /// layer: fill of the domain below this y; cylinder, glass: extent up from `center`;
   /// double_bulb: distance between the two bulbs' centres, `center` midway between them
@@ -66,7 +66,7 @@ struct BodyDesc {
   double perturb_height = 0.0, perturb_amplitude = 0.0, perturb_wavelength = 0.0;
 };
 
-enum class VelocityType { rotation, enright, curl_noise, fluid };
+enum class VelocityType { rotation, enright, curl_noise, zones, fluid };
 
 struct VelocityDesc {
   VelocityType type = VelocityType::curl_noise;
@@ -74,6 +74,7 @@ struct VelocityDesc {
   Vec3 axis{0.0, 1.0, 0.0};    ///< rotation
   double period = 1.0;         ///< rotation: one turn; enright: T
   fluid::CurlNoiseOptions curl_noise;
+  std::vector<fluid::FlowZone> zones;  ///< zones
   // "fluid": the multi-phase solver; densities come from the materials.
   int fluid_resolution = 0;  ///< cells along the domain's longest axis; 0: half the scene's resolution
   bool open_top = true;      ///< the domain's +y side is open to the air (else a wall)

@@ -111,7 +111,8 @@ void parse_bodies(ObjectReader& top, SceneDesc& scene, Diagnostics& diag, const 
     BodyDesc b;
     b.pointer = ptr;
     const auto shape =
-        r.required_choice("shape", {"sphere", "box", "layer", "mesh", "slotted_sphere", "cylinder", "glass", "double_bulb"});
+        r.required_choice("shape", {"sphere", "box", "layer", "mesh", "slotted_sphere", "cylinder", "glass", "double_bulb",
+                                   "dumbbell"});
     const MaterialDesc* body_material = nullptr;
     if (auto name = r.required_string("material")) {
       const MaterialDesc* m = scene.find_material(*name);
@@ -211,6 +212,15 @@ void parse_bodies(ObjectReader& top, SceneDesc& scene, Diagnostics& diag, const 
       const double reach = b.radius + b.wall;
       bounds.extend(b.center - Vec3(reach, 0.5 * b.height + reach, reach));
       bounds.extend(b.center + Vec3(reach, 0.5 * b.height + reach, reach));
+    } else if (shape == "dumbbell") {
+      b.shape = BodyShape::dumbbell;
+      b.center = r.required_vec3("center").value_or(Vec3::Zero());
+      b.radius = r.required_number("radius", positive()).value_or(0.0);
+      b.height = r.required_number("height", positive()).value_or(0.0);
+      b.neck = r.required_number("neck", positive()).value_or(0.0);
+      if (b.radius > 0 && b.neck > b.radius) r.error("neck", "expected neck <= radius");
+      bounds.extend(b.center - Vec3(b.radius, 0.5 * b.height + b.radius, b.radius));
+      bounds.extend(b.center + Vec3(b.radius, 0.5 * b.height + b.radius, b.radius));
     } else if (shape == "mesh") {
       b.shape = BodyShape::mesh;
       if (auto f = r.required_string("file")) b.file = (base / *f).lexically_normal();
@@ -234,7 +244,7 @@ void parse_velocity(ObjectReader& top, SceneDesc& scene, Diagnostics& diag) {
     return;
   }
   VelocityDesc& v = scene.velocity;
-  const auto type = r.required_choice("type", {"rotation", "enright", "curl_noise", "fluid"});
+  const auto type = r.required_choice("type", {"rotation", "enright", "curl_noise", "zones", "fluid"});
   const Vec3 c = scene.domain.empty() ? Vec3::Zero() : scene.domain.center();
   if (type == "rotation") {
     v.type = VelocityType::rotation;
@@ -254,6 +264,27 @@ void parse_velocity(ObjectReader& top, SceneDesc& scene, Diagnostics& diag) {
     o.modes = r.integer("modes", o.modes, 1, 1024);
     o.boundary_width = r.number("boundary_width", o.boundary_width, positive());
     o.time_frequency = r.number("time_frequency", o.time_frequency, non_negative());
+  } else if (type == "zones") {
+    v.type = VelocityType::zones;
+    const Json* zones = r.array("zones");
+    if (!zones || zones->empty()) r.error("zones", "expected a non-empty array of zones");
+    for (size_t i = 0; zones && i < zones->size(); ++i) {
+      ObjectReader z(&(*zones)[i], r.pointer_of("zones") + "/" + std::to_string(i), diag);
+      if (!z.valid()) continue;
+      fluid::FlowZone fz;
+      fz.box.extend(z.vec3("min", scene.domain.min));
+      fz.box.extend(z.vec3("max", scene.domain.max));
+      fz.start = z.number("start", 0.0, non_negative());
+      fz.end = z.number("end", 1e30, non_negative());
+      if (fz.end <= fz.start) z.error("end", "expected end > start");
+      fz.velocity = z.vec3("velocity", Vec3::Zero());
+      fz.center = z.vec3("center", fz.box.center());
+      fz.axis = z.vec3("axis", Vec3(0, 1, 0));
+      if (fz.axis.norm() == 0) z.error("axis", "expected a non-zero axis");
+      fz.rate = z.number("rate", 0.0);
+      z.finish();
+      v.zones.push_back(fz);
+    }
   } else if (type == "fluid") {
     v.type = VelocityType::fluid;
     auto& o = v.fluid;

@@ -78,6 +78,8 @@ std::unique_ptr<tracker::VelocityField> make_velocity_field(const SceneDesc& sce
       return std::make_unique<fluid::EnrightField>(scene.domain, v.period);
     case VelocityType::curl_noise:
       return std::make_unique<fluid::CurlNoiseField>(scene.domain, v.curl_noise);
+    case VelocityType::zones:
+      return std::make_unique<fluid::ZonesField>(v.zones);
     case VelocityType::fluid:
       break;
   }

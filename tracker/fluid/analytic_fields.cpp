@@ -49,6 +49,23 @@ RotationField::RotationField(const Vec3& center, const Vec3& axis, double period
 
 Vec3 RotationField::at(const Vec3& x, double) const { return omega_.cross(x - center_); }
 
+ZonesField::ZonesField(std::vector<FlowZone> zones) : zones_(std::move(zones)) {
+  for (FlowZone& z : zones_) {
+    MENISCUS_CHECK(z.axis.norm() > 0, "flow zone needs an axis");
+    z.axis.normalize();
+  }
+}
+
+Vec3 ZonesField::at(const Vec3& x, double t) const {
+  for (const FlowZone& z : zones_) {
+    if (t < z.start || t >= z.end || !z.box.contains(x)) continue;
+    const Vec3 d = x - z.center;
+    const Vec3 along = d.dot(z.axis) * z.axis;
+    return z.velocity + z.rate * (along - 0.5 * (d - along));
+  }
+  return Vec3::Zero();
+}
+
 EnrightField::EnrightField(const Aabb& domain, double period) : domain_(domain), period_(period) {
   MENISCUS_CHECK(period > 0, "Enright field needs a positive period");
 }

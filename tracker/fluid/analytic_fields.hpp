@@ -34,6 +34,31 @@ class EnrightField final : public tracker::VelocityField {
   double period_;
 };
 
+/// One zone of a kinematic field: inside `box` and between times start and end, a uniform
+/// velocity plus an axisymmetric strain u = s ((x - c).a) a - s/2 (the rest of x - c), which
+/// is divergence-free; s > 0 stretches along the axis a and thins towards it.
+struct FlowZone {
+  Aabb box;
+  double start = 0.0, end = 1e30;
+  Vec3 velocity = Vec3::Zero();
+  Vec3 center = Vec3::Zero();
+  Vec3 axis = Vec3(0, 1, 0);
+  double rate = 0.0;
+};
+
+/// Piecewise kinematic flow: each point moves with the first active zone that holds it, or
+/// rests. For scenes that stage merges, contacts and pinches side by side: zones that move
+/// towards each other push bodies together (the flow is discontinuous between them, which a
+/// smooth field never is, so bodies really meet).
+class ZonesField final : public tracker::VelocityField {
+ public:
+  explicit ZonesField(std::vector<FlowZone> zones);
+  Vec3 at(const Vec3& x, double t) const override;
+
+ private:
+  std::vector<FlowZone> zones_;
+};
+
 struct CurlNoiseOptions {
   std::uint64_t seed = 1;
   double scale = 0.25;       ///< dominant wavelength, in domain units
