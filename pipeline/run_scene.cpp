@@ -83,7 +83,7 @@ RunResult run_scene(const SceneDesc& scene, const RunOptions& opt) {
       if (frame > 0 && scene.tracker.options.mesh_quality) {
         const tracker::MeshQualityStats& q = tracker.last_quality();
         st.quality = {{"splits", q.splits}, {"collapses", q.collapses}, {"flips", q.flips},
-                      {"smoothed", q.smoothed}, {"pinches", q.pinches}, {"rejected", q.rejected}};
+                      {"smoothed", q.smoothed}, {"pinches", q.pinches}, {"debris", q.debris}, {"rejected", q.rejected}};
       }
       st.topology = topology;
       watch.lap();

@@ -30,6 +30,7 @@ struct MeshQualityOptions {
 
 struct MeshQualityStats {
   int splits = 0, collapses = 0, flips = 0, smoothed = 0, pinches = 0;
+  int debris = 0;             ///< components below the resolution removed
   int rejected = 0;           ///< candidate operations refused by a check
   double volume_change = 0;   ///< sum over operations of |dV| (signed-volume change), in volume units
 };
@@ -41,5 +42,10 @@ MeshQualityStats improve_mesh_quality(SurfaceMesh& mesh, const MeshQualityOption
 /// Splits vertices whose incident triangles form several fans (a singular vertex, where two
 /// sheets of one material touch at a point) into one vertex per fan. Returns how many were added.
 int pinch_singular_vertices(SurfaceMesh& mesh);
+
+/// Removes connected components that fit in a box of edge `size` in every direction: debris
+/// below the grid's resolution that remeshing and pinching can leave (§7 would make particles
+/// of them; those are not built yet). Returns how many components were removed.
+int remove_debris(SurfaceMesh& mesh, double size);
 
 }  // namespace meniscus::tracker

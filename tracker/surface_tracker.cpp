@@ -79,6 +79,7 @@ void SurfaceTracker::improve_and_convert() {
   if (options_.mesh_quality && mesh_.triangle_count() > 0) {
     last_quality_ = improve_mesh_quality(mesh_, options_.quality);
     last_quality_.pinches += pinch_singular_vertices(mesh_);
+    last_quality_.debris += remove_debris(mesh_, 0.5 * options_.quality.h);
   }
   if (!rls_ || rls_->region_count() <= 1) return;
   if (options_.rls_redistance) redistance_rls(*rls_);

@@ -6,6 +6,7 @@
 
 #include "pipeline/mesh_io.hpp"
 #include "render/image.hpp"
+#include "tracker/mesh_validate.hpp"
 #include "tracker/primitive_meshes.hpp"
 #include "scene_test_util.hpp"
 
@@ -169,6 +170,33 @@ TEST(Cli, CheckFlagRunsClean) {
   const auto scene = dir.write("s.json", testing::small_scene().dump());
   const Result r = run("run " + scene.string() + " --check -q --threads 1 -o " + (dir.path() / "c").string());
   EXPECT_EQ(r.code, 0) << r.output;
+}
+
+// The paper's three topology events side by side: two water spheres pushed together merge,
+// an oil and a syrup sphere pushed together touch without merging, and a stretched water
+// dumbbell pinches in two; --check validates after every topology pass.
+TEST(Cli, MergeSplitSceneMergesTouchesAndPinches) {
+  testing::TempDir dir;
+  const std::filesystem::path out = dir.path() / "ms";
+  const Result r = run("run " + std::string(MENISCUS_SOURCE_DIR) + "/scenes/merge_split.json --check -q -o " + out.string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  auto components = [&](const std::string& name) {
+    const tracker::SurfaceMesh m = load_mesh_file(out / "mesh" / (name + "_0024.ply"), tracker::kFirstLiquid);
+    const tracker::MeshReport rep = tracker::validate(m);
+    EXPECT_TRUE(rep.ok()) << name << ": " << rep.first_defect();
+    return rep.materials.empty() ? 0 : static_cast<int>(rep.materials[0].component_volumes.size());
+  };
+  EXPECT_EQ(components("water"), 3);  // the merged pair and the dumbbell's two halves
+  EXPECT_EQ(components("oil"), 1);
+  EXPECT_EQ(components("syrup"), 1);
+  // Oil and syrup share a contact interface: coincident vertices.
+  const tracker::SurfaceMesh oil = load_mesh_file(out / "mesh" / "oil_0024.ply", tracker::kFirstLiquid);
+  const tracker::SurfaceMesh syrup = load_mesh_file(out / "mesh" / "syrup_0024.ply", tracker::kFirstLiquid);
+  int shared = 0;
+  for (const auto& p : oil.positions()) {
+    for (const auto& q : syrup.positions()) shared += (p - q).norm() < 1e-6;
+  }
+  EXPECT_GT(shared, 10);
 }
 
 // Water sloshing in a glass under tilted gravity, driven by the fluid solver: the frames,

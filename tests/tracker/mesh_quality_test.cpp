@@ -212,3 +212,20 @@ TEST(MeshQuality, PinchSplitsASingularVertex) {
 
 }  // namespace
 }  // namespace meniscus::tracker
+
+namespace meniscus::tracker {
+namespace {
+
+TEST(MeshQuality, DebrisBelowTheResolutionIsRemovedAndNothingElse) {
+  SurfaceMesh s = make_icosphere({0.5, 0.5, 0.5}, 0.2, 0.02, kFirstLiquid);
+  const int big = s.triangle_count();
+  s.append(make_icosphere({0.9, 0.9, 0.9}, 0.004, 0.01, kFirstLiquid));      // under half of h = 0.02
+  s.append(make_icosphere({0.1, 0.1, 0.1}, 0.03, 0.01, kFirstLiquid + 1));   // a real droplet
+  const int droplet = s.material_mesh(kFirstLiquid + 1).triangles.size();
+  EXPECT_EQ(remove_debris(s, 0.5 * 0.02), 1);
+  EXPECT_EQ(s.triangle_count(), big + droplet);
+  EXPECT_TRUE(validate(s).ok());
+}
+
+}  // namespace
+}  // namespace meniscus::tracker
