@@ -1,9 +1,10 @@
-// Mesh-tracker scenario runs (paper §7 quality operations on the explicit S, issue "mesh quality
-// and the standard tracking benchmarks"): the Enright deformation test and Zalesak's slotted
-// sphere with RK3 vertex advection and the quality pass after every step. The topology pass
-// (§5-§6) is not part of these runs yet. Prints volume change, triangle counts, time per step by
-// stage, and writes previews to out/bench/.
-//   build/bench/mesh_scenarios [enright|zalesak|enright3|all] [--quick | --res N]
+// Mesh-tracker scenario runs with the full tracker (RK3 advection, the topology pass of §5-§6.1
+// every `--every N` steps (default 1: every step), and the §7 quality pass every step): the
+// Enright deformation test, Zalesak's slotted sphere, a three-material Enright run, and a
+// multi-material curl-noise run for the topology pass's cost. Prints volume change, triangle
+// counts, time per step by stage, the fraction of cells remeshed, and writes previews to
+// out/bench/.
+//   build/bench/mesh_scenarios [enright|zalesak|enright3|curl|all] [--quick | --res N] [--every N]
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -22,6 +23,7 @@
 #include "tracker/regional_level_set.hpp"
 #include "tracker/rls_contour.hpp"
 #include "tracker/stopwatch.hpp"
+#include "tracker/surface_tracker.hpp"
 #include "tracker/voxelize.hpp"
 
 namespace {
@@ -62,44 +64,82 @@ tracker::Aabb unit() {
   return b;
 }
 
+// Stage seconds and topology figures summed over a run of the full tracker.
+struct Run {
+  double advect = 0, voxelize = 0, cell_test = 0, remesh = 0, quality = 0;
+  long long cells_tested = 0, cells_remeshed = 0;
+  int passes = 0, events = 0, holes = 0, reverted = 0;
+  double per_step(double s, int steps) const { return s / steps; }
+  double fraction() const { return cells_tested ? double(cells_remeshed) / cells_tested : 0.0; }
+};
+
+tracker::TrackerOptions tracker_options(double h) {
+  tracker::TrackerOptions o;
+  o.quality.h = h;
+  o.quality.passes = 1;
+  return o;
+}
+
+// One step: advect, the topology pass when due, the quality pass.
+void step(tracker::SurfaceTracker& tr, const tracker::VelocityField& u, double t, double dt, int i, int every, Run& run) {
+  tracker::Stopwatch watch;
+  tr.advance(u, t, dt);
+  run.advect += watch.lap();
+  if ((i + 1) % every == 0) {
+    const tracker::TopologyStats ts = tr.resolve_topology(&u, t + dt);
+    run.voxelize += ts.voxelize_seconds;
+    run.cell_test += ts.estimate_seconds + ts.cell_test_seconds;
+    run.remesh += ts.remesh_seconds;
+    run.cells_tested += ts.cells_tested;
+    run.cells_remeshed += ts.remesh.cells;
+    run.events += ts.remesh.cells > 0;
+    run.holes += ts.remesh.holes_filled;
+    run.reverted += ts.remesh.reverted;
+    if (std::getenv("MS_DEBUG") && ts.complex_cells) std::printf("pass %d: complex %d necks %d invalid %d ridging %d region %d remeshed %d growth %d holes %d\n", run.passes, ts.complex_cells, ts.thin_necks, ts.invalid_nodes, ts.ridging_edges, ts.regions, ts.remesh.cells, ts.remesh.growth_rounds, ts.remesh.holes_filled);
+    ++run.passes;
+    watch.lap();
+  }
+  tr.improve_and_convert();
+  run.quality += watch.lap();
+}
+
 // Enright: sphere r 0.15 at (0.35, 0.35, 0.35), T = 3, 300 RK3 steps of 0.01.
-void enright(bool quick, int only) {
-  std::printf("\nEnright deformation, mesh tracker (RK3 + quality pass every step, no topology pass), T = 3, dt = 0.01\n");
-  std::printf("| res | edges (h) | V(T/2) %% | V(T) %% | mean thickness 2V/A at T/2 (h) | triangles 0 / T/4 / T/2 / 3T/4 / T | advect s/step | quality s/step | valid at T |\n");
-  std::printf("|---|---|---|---|---|---|---|---|---|\n");
+void enright(bool quick, int only, int every) {
+  std::printf("\nEnright deformation, full mesh tracker (topology pass every %d step(s), quality every step), T = 3, dt = 0.01\n", every);
+  std::printf("| res | V(T/2) %% | V(T) %% | thickness 2V/A at T/2 (h) | triangles 0 / T/4 / T/2 / 3T/4 / T | s/step: advect / voxelize / cell test / remesh / quality = total | cells remeshed | valid at T |\n");
+  std::printf("|---|---|---|---|---|---|---|---|\n");
   const fluid::EnrightField u(unit(), 3.0);
   std::vector<int> resolutions = quick ? std::vector<int>{32} : std::vector<int>{64, 128};
   if (only) resolutions = {only};
   for (int res : resolutions) {
     const double h = 1.0 / res;
-    tracker::SurfaceMesh mesh = tracker::make_icosphere(Vec3(0.35, 0.35, 0.35), 0.15, h, tracker::kFirstLiquid);
-    tracker::MeshQualityOptions q;
-    q.h = h;
-    q.passes = 1;
-    const double v0 = volume(mesh);
+    tracker::SurfaceTracker tr(tracker::make_icosphere(Vec3(0.35, 0.35, 0.35), 0.15, h, tracker::kFirstLiquid),
+                               std::nullopt, tracker_options(h));
+    const double v0 = volume(tr.mesh());
     const int steps = 300;
-    int tris[5] = {mesh.triangle_count(), 0, 0, 0, 0};
-    double v_half = 0, a_half = 0, s_adv = 0, s_q = 0;
+    int tris[5] = {tr.mesh().triangle_count(), 0, 0, 0, 0};
+    double v_half = 0, a_half = 0;
+    Run run;
     for (int i = 0; i < steps; ++i) {
-      tracker::Stopwatch watch;
-      tracker::advect_mesh(mesh, u, i * 0.01, 0.01);
-      s_adv += watch.lap();
-      tracker::improve_mesh_quality(mesh, q);
-      s_q += watch.lap();
+      step(tr, u, i * 0.01, 0.01, i, every, run);
       const int done = i + 1;
-      if (done % 75 == 0) tris[done / 75] = mesh.triangle_count();
+      if (done % 75 == 0) tris[done / 75] = tr.mesh().triangle_count();
       if (done == steps / 2) {
-        v_half = volume(mesh);
-        a_half = area(mesh);
-        write_preview(mesh, "out/bench/enright_mesh_" + std::to_string(res) + "_half.png", Vec3(0.5, 0.6, 2.6), Vec3(0.5, 0.5, 0.5));
-        write_preview(mesh, "out/bench/enright_mesh_" + std::to_string(res) + "_half_side.png", Vec3(2.6, 0.6, 0.5), Vec3(0.5, 0.5, 0.5));
+        v_half = volume(tr.mesh());
+        a_half = area(tr.mesh());
+        write_preview(tr.mesh(), "out/bench/enright_mesh_" + std::to_string(res) + "_half.png", Vec3(0.5, 0.6, 2.6), Vec3(0.5, 0.5, 0.5));
+        write_preview(tr.mesh(), "out/bench/enright_mesh_" + std::to_string(res) + "_half_side.png", Vec3(2.6, 0.6, 0.5), Vec3(0.5, 0.5, 0.5));
       }
+      if (done == 1) write_preview(tr.mesh(), "out/bench/enright_mesh_" + std::to_string(res) + "_start.png", Vec3(0.5, 0.6, 2.6), Vec3(0.5, 0.5, 0.5));
     }
-    write_preview(mesh, "out/bench/enright_mesh_" + std::to_string(res) + "_end.png", Vec3(0.5, 0.6, 2.6), Vec3(0.5, 0.5, 0.5));
-    const auto rep = tracker::validate(mesh);
-    std::printf("| %d^3 | %.1f-%.1f | %+.3f | %+.3f | %.2f | %d / %d / %d / %d / %d | %.4f | %.4f | %s |\n", res, q.min_edge,
-                q.max_edge, 100 * (v_half / v0 - 1), 100 * (volume(mesh) / v0 - 1), 2 * v_half / a_half / h, tris[0], tris[1], tris[2], tris[3],
-                tris[4], s_adv / steps, s_q / steps, rep.ok() ? "yes" : rep.first_defect().c_str());
+    write_preview(tr.mesh(), "out/bench/enright_mesh_" + std::to_string(res) + "_end.png", Vec3(0.5, 0.6, 2.6), Vec3(0.5, 0.5, 0.5));
+    const auto rep = tracker::validate(tr.mesh());
+    const double total = run.advect + run.voxelize + run.cell_test + run.remesh + run.quality;
+    std::printf("| %d^3 | %+.3f | %+.3f | %.2f | %d / %d / %d / %d / %d | %.4f / %.4f / %.4f / %.4f / %.4f = %.4f | %.4f%% in %d of %d passes | %s |\n",
+                res, 100 * (v_half / v0 - 1), 100 * (volume(tr.mesh()) / v0 - 1), 2 * v_half / a_half / h, tris[0], tris[1],
+                tris[2], tris[3], tris[4], run.advect / steps, run.voxelize / steps, run.cell_test / steps,
+                run.remesh / steps, run.quality / steps, total / steps, 100 * run.fraction(), run.events, run.passes,
+                rep.ok() ? "yes" : rep.first_defect().c_str());
     std::fflush(stdout);
   }
 }
@@ -107,10 +147,10 @@ void enright(bool quick, int only) {
 // Zalesak: slotted sphere r 0.15 at (0.5, 0.75, 0.5), slot 0.05 wide and 0.125 deep from the
 // bottom, rigid rotation about z through (0.5, 0.5), one turn; the mesh is contoured from the
 // signed distance at edge h (so its slot edges are as sharp as the contouring makes them).
-void zalesak(bool quick, int only) {
-  std::printf("\nZalesak's slotted sphere, mesh tracker (RK3 + quality pass every step), one revolution, CFL 1\n");
-  std::printf("| res | steps | volume after 1 rev %% | largest distance to the analytic shape (h) | quality s/step |\n");
-  std::printf("|---|---|---|---|---|\n");
+void zalesak(bool quick, int only, int every) {
+  std::printf("\nZalesak's slotted sphere, full mesh tracker (topology every %d step(s), quality every step), one revolution, CFL 1\n", every);
+  std::printf("| res | steps | volume after 1 rev %% | largest distance to the analytic shape (h) | s/step total | cells remeshed |\n");
+  std::printf("|---|---|---|---|---|---|\n");
   const auto sdf = [](const Vec3& x) {
     const double s = (x - Vec3(0.5, 0.75, 0.5)).norm() - 0.15;
     const double slot = std::max(std::abs(x.x() - 0.5) - 0.025, x.y() - (0.6 + 0.125));
@@ -125,89 +165,134 @@ void zalesak(bool quick, int only) {
     shape.initialize({{shape.add_region(tracker::kFirstLiquid), sdf}});
     tracker::SurfaceMesh mesh;
     mesh.append(tracker::contour_regions(shape).at(0).mesh);
-    tracker::MeshQualityOptions q;
-    q.h = h;
-    q.passes = 1;
-    const double v0 = volume(mesh);
+    tracker::SurfaceTracker tr(std::move(mesh), std::nullopt, tracker_options(h));
+    const double v0 = volume(tr.mesh());
     const int steps = static_cast<int>(std::ceil(2 * std::numbers::pi * 0.4 / h));
     const double dt = 1.0 / steps;
-    double s_q = 0;
-    for (int i = 0; i < steps; ++i) {
-      tracker::advect_mesh(mesh, u, i * dt, dt);
-      tracker::Stopwatch watch;
-      tracker::improve_mesh_quality(mesh, q);
-      s_q += watch.lap();
-    }
+    Run run;
+    for (int i = 0; i < steps; ++i) step(tr, u, i * dt, dt, i, every, run);
     double worst = 0;
-    for (const Vec3& p : mesh.positions()) worst = std::max(worst, std::abs(sdf(p)));
-    std::printf("| %d^3 | %d | %+.3f | %.2f | %.4f |\n", res, steps, 100 * (volume(mesh) / v0 - 1), worst / h, s_q / steps);
+    for (const Vec3& p : tr.mesh().positions()) worst = std::max(worst, std::abs(sdf(p)));
+    const double total = run.advect + run.voxelize + run.cell_test + run.remesh + run.quality;
+    std::printf("| %d^3 | %d | %+.3f | %.2f | %.4f | %.4f%% |\n", res, steps, 100 * (volume(tr.mesh()) / v0 - 1), worst / h,
+                total / steps, 100 * run.fraction());
     std::fflush(stdout);
-    write_preview(mesh, "out/bench/zalesak_mesh_" + std::to_string(res) + ".png", Vec3(0.5, 0.75, 1.4), Vec3(0.5, 0.72, 0.5));
+    write_preview(tr.mesh(), "out/bench/zalesak_mesh_" + std::to_string(res) + ".png", Vec3(0.5, 0.75, 1.4), Vec3(0.5, 0.72, 0.5));
   }
 }
 
-// Overlap volume between materials: finest-level nodes of a fully refined grid of spacing h
+// Overlap volume between materials: finest-level nodes of a grid of spacing h, refined near S,
 // where two materials' meshes both claim the point (intra-intersecting states), times h^3.
 double overlap_volume(const tracker::SurfaceMesh& mesh, double h) {
   tracker::Srg grid(unit(), h);
-  grid.refine(std::vector<std::uint8_t>(grid.cell_count(), tracker::Srg::kFinest));
+  std::vector<std::uint8_t> levels = tracker::mesh_band_levels(mesh, grid, 2.0, {});
+  for (auto& l : levels) l = l ? tracker::Srg::kFinest : 0;
+  grid.refine(levels);
   const tracker::Voxelization vox = tracker::voxelize(mesh, grid);
   int n = 0;
   for (const auto& s : vox.states[tracker::Srg::kFinest]) n += s.kind == tracker::NodeState::Kind::intra_intersecting;
   return n * h * h * h;
 }
 
-// Three materials in touching cubes side by side along x (the shared faces are coincident
-// copies), through the Enright flow: per-material volume change and overlap after the passes.
-void enright3(bool quick, int only) {
+// Three touching spheres of different materials through the Enright flow: per-material volume
+// change and the overlap between materials after the topology passes.
+void enright3(bool quick, int only, int every) {
   const int res = only ? only : quick ? 32 : 64;
   const double h = 1.0 / res;
-  std::printf("\nThree-material Enright (touching cubes of 0.1 at x = 0.2 / 0.3 / 0.4, y, z from 0.3), %d^3, T = 3, dt = 0.01\n", res);
+  std::printf("\nThree-material Enright (touching spheres r 0.08 around (0.35, 0.35, 0.35)), %d^3, T = 3, dt = 0.01, topology every %d step(s)\n", res, every);
   tracker::SurfaceMesh mesh;
   for (int m = 0; m < 3; ++m) {
-    mesh.append(tracker::make_box(Vec3(0.2 + 0.1 * m, 0.3, 0.3), Vec3(0.3 + 0.1 * m, 0.4, 0.4), h, tracker::kFirstLiquid + m));
+    const double a = 2 * std::numbers::pi * m / 3;
+    mesh.append(tracker::make_icosphere(Vec3(0.35 + 0.09 * std::cos(a), 0.35 + 0.09 * std::sin(a), 0.35), 0.08, h,
+                                        tracker::kFirstLiquid + m));
   }
   const fluid::EnrightField u(unit(), 3.0);
-  tracker::MeshQualityOptions q;
-  q.h = h;
-  q.passes = 1;
+  tracker::SurfaceTracker tr(std::move(mesh), std::nullopt, tracker_options(h));
   const auto volumes = [&] {
-    std::vector<double> v;
-    for (const auto& r : tracker::validate(mesh).materials) v.push_back(r.volume);
+    std::vector<double> v(3, 0.0);
+    for (const auto& r : tracker::validate(tr.mesh()).materials) v[r.material - tracker::kFirstLiquid] = r.volume;
     return v;
   };
   const std::vector<double> v0 = volumes();
   const double fine = h / 2;
   std::printf("| t | volume change per material %% | overlap (h^3, measured at h/2) | triangles | valid |\n|---|---|---|---|---|\n");
   double worst_overlap = 0;
+  Run run;
   for (int i = 0; i < 300; ++i) {
-    tracker::advect_mesh(mesh, u, i * 0.01, 0.01);
-    tracker::improve_mesh_quality(mesh, q);
+    step(tr, u, i * 0.01, 0.01, i, every, run);
+    if ((i + 1) % every == 0) worst_overlap = std::max(worst_overlap, overlap_volume(tr.mesh(), fine) / (h * h * h));
     if ((i + 1) % 30 == 0) {
-      const double ov = overlap_volume(mesh, fine) / (h * h * h);
-      worst_overlap = std::max(worst_overlap, ov);
+      const double ov = overlap_volume(tr.mesh(), fine) / (h * h * h);
       const std::vector<double> v = volumes();
-      const auto rep = tracker::validate(mesh);
+      const auto rep = tracker::validate(tr.mesh());
       std::printf("| %.1f | %+.3f / %+.3f / %+.3f | %.2f | %d | %s |\n", (i + 1) * 0.01, 100 * (v[0] / v0[0] - 1),
-                  100 * (v[1] / v0[1] - 1), 100 * (v[2] / v0[2] - 1), ov, mesh.triangle_count(), rep.ok() ? "yes" : "no");
+                  100 * (v[1] / v0[1] - 1), 100 * (v[2] / v0[2] - 1), ov, tr.mesh().triangle_count(), rep.ok() ? "yes" : "no");
       std::fflush(stdout);
     }
   }
-  std::printf("largest overlap %.2f h^3 (a sheet of one fine node has about 0.125 h^3 per node)\n", worst_overlap);
+  std::printf("largest overlap after any pass %.2f h^3 (one fine node stands for 0.125 h^3); cells remeshed %.4f%%, %d events in %d passes\n",
+              worst_overlap, 100 * run.fraction(), run.events, run.passes);
+  write_preview(tr.mesh(), "out/bench/enright3_end.png", Vec3(0.5, 0.6, 2.6), Vec3(0.5, 0.5, 0.5));
+}
+
+// Topology pass cost on a multi-material curl-noise run: seeded sphere packings of five
+// materials, one pass per step.
+void curl(bool quick, int only, int every) {
+  const int res = only ? only : quick ? 32 : 64;
+  const double h = 1.0 / res;
+  fluid::CurlNoiseOptions noise;
+  noise.amplitude = 0.3;
+  const fluid::CurlNoiseField u(unit(), noise);
+  tracker::SurfaceMesh mesh;
+  int n = 0;
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 3; ++j) {
+      for (int k = 0; k < 3; ++k) {
+        const Vec3 c(0.25 + 0.25 * i, 0.25 + 0.25 * j, 0.25 + 0.25 * k);
+        mesh.append(tracker::make_icosphere(c, 0.1, h, tracker::kFirstLiquid + (n++ % 5)));
+      }
+    }
+  }
+  std::printf("\nCurl noise, 27 spheres r 0.1 of 5 materials 0.05 apart, %d^3, dt = 0.01, 200 steps, topology every %d step(s)\n", res, every);
+  tracker::SurfaceTracker tr(std::move(mesh), std::nullopt, tracker_options(h));
+  Run run;
+  const int steps = quick ? 60 : 200;
+  for (int i = 0; i < steps; ++i) step(tr, u, i * 0.01, 0.01, i, every, run);
+  const auto rep = tracker::validate(tr.mesh());
+  std::printf("| triangles at end | s/pass: voxelize / cell test / remesh | cells remeshed (of tested) | passes with events | holes filled | reverted | valid |\n|---|---|---|---|---|---|---|\n");
+  std::printf("| %d | %.4f / %.4f / %.4f | %.3f%% | %d of %d | %d | %d | %s |\n", tr.mesh().triangle_count(),
+              run.voxelize / run.passes, run.cell_test / run.passes, run.remesh / run.passes, 100 * run.fraction(),
+              run.events, run.passes, run.holes, run.reverted, rep.ok() ? "yes" : rep.first_defect().c_str());
+  write_preview(tr.mesh(), "out/bench/curl_topology_end.png", Vec3(0.5, 0.6, 2.6), Vec3(0.5, 0.5, 0.5));
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
   const std::string what = argc > 1 ? argv[1] : "all";
-  const bool quick = argc > 2 && std::string(argv[2]) == "--quick";
-  const int only = argc > 3 && std::string(argv[2]) == "--res" ? std::atoi(argv[3]) : 0;
-  if (what != "all" && what != "enright" && what != "zalesak" && what != "enright3") {
-    std::fprintf(stderr, "usage: mesh_scenarios [enright|zalesak|enright3|all] [--quick | --res N]\n");
+  bool quick = false;
+  int only = 0, every = 1;
+  for (int i = 2; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--quick") {
+      quick = true;
+    } else if (a == "--res" && i + 1 < argc) {
+      only = std::atoi(argv[++i]);
+    } else if (a == "--every" && i + 1 < argc) {
+      every = std::max(1, std::atoi(argv[++i]));
+    } else {
+      std::fprintf(stderr, "unknown argument %s\n", a.c_str());
+      return 2;
+    }
+  }
+  if (what != "all" && what != "enright" && what != "zalesak" && what != "enright3" && what != "curl") {
+    std::fprintf(stderr, "usage: mesh_scenarios [enright|zalesak|enright3|curl|all] [--quick | --res N] [--every N]\n");
     return 2;
   }
-  if (what == "all" || what == "enright") enright(quick, only);
-  if (what == "all" || what == "zalesak") zalesak(quick, only);
-  if (what == "all" || what == "enright3") enright3(quick, only);
+  std::filesystem::create_directories("out/bench");
+  if (what == "all" || what == "enright") enright(quick, only, every);
+  if (what == "all" || what == "zalesak") zalesak(quick, only, every);
+  if (what == "all" || what == "enright3") enright3(quick, only, every);
+  if (what == "all" || what == "curl") curl(quick, only, every);
   return 0;
 }

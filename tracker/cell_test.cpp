@@ -194,6 +194,34 @@ std::vector<Ijk> thin_neck_cells(const SurfaceMesh& mesh, const Srg& grid, const
   return out;
 }
 
+std::vector<std::vector<Ijk>> connected_regions(const std::vector<Ijk>& cells) {
+  std::vector<std::vector<Ijk>> out;
+  std::set<Ijk> left(cells.begin(), cells.end());
+  while (!left.empty()) {
+    std::vector<Ijk> region;
+    std::deque<Ijk> q = {*left.begin()};
+    left.erase(left.begin());
+    while (!q.empty()) {
+      const Ijk c = q.front();
+      q.pop_front();
+      region.push_back(c);
+      for (int a = 0; a < 3; ++a) {
+        for (int s : {-1, 1}) {
+          Ijk nb = c;
+          nb[a] += s;
+          if (auto it = left.find(nb); it != left.end()) {
+            left.erase(it);
+            q.push_back(nb);
+          }
+        }
+      }
+    }
+    std::sort(region.begin(), region.end());
+    out.push_back(std::move(region));
+  }
+  return out;
+}
+
 std::vector<Ijk> grow_to_simple_faces(const Srg& grid, const Voxelization& vox, const std::vector<Ijk>& cells) {
   EdgeTable table(grid, vox);
   std::set<Ijk> marked(cells.begin(), cells.end());
@@ -226,30 +254,7 @@ CellTestResult cell_test(const Srg& grid, const Voxelization& vox, const std::ve
   out.ridging_edges = table.ridging;
   out.ditching_edges = table.ditching;
   out.multi_crossed_edges = table.multi_crossed;
-  // Regions: 6-connected components, found in sorted order.
-  std::set<Ijk> left = marked;
-  while (!left.empty()) {
-    std::vector<Ijk> region;
-    std::deque<Ijk> q = {*left.begin()};
-    left.erase(left.begin());
-    while (!q.empty()) {
-      const Ijk c = q.front();
-      q.pop_front();
-      region.push_back(c);
-      for (int a = 0; a < 3; ++a) {
-        for (int s : {-1, 1}) {
-          Ijk nb = c;
-          nb[a] += s;
-          if (auto it = left.find(nb); it != left.end()) {
-            left.erase(it);
-            q.push_back(nb);
-          }
-        }
-      }
-    }
-    std::sort(region.begin(), region.end());
-    out.regions.push_back(std::move(region));
-  }
+  out.regions = connected_regions({marked.begin(), marked.end()});
   return out;
 }
 

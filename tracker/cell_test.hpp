@@ -39,8 +39,13 @@ CellTestResult cell_test(const Srg& grid, const Voxelization& vox, const std::ve
 /// of a component that reaches beyond the cell's neighbours, yet none of its nodes is inside
 /// that material and none of its edges is crossed by it. Voxelization cannot see such a
 /// feature, so without marking it a neck stretched thinner than 2h would never pinch off
-/// (our addition to §5.3; closed droplets smaller than a cell are left alone).
+/// (our addition to §5.3; closed droplets smaller than a cell are left alone). The rim of a
+/// sheet thinner than a cell looks the same; the caller tells them apart by how far the flood
+/// fill from them spreads (through a sheet, far).
 std::vector<Ijk> thin_neck_cells(const SurfaceMesh& mesh, const Srg& grid, const Voxelization& vox);
+
+/// 6-connected components of a set of cells, each sorted, in the order of their first cell.
+std::vector<std::vector<Ijk>> connected_regions(const std::vector<Ijk>& cells);
 
 /// The flood fill alone: grows a set of level-1 cells until every face between a marked and an
 /// unmarked cell is topologically simple (or the band ends). Sorted.

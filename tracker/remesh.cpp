@@ -3,6 +3,7 @@
 #include "tracker/remesh.hpp"
 
 #include <algorithm>
+#include <iterator>
 #include <set>
 #include <unordered_map>
 
@@ -200,6 +201,23 @@ class Remesher {
 
 }  // namespace
 
+RemeshStats& RemeshStats::operator+=(const RemeshStats& o) {
+  cells += o.cells;
+  growth_rounds += o.growth_rounds;
+  holes_filled += o.holes_filled;
+  triangles_removed += o.triangles_removed;
+  triangles_added += o.triangles_added;
+  skipped += o.skipped;
+  if (o.reverted) {
+    reverted = true;
+    failure = o.failure;
+  }
+  std::vector<Ijk> both;
+  std::set_union(region.begin(), region.end(), o.region.begin(), o.region.end(), std::back_inserter(both));
+  region = std::move(both);
+  return *this;
+}
+
 RemeshStats remesh_cells(SurfaceMesh& mesh, const Srg& grid, const Voxelization& vox, const MaterialField& field,
                          const std::vector<Ijk>& marked, const RemeshOptions& options) {
   RemeshStats stats;
@@ -226,6 +244,10 @@ RemeshStats remesh_cells(SurfaceMesh& mesh, const Srg& grid, const Voxelization&
         ++grown;
       }
     }
+    if (options.max_cells > 0 && cells.size() > options.max_cells) {
+      stats.skipped = 1;
+      return stats;
+    }
     if (grown == 0) {
       // Nothing left to grow into: go straight to the last resort.
       if (!options.fill_holes) break;
@@ -235,6 +257,7 @@ RemeshStats remesh_cells(SurfaceMesh& mesh, const Srg& grid, const Voxelization&
     ++stats.growth_rounds;
   }
   stats.cells = cells.size();
+  stats.region = cells.sorted();
   stats.holes_filled = at.stitch.holes_filled;
   stats.triangles_removed = at.removed;
   stats.triangles_added = at.added;

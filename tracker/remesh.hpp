@@ -21,6 +21,9 @@ struct RemeshOptions {
   /// New stencil points stay at least this fraction of an edge away from its nodes, so no
   /// triangle collapses onto a node.
   double min_fraction = 0.02;
+  /// 0: no limit. Otherwise a region that would grow beyond this many cells is left as it is
+  /// (the caller's guess that it is small was wrong).
+  int max_cells = 0;
 };
 
 struct RemeshStats {
@@ -31,6 +34,11 @@ struct RemeshStats {
   int triangles_added = 0;
   bool reverted = false;    ///< the result was not closed and manifold: S was left as it was
   std::string failure;      ///< why, when reverted
+  int skipped = 0;          ///< regions left alone because they outgrew max_cells
+  std::vector<Ijk> region;  ///< the cells remeshed (sorted), after growth
+
+  /// Sums the counts of another call (region: the union).
+  RemeshStats& operator+=(const RemeshStats& o);
 };
 
 /// Remeshes the level-1 cells `marked` (min-corner coordinates) of `grid`. `field` holds every

@@ -35,20 +35,12 @@ void add(TopologyStats& sum, const TopologyStats& s) {
   sum.remesh_seconds += s.remesh_seconds;
   sum.cells_tested += s.cells_tested;
   sum.complex_cells += s.complex_cells;
+  sum.thin_necks += s.thin_necks;
   sum.regions += s.regions;
   sum.invalid_nodes += s.invalid_nodes;
   sum.ridging_edges += s.ridging_edges;
   sum.ditching_edges += s.ditching_edges;
-  RemeshStats& r = sum.remesh;
-  r.cells += s.remesh.cells;
-  r.growth_rounds += s.remesh.growth_rounds;
-  r.holes_filled += s.remesh.holes_filled;
-  r.triangles_removed += s.remesh.triangles_removed;
-  r.triangles_added += s.remesh.triangles_added;
-  if (s.remesh.reverted) {
-    r.reverted = true;
-    r.failure = s.remesh.failure;
-  }
+  sum.remesh += s.remesh;
 }
 
 }  // namespace

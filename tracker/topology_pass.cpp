@@ -1,7 +1,9 @@
 // Alg. 1's detection and type-1 operation stages in order, each timed.
 #include "tracker/topology_pass.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <set>
 
 #include "tracker/material_estimate.hpp"
 #include "tracker/stopwatch.hpp"
@@ -34,9 +36,19 @@ TopologyStats resolve_topology(SurfaceMesh& mesh, double h, const TopologyOption
   }
   stats.estimate_seconds = clock.lap();
 
-  const std::vector<Ijk> necks = options.split_thin_necks ? thin_neck_cells(mesh, *grid, vox) : std::vector<Ijk>{};
-  stats.thin_necks = static_cast<int>(necks.size());
-  const CellTestResult test = cell_test(*grid, vox, necks);
+  const CellTestResult test = cell_test(*grid, vox);
+  std::vector<Ijk> marked;
+  for (const auto& r : test.regions) marked.insert(marked.end(), r.begin(), r.end());
+  std::vector<std::pair<std::vector<Ijk>, int>> necks;  // flood-filled region, thin cells in it
+  if (options.split_thin_necks) {
+    const std::vector<Ijk> thin = thin_neck_cells(mesh, *grid, vox);
+    const std::set<Ijk> seeds(thin.begin(), thin.end());
+    for (auto& region : connected_regions(grow_to_simple_faces(*grid, vox, thin))) {
+      int n = 0;
+      for (const Ijk& c : region) n += seeds.count(c);
+      necks.emplace_back(std::move(region), n);
+    }
+  }
   stats.cells_tested = test.cells_tested;
   stats.complex_cells = static_cast<int>(test.complex_cells.size());
   stats.regions = static_cast<int>(test.regions.size());
@@ -44,10 +56,32 @@ TopologyStats resolve_topology(SurfaceMesh& mesh, double h, const TopologyOption
   stats.ditching_edges = test.ditching_edges;
   stats.cell_test_seconds = clock.lap();
 
-  if (!test.regions.empty()) {
-    std::vector<Ijk> marked;
-    for (const auto& r : test.regions) marked.insert(marked.end(), r.begin(), r.end());
-    stats.remesh = remesh_cells(mesh, *grid, vox, field, marked, options.remesh);
+  if (!marked.empty()) stats.remesh = remesh_cells(mesh, *grid, vox, field, marked, options.remesh);
+  // Necks one by one, each with a limit on its size: a neck's region stays small (its thin
+  // cells and the layers where it flares out), while from the rim of a sheet thinner than a
+  // cell the region runs through the sheet, which remeshing would erase. Necks next to what
+  // was just remeshed wait for the next pass (the voxelization there is out of date).
+  for (const auto& [region, n] : necks) {
+    bool near = false;
+    for (const Ijk& c : region) {
+      for (int d = 0; d < 27 && !near; ++d) {
+        const Ijk q{c[0] + d % 3 - 1, c[1] + d / 3 % 3 - 1, c[2] + d / 9 - 1};
+        near = std::binary_search(stats.remesh.region.begin(), stats.remesh.region.end(), q);
+      }
+    }
+    if (near || n == 0) continue;
+    RemeshOptions limited = options.remesh;
+    limited.max_cells = static_cast<int>(options.neck_region_limit * n);
+    if (static_cast<int>(region.size()) > limited.max_cells) {
+      ++stats.remesh.skipped;
+      continue;
+    }
+    const RemeshStats r = remesh_cells(mesh, *grid, vox, field, region, limited);
+    if (!r.skipped) {
+      stats.thin_necks += n;
+      ++stats.regions;
+    }
+    stats.remesh += r;
   }
   stats.remesh_seconds = clock.lap();
   memory.grid = std::move(grid);

@@ -15,14 +15,17 @@ namespace meniscus::tracker {
 struct TopologyOptions {
   double band = 6.0;     ///< refined band around S for voxelization and the flood fill, in h
   bool split_thin_necks = true;  ///< remesh necks thinner than a cell (they pinch off)
+  /// A neck's region (after the flood fill and any growth) may hold at most this many cells
+  /// per thin cell; larger ones are the rims of thin sheets and are left alone.
+  double neck_region_limit = 6.0;
   RemeshOptions remesh;
 };
 
 struct TopologyStats {
   double voxelize_seconds = 0, estimate_seconds = 0, cell_test_seconds = 0, remesh_seconds = 0;
   int cells_tested = 0;    ///< 2h cells in the band
-  int complex_cells = 0;   ///< marked by ridging edges or thin necks, before the flood fill
-  int thin_necks = 0;      ///< cells marked as sub-cell necks
+  int complex_cells = 0;   ///< marked by ridging edges, before the flood fill
+  int thin_necks = 0;      ///< thin cells of the sub-cell necks remeshed
   int regions = 0;
   int invalid_nodes = 0;   ///< self- or intra-intersecting nodes (material estimated)
   int ridging_edges = 0, ditching_edges = 0;
