@@ -3,6 +3,8 @@
 
 #include <algorithm>
 #include <deque>
+#include <array>
+#include <cstdint>
 #include <map>
 #include <numeric>
 #include <set>
@@ -28,9 +30,9 @@ EdgeClass classify_edge(const Voxelization& vox, int node, int next, int axis) {
   const auto& states = vox.states[kMeshLevel];
   const auto& start = vox.start[kMeshLevel][axis];
   const auto& cross = vox.crossings[kMeshLevel][axis];
-  std::map<MaterialId, int> count;
-  for (int k = start[node]; k < start[node + 1]; ++k) ++count[cross[k].material];
-  for (const auto& [m, n] : count) e.multi_crossed |= n > 1;
+  for (int k = start[node]; k < start[node + 1] && !e.multi_crossed; ++k) {
+    for (int q = start[node]; q < k; ++q) e.multi_crossed |= cross[q].material == cross[k].material;
+  }
   if (invalid(states[node]) || invalid(states[next])) {
     e.ridging = true;
     return e;
@@ -66,14 +68,21 @@ class EdgeTable {
     ++up[axis];
     const int b = grid_.find_node(kMeshLevel, up);
     if (a < 0 || b < 0) return {};
-    auto [it, inserted] = memo_.try_emplace({a, axis});
-    if (inserted) {
-      it->second = classify_edge(vox_, a, b, axis);
-      ridging += it->second.ridging;
-      ditching += it->second.ditching;
-      multi_crossed += it->second.multi_crossed;
+    return classified(a, b, axis);
+  }
+  // The class of the edge from node a to its +axis neighbour b, computed once.
+  EdgeClass classified(int a, int b, int axis) {
+    auto& memo = memo_[axis];
+    if (memo.empty()) memo.assign(grid_.node_count(kMeshLevel), 0);
+    std::uint8_t& m = memo[a];
+    if (!(m & kKnown)) {
+      const EdgeClass e = classify_edge(vox_, a, b, axis);
+      m = kKnown | (e.ridging ? 1 : 0) | (e.ditching ? 2 : 0) | (e.multi_crossed ? 4 : 0);
+      ridging += e.ridging;
+      ditching += e.ditching;
+      multi_crossed += e.multi_crossed;
     }
-    return it->second;
+    return {(m & 1) != 0, (m & 2) != 0, (m & 4) != 0};
   }
   // The four edges of a cell face (axis `a`, side s).
   template <class F>
@@ -128,7 +137,8 @@ class EdgeTable {
  private:
   const Srg& grid_;
   const Voxelization& vox_;
-  std::map<std::pair<int, int>, EdgeClass> memo_;
+  static constexpr std::uint8_t kKnown = 8;
+  std::array<std::vector<std::uint8_t>, 3> memo_;  // per axis and lower node: kKnown | class bits
 };
 
 }  // namespace
@@ -236,17 +246,22 @@ CellTestResult cell_test(const Srg& grid, const Voxelization& vox, const std::ve
   for (const Ijk& c : also_marked) {
     if (table.cell_exists(c)) marked.insert(c);
   }
-  for (int c = 0; c < grid.cell_count(); ++c) {
-    if (grid.cell_level(c) < kMeshLevel) continue;
-    const Ijk bc = grid.cell_coord(c);
-    for (int sub = 0; sub < 8; ++sub) {
-      const Ijk cell = {2 * bc[0] + (sub & 1), 2 * bc[1] + (sub >> 1 & 1), 2 * bc[2] + (sub >> 2 & 1)};
-      ++out.cells_tested;
-      bool complex = false;
-      for (int a = 0; a < 3 && !complex; ++a) {
-        for (int s = 0; s < 2; ++s) table.face_edges(cell, a, s, [&](const EdgeClass& e) { complex |= e.ridging; });
+  // Each edge once, from its lower node: a ridging edge makes its (up to) four cells complex.
+  for (int c = 0; c < grid.cell_count(); ++c) out.cells_tested += grid.cell_level(c) >= kMeshLevel ? 8 : 0;
+  for (int n = 0; n < grid.node_count(kMeshLevel); ++n) {
+    const Ijk p = grid.node_coord(kMeshLevel, n);
+    for (int a = 0; a < 3; ++a) {
+      Ijk up = p;
+      ++up[a];
+      const int m = grid.find_node(kMeshLevel, up);
+      if (m < 0 || !table.classified(n, m, a).ridging) continue;
+      const int u = (a + 1) % 3, w = (a + 2) % 3;
+      for (int d = 0; d < 4; ++d) {
+        Ijk cell = p;
+        cell[u] -= d & 1;
+        cell[w] -= d >> 1;
+        if (table.cell_exists(cell)) marked.insert(cell);
       }
-      if (complex) marked.insert(cell);
     }
   }
   out.complex_cells.assign(marked.begin(), marked.end());

@@ -4,6 +4,7 @@
 #include <tbb/parallel_for.h>
 
 #include <map>
+#include <optional>
 
 #include "tracker/triangle_grid.hpp"
 
@@ -31,37 +32,65 @@ std::vector<std::uint8_t> mesh_band_levels(const SurfaceMesh& mesh, const Srg& g
   return levels;
 }
 
-MaterialField material_field(const SurfaceMesh& mesh, const Srg& grid, const Voxelization& vox, double radius) {
+namespace {
+
+// Triangle bins per material and over all materials, for d_S queries.
+struct DistanceBins {
   std::map<MaterialId, MaterialMesh> meshes;
-  for (MaterialId m : mesh.materials()) meshes[m] = mesh.material_mesh(m);
   std::map<MaterialId, TriangleGrid> bins;
-  for (const auto& [m, mm] : meshes) bins.emplace(m, TriangleGrid(mm.positions, mm.triangles, 2 * grid.h()));
-  const MaterialMesh all = [&] {
-    MaterialMesh a;
+  MaterialMesh all;
+  std::optional<TriangleGrid> any;
+
+  DistanceBins(const SurfaceMesh& mesh, double cell) {
+    for (MaterialId m : mesh.materials()) meshes[m] = mesh.material_mesh(m);
+    for (const auto& [m, mm] : meshes) bins.emplace(m, TriangleGrid(mm.positions, mm.triangles, cell));
     for (const auto& [m, mm] : meshes) {
-      const int base = static_cast<int>(a.positions.size());
-      a.positions.insert(a.positions.end(), mm.positions.begin(), mm.positions.end());
-      for (const auto& t : mm.triangles) a.triangles.push_back({t[0] + base, t[1] + base, t[2] + base});
+      const int base = static_cast<int>(all.positions.size());
+      all.positions.insert(all.positions.end(), mm.positions.begin(), mm.positions.end());
+      for (const auto& t : mm.triangles) all.triangles.push_back({t[0] + base, t[1] + base, t[2] + base});
     }
-    return a;
-  }();
-  const TriangleGrid any(all.positions, all.triangles, 2 * grid.h());
+    any.emplace(all.positions, all.triangles, cell);
+  }
+  // d_S for a node of state s at p: to its own material's mesh, or to the nearest mesh.
+  double distance(const NodeState& s, const Vec3& p, double radius) const {
+    if (s.kind == NodeState::Kind::inside) return bins.at(s.material).distance(p, radius);
+    return any->distance(p, radius);
+  }
+};
+
+}  // namespace
+
+MaterialField material_field(const SurfaceMesh& mesh, const Srg& grid, const Voxelization& vox, double radius,
+                             bool distances) {
+  std::optional<DistanceBins> bins;
+  if (distances) bins.emplace(mesh, 2 * grid.h());
   MaterialField out;
   for (int l = 0; l < Srg::kLevels; ++l) {
     out[l].resize(grid.node_count(l));
     tbb::parallel_for(0, grid.node_count(l), [&](int i) {
       const NodeState& s = vox.states[l][i];
-      const Vec3 p = grid.node_position(l, i);
+      const double d = bins ? bins->distance(s, grid.node_position(l, i), radius) : radius;
       if (s.kind == NodeState::Kind::inside) {
-        out[l][i] = {s.material, bins.at(s.material).distance(p, radius)};
+        out[l][i] = {s.material, d};
       } else if (s.kind == NodeState::Kind::empty) {
-        out[l][i] = {kAir, any.distance(p, radius)};
+        out[l][i] = {kAir, d};
       } else {
-        out[l][i] = {-1, any.distance(p, radius)};  // material estimation decides m
+        out[l][i] = {-1, d};  // material estimation decides m
       }
     });
   }
   return out;
+}
+
+void fill_distances(MaterialField& field, const SurfaceMesh& mesh, const Srg& grid, const Voxelization& vox,
+                    const std::vector<int>& nodes, double radius) {
+  if (nodes.empty()) return;
+  const DistanceBins bins(mesh, 2 * grid.h());
+  constexpr int L = 1;
+  tbb::parallel_for(size_t(0), nodes.size(), [&](size_t k) {
+    const int i = nodes[k];
+    field[L][i].d = static_cast<float>(bins.distance(vox.states[L][i], grid.node_position(L, i), radius));
+  });
 }
 
 }  // namespace meniscus::tracker

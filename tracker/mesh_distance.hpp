@@ -24,6 +24,13 @@ std::vector<std::uint8_t> mesh_band_levels(const SurfaceMesh& mesh, const Srg& g
 /// to the nearest mesh of any material. d_S is exact
 /// within `radius` and `radius` beyond it.
 using MaterialField = RegionalLevelSet::LevelValues;
-MaterialField material_field(const SurfaceMesh& mesh, const Srg& grid, const Voxelization& vox, double radius);
+/// Without `distances`, every d is `radius` (the cap) until fill_distances makes it exact.
+MaterialField material_field(const SurfaceMesh& mesh, const Srg& grid, const Voxelization& vox, double radius,
+                             bool distances = true);
+
+/// Exact d_S (within `radius`) at the given mesh-level (level 1) nodes: for the nodes where a
+/// topology pass needs them, since computing d_S everywhere would cost more than the pass.
+void fill_distances(MaterialField& field, const SurfaceMesh& mesh, const Srg& grid, const Voxelization& vox,
+                    const std::vector<int>& nodes, double radius);
 
 }  // namespace meniscus::tracker

@@ -30,6 +30,7 @@ namespace {
 
 void add(TopologyStats& sum, const TopologyStats& s) {
   sum.voxelize_seconds += s.voxelize_seconds;
+  sum.distance_seconds += s.distance_seconds;
   sum.estimate_seconds += s.estimate_seconds;
   sum.cell_test_seconds += s.cell_test_seconds;
   sum.remesh_seconds += s.remesh_seconds;

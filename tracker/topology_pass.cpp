@@ -25,8 +25,10 @@ TopologyStats resolve_topology(SurfaceMesh& mesh, double h, const TopologyOption
   auto grid = std::make_unique<Srg>(domain, h);
   grid->refine(mesh_band_levels(mesh, *grid, options.band, {}));
   const Voxelization vox = voxelize(mesh, *grid);
-  MaterialField field = material_field(mesh, *grid, vox, 4.0 * h);
   stats.voxelize_seconds = clock.lap();
+  const double radius = 4.0 * h;
+  MaterialField field = material_field(mesh, *grid, vox, radius, /*distances=*/false);
+  stats.distance_seconds = clock.lap();
 
   for (const RlsValue& v : field[1]) stats.invalid_nodes += v.code < 0;
   if (stats.invalid_nodes > 0) {
@@ -56,6 +58,24 @@ TopologyStats resolve_topology(SurfaceMesh& mesh, double h, const TopologyOption
   stats.ditching_edges = test.ditching_edges;
   stats.cell_test_seconds = clock.lap();
 
+  // Exact d_S only where remeshing may read it (Eq. 16): the cells to remesh and two layers
+  // around them, which covers what growth usually adds; beyond, d is the cap and Eq. 16 falls
+  // back to the edge midpoint.
+  {
+    std::set<int> nodes;
+    auto add_cells = [&](const std::vector<Ijk>& cells) {
+      for (const Ijk& c : cells) {
+        for (int d = 0; d < 6 * 6 * 6; ++d) {
+          const int n = grid->find_node(1, {c[0] + d % 6 - 2, c[1] + d / 6 % 6 - 2, c[2] + d / 36 - 2});
+          if (n >= 0) nodes.insert(n);
+        }
+      }
+    };
+    add_cells(marked);
+    for (const auto& [region, n] : necks) add_cells(region);
+    fill_distances(field, mesh, *grid, vox, {nodes.begin(), nodes.end()}, radius);
+  }
+  stats.distance_seconds += clock.lap();
   if (!marked.empty()) stats.remesh = remesh_cells(mesh, *grid, vox, field, marked, options.remesh);
   // Necks one by one, each with a limit on its size: a neck's region stays small (its thin
   // cells and the layers where it flares out), while from the rim of a sheet thinner than a

@@ -22,7 +22,7 @@ struct TopologyOptions {
 };
 
 struct TopologyStats {
-  double voxelize_seconds = 0, estimate_seconds = 0, cell_test_seconds = 0, remesh_seconds = 0;
+  double voxelize_seconds = 0, distance_seconds = 0, estimate_seconds = 0, cell_test_seconds = 0, remesh_seconds = 0;
   int cells_tested = 0;    ///< 2h cells in the band
   int complex_cells = 0;   ///< marked by ridging edges, before the flood fill
   int thin_necks = 0;      ///< thin cells of the sub-cell necks remeshed
