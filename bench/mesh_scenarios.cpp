@@ -89,13 +89,12 @@ void step(tracker::SurfaceTracker& tr, const tracker::VelocityField& u, double t
     const tracker::TopologyStats ts = tr.resolve_topology(&u, t + dt);
     run.voxelize += ts.voxelize_seconds;
     run.cell_test += ts.estimate_seconds + ts.cell_test_seconds;
-    run.remesh += ts.remesh_seconds;
+    run.remesh += ts.distance_seconds + ts.remesh_seconds;  // d_S is computed only for remeshing
     run.cells_tested += ts.cells_tested;
     run.cells_remeshed += ts.remesh.cells;
     run.events += ts.remesh.cells > 0;
     run.holes += ts.remesh.holes_filled;
     run.reverted += ts.remesh.reverted;
-    if (std::getenv("MS_DEBUG") && ts.complex_cells) std::printf("pass %d: complex %d necks %d invalid %d ridging %d region %d remeshed %d growth %d holes %d\n", run.passes, ts.complex_cells, ts.thin_necks, ts.invalid_nodes, ts.ridging_edges, ts.regions, ts.remesh.cells, ts.remesh.growth_rounds, ts.remesh.holes_filled);
     ++run.passes;
     watch.lap();
   }
