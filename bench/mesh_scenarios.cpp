@@ -4,14 +4,17 @@
 // multi-material curl-noise run for the topology pass's cost. Prints volume change, triangle
 // counts, time per step by stage, the fraction of cells remeshed, and writes previews to
 // out/bench/.
-//   build/bench/mesh_scenarios [enright|zalesak|enright3|curl|all] [--quick | --res N] [--every N]
+//   build/bench/mesh_scenarios [enright|zalesak|enright3|curl|all] [--quick | --res N] [--every N] [--threads N]
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <numbers>
+#include <optional>
 #include <string>
+
+#include <tbb/global_control.h>
 
 #include "bench/bench_preview.hpp"
 #include "render/preview.hpp"
@@ -252,11 +255,18 @@ void curl(bool quick, int only, int every) {
       }
     }
   }
-  std::printf("\nCurl noise, 27 spheres r 0.1 of 5 materials 0.05 apart, %d^3, dt = 0.01, 200 steps, topology every %d step(s)\n", res, every);
+  std::printf("\nCurl noise, 27 spheres r 0.1 of 5 materials 0.05 apart, %d^3, dt = 0.01, %d steps, topology every %d step(s)\n", res, quick ? 40 : 100, every);
   tracker::SurfaceTracker tr(std::move(mesh), std::nullopt, tracker_options(h));
   Run run;
-  const int steps = quick ? 60 : 200;
-  for (int i = 0; i < steps; ++i) step(tr, u, i * 0.01, 0.01, i, every, run);
+  const int steps = quick ? 40 : 100;
+  std::printf("| step | triangles | cells remeshed so far |\n|---|---|---|\n");
+  for (int i = 0; i < steps; ++i) {
+    step(tr, u, i * 0.01, 0.01, i, every, run);
+    if ((i + 1) % 20 == 0) {
+      std::printf("| %d | %d | %.3f%% |\n", i + 1, tr.mesh().triangle_count(), 100 * run.fraction());
+      std::fflush(stdout);
+    }
+  }
   const auto rep = tracker::validate(tr.mesh());
   std::printf("| triangles at end | s/pass: voxelize / cell test / remesh | cells remeshed (of tested) | passes with events | holes filled | reverted | valid |\n|---|---|---|---|---|---|---|\n");
   std::printf("| %d | %.4f / %.4f / %.4f | %.3f%% | %d of %d | %d | %d | %s |\n", tr.mesh().triangle_count(),
@@ -270,7 +280,7 @@ void curl(bool quick, int only, int every) {
 int main(int argc, char** argv) {
   const std::string what = argc > 1 ? argv[1] : "all";
   bool quick = false;
-  int only = 0, every = 1;
+  int only = 0, every = 1, threads = 0;
   for (int i = 2; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--quick") {
@@ -279,15 +289,20 @@ int main(int argc, char** argv) {
       only = std::atoi(argv[++i]);
     } else if (a == "--every" && i + 1 < argc) {
       every = std::max(1, std::atoi(argv[++i]));
+    } else if (a == "--threads" && i + 1 < argc) {
+      threads = std::max(1, std::atoi(argv[++i]));
     } else {
       std::fprintf(stderr, "unknown argument %s\n", a.c_str());
       return 2;
     }
   }
   if (what != "all" && what != "enright" && what != "zalesak" && what != "enright3" && what != "curl") {
-    std::fprintf(stderr, "usage: mesh_scenarios [enright|zalesak|enright3|curl|all] [--quick | --res N] [--every N]\n");
+    std::fprintf(stderr, "usage: mesh_scenarios [enright|zalesak|enright3|curl|all] [--quick | --res N] [--every N] [--threads N]\n");
     return 2;
   }
+  std::optional<tbb::global_control> limit;
+  if (threads > 0) limit.emplace(tbb::global_control::max_allowed_parallelism, threads);
+  std::printf("threads: %s\n", threads > 0 ? std::to_string(threads).c_str() : "all");
   std::filesystem::create_directories("out/bench");
   if (what == "all" || what == "enright") enright(quick, only, every);
   if (what == "all" || what == "zalesak") zalesak(quick, only, every);

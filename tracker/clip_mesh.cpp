@@ -116,7 +116,14 @@ ClipResult clip_out_cells(const SurfaceMesh& s, const MarkedCells& cells, double
   // Cut each selected triangle by every plane it crosses; keep the pieces outside marked cells.
   std::vector<std::array<int, 3>> pieces, next;
   std::vector<Triangle> kept;
+  std::vector<char> kept_near;  // 0 far, 1 near, 2 made by the cut
   kept.reserve(tris.size());
+  std::vector<char> cut_vertex(cut.pos.size(), 0);
+  for (size_t t = 0; t < tris.size(); ++t) {
+    if (selected[t]) {
+      for (int v : tris[t].v) cut_vertex[v] = 1;
+    }
+  }
   for (size_t t = 0; t < tris.size(); ++t) {
     if (!selected[t]) continue;
     ++out.triangles_cut;
@@ -141,6 +148,7 @@ ClipResult clip_out_cells(const SurfaceMesh& s, const MarkedCells& cells, double
         ++out.triangles_removed;
       } else {
         kept.push_back({piece, tris[t].material});
+        kept_near.push_back(2);
       }
     }
   }
@@ -157,15 +165,23 @@ ClipResult clip_out_cells(const SurfaceMesh& s, const MarkedCells& cells, double
     }
     if (ring.size() == 3) {
       kept.push_back(tris[t]);
+      kept_near.push_back(cut_vertex[v[0]] || cut_vertex[v[1]] || cut_vertex[v[2]]);
       continue;
     }
     const int c = static_cast<int>(cut.pos.size());
     cut.pos.push_back((cut.pos[v[0]] + cut.pos[v[1]] + cut.pos[v[2]]) / 3.0);
     cut.mat.push_back(tris[t].material);
-    for (size_t k = 0; k < ring.size(); ++k) kept.push_back({{ring[k], ring[(k + 1) % ring.size()], c}, tris[t].material});
+    for (size_t k = 0; k < ring.size(); ++k) {
+      kept.push_back({{ring[k], ring[(k + 1) % ring.size()], c}, tris[t].material});
+      kept_near.push_back(2);
+    }
   }
   for (size_t i = 0; i < cut.pos.size(); ++i) out.mesh.add_vertex(cut.pos[i], cut.mat[i]);
-  for (const Triangle& t : kept) out.mesh.add_triangle(t.v[0], t.v[1], t.v[2], t.material);
+  for (size_t i = 0; i < kept.size(); ++i) {
+    out.mesh.add_triangle(kept[i].v[0], kept[i].v[1], kept[i].v[2], kept[i].material);
+    if (kept_near[i]) out.near.push_back(static_cast<int>(i));
+    if (kept_near[i] == 2) out.cut.push_back(static_cast<int>(i));
+  }
   return out;
 }
 

@@ -14,6 +14,12 @@ struct ClipResult {
   SurfaceMesh mesh;          ///< S outside the marked cells; vertex ids of S are kept
   int triangles_cut = 0;     ///< triangles of S that reached into a marked cell
   int triangles_removed = 0; ///< pieces dropped inside marked cells
+  /// Triangles of `mesh` made by the cut: the kept pieces and the fanned neighbours. Every
+  /// edge of S's open boundary is an edge of one of them.
+  std::vector<int> cut;
+  /// `cut` and the whole triangles that share a vertex with a cut triangle of S: every triangle
+  /// across an edge from one in `cut` is among them. Sorted.
+  std::vector<int> near;
 };
 
 /// Vertices closer than `snap` (in cell units) to a lattice plane are moved onto it first,

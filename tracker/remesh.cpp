@@ -3,6 +3,8 @@
 #include "tracker/remesh.hpp"
 
 #include <algorithm>
+#include <cmath>
+#include <string>
 #include <iterator>
 #include <set>
 #include <unordered_map>
@@ -10,7 +12,6 @@
 #include "tracker/cell_test.hpp"
 #include "tracker/clip_mesh.hpp"
 #include "tracker/marching_cubes.hpp"
-#include "tracker/mesh_validate.hpp"
 #include "tracker/stitch.hpp"
 
 namespace meniscus::tracker {
@@ -28,22 +29,55 @@ struct Attempt {
   int removed = 0;
   int added = 0;
   std::set<Ijk> grow;
+  std::vector<int> near;  // triangles of the clipped S near the cut
 };
 
-// S without unreferenced vertices (those of removed triangles).
-SurfaceMesh compacted(const SurfaceMesh& s) {
-  std::vector<int> remap(s.vertex_count(), -1);
-  SurfaceMesh out;
-  for (const Triangle& t : s.triangles()) {
-    std::array<int, 3> v;
-    for (int k = 0; k < 3; ++k) {
-      int& r = remap[t.v[k]];
-      if (r < 0) r = out.add_vertex(s.positions()[t.v[k]], t.material);
-      v[k] = r;
-    }
-    out.add_triangle(v[0], v[1], v[2], t.material);
+// The first defect of S around the vertices flagged (those of the triangles that changed), or "".
+// Every edge at a flagged vertex has all its triangles among those that touch a flagged vertex,
+// so the edge and fan checks there are exact, at the cost of the neighbourhood, not of S.
+std::string local_defect(const SurfaceMesh& s, const std::vector<char>& flag) {
+  const auto& tris = s.triangles();
+  const auto& pos = s.positions();
+  std::vector<int> local;
+  for (size_t t = 0; t < tris.size(); ++t) {
+    if (flag[tris[t].v[0]] || flag[tris[t].v[1]] || flag[tris[t].v[2]]) local.push_back(static_cast<int>(t));
   }
-  return out;
+  std::unordered_map<std::uint64_t, std::pair<int, int>> edges;  // (min, max) -> (count, orientation sum)
+  std::unordered_map<int, std::vector<std::pair<int, int>>> link;
+  for (int t : local) {
+    const auto& v = tris[t].v;
+    const double area2 = (pos[v[1]] - pos[v[0]]).cross(pos[v[2]] - pos[v[0]]).squaredNorm();
+    if (!std::isfinite(area2) || area2 == 0.0) return "a degenerate triangle";
+    for (int k = 0; k < 3; ++k) {
+      const int a = v[k], b = v[(k + 1) % 3];
+      if (flag[a] || flag[b]) {
+        auto& e = edges[(std::uint64_t(std::min(a, b)) << 32) | std::uint32_t(std::max(a, b))];
+        ++e.first;
+        e.second += a < b ? 1 : -1;
+      }
+      if (flag[v[k]]) link[v[k]].push_back({v[(k + 1) % 3], v[(k + 2) % 3]});
+    }
+  }
+  for (const auto& [key, e] : edges) {
+    if (e.first == 1) return "a boundary edge";
+    if (e.first > 2) return "a non-manifold edge";
+    if (e.second != 0) return "an inconsistently oriented edge";
+  }
+  for (auto& [v, l] : link) {
+    // One fan: following next -> prev from any link edge visits all of them.
+    std::sort(l.begin(), l.end());
+    size_t visited = 1;
+    const int start = l[0].first;
+    int cur = l[0].second;
+    while (cur != start && visited <= l.size()) {
+      auto it = std::lower_bound(l.begin(), l.end(), std::make_pair(cur, -1));
+      if (it == l.end() || it->first != cur) return "a vertex whose fan does not close";
+      cur = it->second;
+      ++visited;
+    }
+    if (visited != l.size()) return "a non-manifold vertex";
+  }
+  return "";
 }
 
 class Remesher {
@@ -63,8 +97,9 @@ class Remesher {
     ClipResult clip = clip_out_cells(s, cells);
     at.removed = clip.triangles_removed;
     at.mesh = std::move(clip.mesh);
-    const OpenBoundary boundary(at.mesh, cells);
+    const OpenBoundary boundary(at.mesh, clip.near, clip.cut, cells);
     const int before = at.mesh.triangle_count();
+    at.near = std::move(clip.near);
     const CubeTopology& topo = cube_topology();
     std::unordered_map<std::uint64_t, int> interior;  // edge id * 64 + material -> vertex
     std::vector<PatchPolygon> polygons;
@@ -261,14 +296,19 @@ RemeshStats remesh_cells(SurfaceMesh& mesh, const Srg& grid, const Voxelization&
   stats.holes_filled = at.stitch.holes_filled;
   stats.triangles_removed = at.removed;
   stats.triangles_added = at.added;
-  SurfaceMesh result = compacted(at.mesh);
-  const MeshReport report = validate(result);
-  if (!report.ok()) {
+  std::vector<char> flag(at.mesh.vertex_count(), 0);
+  for (int t : at.near) {
+    for (int v : at.mesh.triangles()[t].v) flag[v] = 1;
+  }
+  for (int t = at.mesh.triangle_count() - at.added; t < at.mesh.triangle_count(); ++t) {
+    for (int v : at.mesh.triangles()[t].v) flag[v] = 1;
+  }
+  if (const std::string defect = local_defect(at.mesh, flag); !defect.empty()) {
     stats.reverted = true;
-    stats.failure = report.first_defect();
+    stats.failure = "remeshing left " + defect;
     return stats;
   }
-  mesh = std::move(result);
+  mesh = std::move(at.mesh);  // unused vertices stay until the caller drops them
   return stats;
 }
 

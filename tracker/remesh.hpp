@@ -41,7 +41,8 @@ struct RemeshStats {
   RemeshStats& operator+=(const RemeshStats& o);
 };
 
-/// Remeshes the level-1 cells `marked` (min-corner coordinates) of `grid`. `field` holds every
+/// Remeshes the level-1 cells `marked` (min-corner coordinates) of `grid`; vertices that no
+/// triangle uses any more stay in `mesh` (SurfaceMesh::remove_unused_vertices drops them). `field` holds every
 /// level-1 node's material (after material estimation) and d_S.
 RemeshStats remesh_cells(SurfaceMesh& mesh, const Srg& grid, const Voxelization& vox, const MaterialField& field,
                          const std::vector<Ijk>& marked, const RemeshOptions& options = {});

@@ -55,17 +55,18 @@ void centroid_fan(SurfaceMesh& mesh, const std::vector<int>& poly, MaterialId m)
 
 }  // namespace
 
-OpenBoundary::OpenBoundary(const SurfaceMesh& clipped, const MarkedCells& cells) {
+OpenBoundary::OpenBoundary(const SurfaceMesh& clipped, const std::vector<int>& near, const std::vector<int>& cut,
+                           const MarkedCells& cells) {
   const auto& tris = clipped.triangles();
   std::unordered_map<std::uint64_t, int> edges;
-  edges.reserve(tris.size() * 3);
-  for (size_t t = 0; t < tris.size(); ++t) {
-    for (int k = 0; k < 3; ++k) edges.emplace(directed(tris[t].v[k], tris[t].v[(k + 1) % 3]), static_cast<int>(t));
+  edges.reserve(near.size() * 3);
+  for (int t : near) {
+    for (int k = 0; k < 3; ++k) edges.emplace(directed(tris[t].v[k], tris[t].v[(k + 1) % 3]), t);
   }
-  for (size_t t = 0; t < tris.size(); ++t) {
+  for (int t : cut) {
     for (int k = 0; k < 3; ++k) {
       const int a = tris[t].v[k], b = tris[t].v[(k + 1) % 3];
-      if (!edges.count(directed(b, a))) half_edges_.push_back({a, b, static_cast<int>(t)});
+      if (!edges.count(directed(b, a))) half_edges_.push_back({a, b, t});
     }
   }
   on_line_.assign(clipped.vertex_count(), 0);

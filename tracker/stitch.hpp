@@ -20,7 +20,10 @@ namespace meniscus::tracker {
 /// material, the vertex where S crosses that edge (the stencil point of a boundary edge).
 class OpenBoundary {
  public:
-  OpenBoundary(const SurfaceMesh& clipped, const MarkedCells& cells);
+  /// `cut`: the triangles that can hold boundary edges; `near`: them and every triangle across
+  /// an edge from them (ClipResult::cut and ::near).
+  OpenBoundary(const SurfaceMesh& clipped, const std::vector<int>& near, const std::vector<int>& cut,
+               const MarkedCells& cells);
   /// The vertex of material m on lattice edge `edge_id`; -1 if none, -2 if ambiguous.
   int vertex_on_edge(std::uint64_t edge_id, MaterialId m) const;
   /// Whether vertex v lies on a lattice line (an end point of a face polyline).

@@ -59,6 +59,26 @@ void SurfaceMesh::remove_material(MaterialId m) {
   }
 }
 
+void SurfaceMesh::remove_unused_vertices() {
+  std::vector<int> remap(positions_.size(), -1);
+  for (const Triangle& t : triangles_) {
+    for (int v : t.v) remap[v] = 0;
+  }
+  int kept = 0;
+  for (int i = 0; i < vertex_count(); ++i) {
+    if (remap[i] < 0) continue;
+    remap[i] = kept;
+    positions_[kept] = positions_[i];
+    vertex_materials_[kept] = vertex_materials_[i];
+    ++kept;
+  }
+  positions_.resize(kept);
+  vertex_materials_.resize(kept);
+  for (Triangle& t : triangles_) {
+    for (int& v : t.v) v = remap[v];
+  }
+}
+
 std::vector<MaterialId> SurfaceMesh::materials() const {
   std::vector<MaterialId> out;
   for (const Triangle& t : triangles_) out.push_back(t.material);

@@ -41,6 +41,8 @@ class SurfaceMesh {
   void append(const MaterialMesh& m);
   /// Removes every vertex and triangle of material m.
   void remove_material(MaterialId m);
+  /// Removes the vertices no triangle uses (renumbering the others in order).
+  void remove_unused_vertices();
 
   int vertex_count() const { return static_cast<int>(positions_.size()); }
   int triangle_count() const { return static_cast<int>(triangles_.size()); }

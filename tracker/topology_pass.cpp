@@ -103,6 +103,7 @@ TopologyStats resolve_topology(SurfaceMesh& mesh, double h, const TopologyOption
     }
     stats.remesh += r;
   }
+  if (stats.remesh.cells > 0) mesh.remove_unused_vertices();
   stats.remesh_seconds = clock.lap();
   memory.grid = std::move(grid);
   memory.field = std::move(field);
