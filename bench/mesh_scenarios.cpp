@@ -131,6 +131,8 @@ void enright(bool quick, int only, int every) {
         a_half = area(tr.mesh());
         write_preview(tr.mesh(), "out/bench/enright_mesh_" + std::to_string(res) + "_half.png", Vec3(0.5, 0.6, 2.6), Vec3(0.5, 0.5, 0.5));
         write_preview(tr.mesh(), "out/bench/enright_mesh_" + std::to_string(res) + "_half_side.png", Vec3(2.6, 0.6, 0.5), Vec3(0.5, 0.5, 0.5));
+        // The camera of bench/rls_scenarios, for the pure-RLS run beside it.
+        write_preview(tr.mesh(), "out/bench/enright_mesh_" + std::to_string(res) + "_half_oblique.png", Vec3(1.9, 1.4, 2.3), Vec3(0.5, 0.5, 0.5));
       }
       if (done == 1) write_preview(tr.mesh(), "out/bench/enright_mesh_" + std::to_string(res) + "_start.png", Vec3(0.5, 0.6, 2.6), Vec3(0.5, 0.5, 0.5));
     }
