@@ -82,14 +82,16 @@ MaterialField material_field(const SurfaceMesh& mesh, const Srg& grid, const Vox
   return out;
 }
 
-void fill_distances(MaterialField& field, const SurfaceMesh& mesh, const Srg& grid, const Voxelization& vox,
-                    const std::vector<int>& nodes, double radius) {
-  if (nodes.empty()) return;
+void fill_distances(MaterialField& field, const SurfaceMesh& mesh, const Srg& grid, const std::vector<int>& nodes,
+                    double radius) {
+  if (nodes.empty() || mesh.triangle_count() == 0) return;
   const DistanceBins bins(mesh, 2 * grid.h());
   constexpr int L = 1;
   tbb::parallel_for(size_t(0), nodes.size(), [&](size_t k) {
     const int i = nodes[k];
-    field[L][i].d = static_cast<float>(bins.distance(vox.states[L][i], grid.node_position(L, i), radius));
+    const Vec3 p = grid.node_position(L, i);
+    auto it = bins.bins.find(field[L][i].code);
+    field[L][i].d = static_cast<float>(it != bins.bins.end() ? it->second.distance(p, radius) : bins.any->distance(p, radius));
   });
 }
 

@@ -32,9 +32,28 @@ TopologyStats resolve_topology(SurfaceMesh& mesh, double h, const TopologyOption
 
   for (const RlsValue& v : field[1]) stats.invalid_nodes += v.code < 0;
   if (stats.invalid_nodes > 0) {
-    const PreviousMaterials previous{memory.grid.get(), memory.grid ? &memory.field : nullptr};
     const auto identity = [](const Vec3& x) { return x; };
-    estimate_materials(field, *grid, vox, back_trace ? back_trace : identity, previous, nullptr);
+    const std::function<Vec3(const Vec3&)>& trace = back_trace ? back_trace : identity;
+    if (memory.grid) {
+      // Eq. 11 interpolates (m, d_S) of the previous pass around each back-traced position:
+      // d_S there is computed now, from the previous S, for just those stencils.
+      std::vector<char> wanted(memory.grid->node_count(1), 0);
+      for (int l = 0; l < Srg::kLevels; ++l) {
+        for (int i = 0; i < grid->node_count(l); ++i) {
+          if (field[l][i].code >= 0) continue;
+          const Srg::Stencil st = memory.grid->locate(trace(grid->node_position(l, i)));
+          if (st.level != 1) continue;
+          for (int n : st.nodes) wanted[n] = 1;
+        }
+      }
+      std::vector<int> nodes;
+      for (int i = 0; i < static_cast<int>(wanted.size()); ++i) {
+        if (wanted[i]) nodes.push_back(i);
+      }
+      fill_distances(memory.field, memory.mesh, *memory.grid, nodes, radius);
+    }
+    const PreviousMaterials previous{memory.grid.get(), memory.grid ? &memory.field : nullptr};
+    estimate_materials(field, *grid, vox, trace, previous, nullptr);
   }
   stats.estimate_seconds = clock.lap();
 
@@ -62,18 +81,22 @@ TopologyStats resolve_topology(SurfaceMesh& mesh, double h, const TopologyOption
   // around them, which covers what growth usually adds; beyond, d is the cap and Eq. 16 falls
   // back to the edge midpoint.
   {
-    std::set<int> nodes;
+    std::vector<char> wanted(grid->node_count(1), 0);
     auto add_cells = [&](const std::vector<Ijk>& cells) {
       for (const Ijk& c : cells) {
         for (int d = 0; d < 6 * 6 * 6; ++d) {
           const int n = grid->find_node(1, {c[0] + d % 6 - 2, c[1] + d / 6 % 6 - 2, c[2] + d / 36 - 2});
-          if (n >= 0) nodes.insert(n);
+          if (n >= 0) wanted[n] = 1;
         }
       }
     };
     add_cells(marked);
     for (const auto& [region, n] : necks) add_cells(region);
-    fill_distances(field, mesh, *grid, vox, {nodes.begin(), nodes.end()}, radius);
+    std::vector<int> near_remesh;
+    for (int i = 0; i < static_cast<int>(wanted.size()); ++i) {
+      if (wanted[i]) near_remesh.push_back(i);
+    }
+    fill_distances(field, mesh, *grid, near_remesh, radius);
   }
   stats.distance_seconds += clock.lap();
   if (!marked.empty()) stats.remesh = remesh_cells(mesh, *grid, vox, field, marked, options.remesh);
@@ -107,6 +130,7 @@ TopologyStats resolve_topology(SurfaceMesh& mesh, double h, const TopologyOption
   stats.remesh_seconds = clock.lap();
   memory.grid = std::move(grid);
   memory.field = std::move(field);
+  memory.mesh = mesh;
   return stats;
 }
 

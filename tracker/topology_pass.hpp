@@ -33,10 +33,12 @@ struct TopologyStats {
   double fraction_remeshed() const { return cells_tested ? double(remesh.cells) / cells_tested : 0.0; }
 };
 
-/// What a pass keeps for the next one's material estimation (G_old and its field).
+/// What a pass keeps for the next one's material estimation: G_old, its field, and S as the
+/// pass left it (d_S of the old field is exact only where a later estimation asked for it).
 struct TopologyMemory {
   std::unique_ptr<Srg> grid;
   MaterialField field;
+  SurfaceMesh mesh;
 };
 
 /// Runs one pass on S with finest spacing h (the mesh level is 2h). `back_trace` maps a node
