@@ -42,21 +42,8 @@ void SurfaceMesh::append(const MaterialMesh& m) {
 }
 
 void SurfaceMesh::remove_material(MaterialId m) {
-  std::vector<int> remap(positions_.size(), -1);
-  int kept = 0;
-  for (int i = 0; i < vertex_count(); ++i) {
-    if (vertex_materials_[i] == m) continue;
-    remap[i] = kept;
-    positions_[kept] = positions_[i];
-    vertex_materials_[kept] = vertex_materials_[i];
-    ++kept;
-  }
-  positions_.resize(kept);
-  vertex_materials_.resize(kept);
   std::erase_if(triangles_, [m](const Triangle& t) { return t.material == m; });
-  for (Triangle& t : triangles_) {
-    for (int& v : t.v) v = remap[v];
-  }
+  remove_unused_vertices();  // m's vertices are used by m's triangles only
 }
 
 void SurfaceMesh::remove_unused_vertices() {
