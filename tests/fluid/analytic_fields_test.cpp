@@ -87,5 +87,27 @@ TEST(Rotation, RigidAboutItsAxis) {
   EXPECT_EQ(u.at(Vec3(0.5, 0.5, 0.9), 0), Vec3::Zero());
 }
 
+TEST(Zones, StrainIsDivergenceFreeAndZonesKeepToTheirBoxesAndTimes) {
+  FlowZone push;
+  push.box.extend(Vec3(0, 0, 0));
+  push.box.extend(Vec3(0.5, 1, 1));
+  push.velocity = Vec3(0.25, 0, 0);
+  push.end = 0.4;
+  FlowZone stretch;
+  stretch.box.extend(Vec3(0.5, 0, 0));
+  stretch.box.extend(Vec3(1, 1, 1));
+  stretch.center = Vec3(0.75, 0.5, 0.5);
+  stretch.axis = Vec3(0, 2, 0);  // normalized by the field
+  stretch.rate = 0.8;
+  const ZonesField u({push, stretch});
+  EXPECT_EQ(u.at(Vec3(0.2, 0.5, 0.5), 0.1), Vec3(0.25, 0, 0));
+  EXPECT_EQ(u.at(Vec3(0.2, 0.5, 0.5), 0.5), Vec3::Zero());  // after the push ends
+  EXPECT_EQ(u.at(Vec3(1.5, 0.5, 0.5), 0.1), Vec3::Zero());  // outside every zone
+  const Vec3 v = u.at(Vec3(0.8, 0.6, 0.5), 0.0);           // stretches along y, thins in x, z
+  EXPECT_NEAR(v.y(), 0.8 * 0.1, 1e-12);
+  EXPECT_NEAR(v.x(), -0.4 * 0.05, 1e-12);
+  EXPECT_LT(std::abs(divergence(u, Vec3(0.7, 0.3, 0.6), 0.0).first), 1e-9);
+}
+
 }  // namespace
 }  // namespace meniscus::fluid

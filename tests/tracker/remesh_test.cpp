@@ -9,6 +9,7 @@
 #include "tracker/clip_mesh.hpp"
 #include "tracker/mesh_validate.hpp"
 #include "tracker/primitive_meshes.hpp"
+#include "tracker/stitch.hpp"
 #include "tracker/surface_tracker.hpp"
 #include "tracker/topology_pass.hpp"
 #include "tracker/triangle_grid.hpp"
@@ -99,6 +100,22 @@ TEST(ClipMesh, CutsAlongCellFacesAndLeavesAnOpenBoundaryOnThem) {
     const Vec3 m = (c.mesh.positions()[t.v[0]] + c.mesh.positions()[t.v[1]] + c.mesh.positions()[t.v[2]]) / 3.0;
     EXPECT_FALSE(cells.contains(cells.cell_of(m)));
   }
+}
+
+TEST(Stitch, HoleFillingClosesOpenMeshes) {
+  // The last resort: a sphere with two holes, one of them several triangles wide.
+  const SurfaceMesh full = make_icosphere({0.5, 0.5, 0.5}, 0.3, 0.05, kFirstLiquid);
+  SurfaceMesh s;
+  for (int v = 0; v < full.vertex_count(); ++v) s.add_vertex(full.positions()[v], kFirstLiquid);
+  for (int t = 0; t < full.triangle_count(); ++t) {
+    const Vec3 c = (full.positions()[full.triangles()[t].v[0]] + full.positions()[full.triangles()[t].v[1]] +
+                    full.positions()[full.triangles()[t].v[2]]) / 3.0;
+    if (c.y() > 0.78 || c.x() > 0.79) continue;
+    s.add_triangle(full.triangles()[t].v[0], full.triangles()[t].v[1], full.triangles()[t].v[2], kFirstLiquid);
+  }
+  ASSERT_GT(validate(s).materials[0].boundary_edges, 0);
+  EXPECT_EQ(fill_mesh_holes(s), 2);
+  expect_valid(s, "after filling");
 }
 
 TEST(Remesh, OverlappingSpheresOfOneMaterialMerge) {
