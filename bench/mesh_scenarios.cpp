@@ -5,6 +5,7 @@
 // counts, time per step by stage, the fraction of cells remeshed, and writes previews to
 // out/bench/.
 //   build/bench/mesh_scenarios [enright|zalesak|enright3|curl|all] [--quick | --res N] [--every N] [--threads N]
+//   [--no-necks]
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -76,10 +77,13 @@ struct Run {
   double fraction() const { return cells_tested ? double(cells_remeshed) / cells_tested : 0.0; }
 };
 
+bool g_split_necks = true;  // --no-necks turns off the thin-neck marking of the cell test
+
 tracker::TrackerOptions tracker_options(double h) {
   tracker::TrackerOptions o;
   o.quality.h = h;
   o.quality.passes = 1;
+  o.topology_options.split_thin_necks = g_split_necks;
   return o;
 }
 
@@ -291,6 +295,8 @@ int main(int argc, char** argv) {
       only = std::atoi(argv[++i]);
     } else if (a == "--every" && i + 1 < argc) {
       every = std::max(1, std::atoi(argv[++i]));
+    } else if (a == "--no-necks") {
+      g_split_necks = false;
     } else if (a == "--threads" && i + 1 < argc) {
       threads = std::max(1, std::atoi(argv[++i]));
     } else {
@@ -299,7 +305,7 @@ int main(int argc, char** argv) {
     }
   }
   if (what != "all" && what != "enright" && what != "zalesak" && what != "enright3" && what != "curl") {
-    std::fprintf(stderr, "usage: mesh_scenarios [enright|zalesak|enright3|curl|all] [--quick | --res N] [--every N] [--threads N]\n");
+    std::fprintf(stderr, "usage: mesh_scenarios [enright|zalesak|enright3|curl|all] [--quick | --res N] [--every N] [--threads N] [--no-necks]\n");
     return 2;
   }
   std::optional<tbb::global_control> limit;
