@@ -148,7 +148,8 @@ RunResult run_scene(const SceneDesc& scene, const RunOptions& opt) {
       topology = {{"voxelize_seconds", ts.voxelize_seconds}, {"estimate_seconds", ts.estimate_seconds},
                   {"cell_test_seconds", ts.cell_test_seconds}, {"remesh_seconds", ts.remesh_seconds},
                   {"cells_tested", ts.cells_tested}, {"complex_cells", ts.complex_cells},
-                  {"regions", ts.regions}, {"invalid_nodes", ts.invalid_nodes},
+                  {"regions", ts.regions}, {"invalid_nodes", ts.invalid_nodes}, {"thin_necks", ts.thin_necks},
+                  {"distance_seconds", ts.distance_seconds}, {"skipped_regions", rm.skipped},
                   {"cells_remeshed", rm.cells}, {"fraction_remeshed", ts.fraction_remeshed()},
                   {"growth_rounds", rm.growth_rounds}, {"holes_filled", rm.holes_filled},
                   {"reverted", rm.reverted ? 1.0 : 0.0}};
