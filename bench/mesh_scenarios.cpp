@@ -73,7 +73,6 @@ struct Run {
   double advect = 0, voxelize = 0, cell_test = 0, remesh = 0, quality = 0;
   long long cells_tested = 0, cells_remeshed = 0;
   int passes = 0, events = 0, holes = 0, reverted = 0;
-  double per_step(double s, int steps) const { return s / steps; }
   double fraction() const { return cells_tested ? double(cells_remeshed) / cells_tested : 0.0; }
 };
 

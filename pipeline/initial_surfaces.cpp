@@ -75,6 +75,18 @@ std::optional<SurfaceMesh> load_body_mesh(const BodyDesc& d, const MaterialDesc&
   return mesh;
 }
 
+// The silhouette of two spheres joined by a neck (a double bulb's cavity grown by `grow`, or a
+// dumbbell), from the bottom pole up in `steps` rows, as (radius, height above the centre).
+std::vector<std::array<double, 2>> bulb_silhouette(const BodyDesc& d, double grow, int steps) {
+  const double y0 = d.center.y() - 0.5 * d.height - d.radius - grow, y1 = d.center.y() + 0.5 * d.height + d.radius + grow;
+  std::vector<std::array<double, 2>> side;
+  for (int s = 0; s <= steps; ++s) {
+    const double y = y0 + (y1 - y0) * s / steps;
+    side.push_back({s == 0 || s == steps ? 0.0 : std::max(0.0, double_bulb_radius(d, y, grow)), y - d.center.y()});
+  }
+  return side;
+}
+
 }  // namespace
 
 InitialSurfaces build_initial_surfaces(const SceneDesc& scene) {
@@ -149,34 +161,20 @@ InitialSurfaces build_initial_surfaces(const SceneDesc& scene) {
       case BodyShape::double_bulb: {
         // Outer silhouette up from the bottom pole, inner silhouette back down: the lathe makes
         // the shell's two closed surfaces (its segments along the axis make none).
-        const double reach = d.radius + d.wall, ylo = d.center.y() - 0.5 * d.height;
+        const double reach = d.radius + d.wall;
         const int steps = std::max(16, static_cast<int>(std::ceil((d.height + 2 * reach) / (0.5 * edge))));
-        std::vector<std::array<double, 2>> profile;
-        for (const double grow : {d.wall, 0.0}) {
-          const double y0 = ylo - d.radius - grow, y1 = ylo + d.height + d.radius + grow;
-          std::vector<std::array<double, 2>> side;
-          for (int s = 0; s <= steps; ++s) {
-            const double y = y0 + (y1 - y0) * s / steps;
-            side.push_back({s == 0 || s == steps ? 0.0 : std::max(0.0, double_bulb_radius(d, y, grow)), y - d.center.y()});
-          }
-          if (grow == 0.0) std::reverse(side.begin(), side.end());
-          profile.insert(profile.end(), side.begin(), side.end());
-        }
+        std::vector<std::array<double, 2>> profile = bulb_silhouette(d, d.wall, steps);
+        std::vector<std::array<double, 2>> inner = bulb_silhouette(d, 0.0, steps);
+        profile.insert(profile.end(), inner.rbegin(), inner.rend());
         const int segments = std::clamp(static_cast<int>(std::ceil(2 * 3.14159265358979 * reach / edge)), 12, 1024);
         b.mesh = tracker::make_lathe(d.center, profile, segments, mat.id);
         b.inside = [](const Vec3&) { return false; };  // a container: it never carves
         break;
       }
       case BodyShape::dumbbell: {
-        const double ylo = d.center.y() - 0.5 * d.height - d.radius, yhi = d.center.y() + 0.5 * d.height + d.radius;
-        const int steps = std::max(16, static_cast<int>(std::ceil((yhi - ylo) / (0.5 * edge))));
-        std::vector<std::array<double, 2>> profile;
-        for (int s = 0; s <= steps; ++s) {
-          const double y = ylo + (yhi - ylo) * s / steps;
-          profile.push_back({s == 0 || s == steps ? 0.0 : std::max(0.0, double_bulb_radius(d, y, 0.0)), y - d.center.y()});
-        }
+        const int steps = std::max(16, static_cast<int>(std::ceil((d.height + 2 * d.radius) / (0.5 * edge))));
         const int segments = std::clamp(static_cast<int>(std::ceil(2 * 3.14159265358979 * d.radius / edge)), 12, 1024);
-        b.mesh = tracker::make_lathe(d.center, profile, segments, mat.id);
+        b.mesh = tracker::make_lathe(d.center, bulb_silhouette(d, 0.0, steps), segments, mat.id);
         b.inside = [sdf = body_sdf(d, dom)](const Vec3& p) { return sdf(p) < 0; };
         break;
       }

@@ -54,7 +54,7 @@ RunResult run_scene(const SceneDesc& scene, const RunOptions& opt) {
   if (opt.check) check_mesh(init.liquids, "building the bodies");
 
   tracker::TrackerOptions tracker_options = scene.tracker.options;
-  tracker_options.check = opt.check;  // also after passes that run between frames
+  tracker_options.check = opt.check;  // the tracker validates after each of its topology passes
   tracker::SurfaceTracker tracker(std::move(init.liquids), std::move(init.rls), tracker_options);
   VelocitySource velocity(scene, init.solids);
   std::optional<render::Preview> preview;
@@ -153,7 +153,6 @@ RunResult run_scene(const SceneDesc& scene, const RunOptions& opt) {
                   {"cells_remeshed", rm.cells}, {"fraction_remeshed", ts.fraction_remeshed()},
                   {"growth_rounds", rm.growth_rounds}, {"holes_filled", rm.holes_filled},
                   {"reverted", rm.reverted ? 1.0 : 0.0}};
-      if (opt.check) check_mesh(tracker.mesh(), "the topology pass to frame " + std::to_string(frame + 1));
     }
     tracker.improve_and_convert();
     advance.seconds.emplace_back("improve", watch.lap());

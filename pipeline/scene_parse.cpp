@@ -198,29 +198,22 @@ void parse_bodies(ObjectReader& top, SceneDesc& scene, Diagnostics& diag, const 
         bounds.extend(b.center - Vec3(b.radius, 0, b.radius));
         bounds.extend(b.center + Vec3(b.radius, b.height, b.radius));
       }
-    } else if (shape == "double_bulb") {
-      b.shape = BodyShape::double_bulb;
+    } else if (shape == "double_bulb" || shape == "dumbbell") {
+      // Two spheres joined by a neck; the double bulb is the container around such a cavity.
+      const bool container = shape == "double_bulb";
+      b.shape = container ? BodyShape::double_bulb : BodyShape::dumbbell;
       b.center = r.required_vec3("center").value_or(Vec3::Zero());
       b.radius = r.required_number("radius", positive()).value_or(0.0);
       b.height = r.required_number("height", positive()).value_or(0.0);
       b.neck = r.required_number("neck", positive()).value_or(0.0);
-      b.wall = r.required_number("wall", positive()).value_or(0.0);
+      if (container) b.wall = r.required_number("wall", positive()).value_or(0.0);
       if (b.radius > 0 && b.neck > b.radius) r.error("neck", "expected neck <= radius");
-      if (body_material && body_material->kind != MaterialKind::solid) {
+      if (container && body_material && body_material->kind != MaterialKind::solid) {
         r.error("shape", "a double_bulb is a container; expected a solid material, not \"" + body_material->name + "\"");
       }
       const double reach = b.radius + b.wall;
       bounds.extend(b.center - Vec3(reach, 0.5 * b.height + reach, reach));
       bounds.extend(b.center + Vec3(reach, 0.5 * b.height + reach, reach));
-    } else if (shape == "dumbbell") {
-      b.shape = BodyShape::dumbbell;
-      b.center = r.required_vec3("center").value_or(Vec3::Zero());
-      b.radius = r.required_number("radius", positive()).value_or(0.0);
-      b.height = r.required_number("height", positive()).value_or(0.0);
-      b.neck = r.required_number("neck", positive()).value_or(0.0);
-      if (b.radius > 0 && b.neck > b.radius) r.error("neck", "expected neck <= radius");
-      bounds.extend(b.center - Vec3(b.radius, 0.5 * b.height + b.radius, b.radius));
-      bounds.extend(b.center + Vec3(b.radius, 0.5 * b.height + b.radius, b.radius));
     } else if (shape == "mesh") {
       b.shape = BodyShape::mesh;
       if (auto f = r.required_string("file")) b.file = (base / *f).lexically_normal();

@@ -2,12 +2,13 @@
 #include "tracker/cell_test.hpp"
 
 #include <algorithm>
-#include <deque>
 #include <array>
 #include <cstdint>
+#include <deque>
 #include <map>
-#include <numeric>
 #include <set>
+
+#include "tracker/marked_cells.hpp"
 
 namespace meniscus::tracker {
 namespace {
@@ -147,25 +148,13 @@ std::vector<Ijk> thin_neck_cells(const SurfaceMesh& mesh, const Srg& grid, const
   const auto& tris = mesh.triangles();
   const auto& pos = mesh.positions();
   // Connected components (through shared vertices) and their boxes in cell units.
-  std::vector<int> parent(mesh.vertex_count());
-  std::iota(parent.begin(), parent.end(), 0);
-  auto root = [&](int v) {
-    while (parent[v] != v) v = parent[v] = parent[parent[v]];
-    return v;
-  };
-  for (const Triangle& t : tris) {
-    parent[root(t.v[0])] = root(t.v[1]);
-    parent[root(t.v[1])] = root(t.v[2]);
-  }
-  const double s = grid.spacing(kMeshLevel);
-  auto cell_of = [&](const Vec3& p) {
-    const Vec3 q = (p - grid.origin()) / s;
-    return Ijk{static_cast<int>(std::floor(q[0])), static_cast<int>(std::floor(q[1])), static_cast<int>(std::floor(q[2]))};
-  };
+  const std::vector<int> component = vertex_components(mesh);
+  const MarkedCells lattice(grid.origin(), grid.spacing(kMeshLevel));
+  auto cell_of = [&](const Vec3& p) { return lattice.cell_of(p); };
   std::map<int, std::pair<Ijk, Ijk>> box;  // component root -> cell range
   for (int v = 0; v < mesh.vertex_count(); ++v) {
     const Ijk c = cell_of(pos[v]);
-    auto [it, inserted] = box.try_emplace(root(v), c, c);
+    auto [it, inserted] = box.try_emplace(component[v], c, c);
     for (int a = 0; a < 3; ++a) {
       it->second.first[a] = std::min(it->second.first[a], c[a]);
       it->second.second[a] = std::max(it->second.second[a], c[a]);
@@ -174,7 +163,7 @@ std::vector<Ijk> thin_neck_cells(const SurfaceMesh& mesh, const Srg& grid, const
   std::set<std::pair<Ijk, MaterialId>> candidates;
   for (const Triangle& t : tris) {
     const Ijk c = cell_of((pos[t.v[0]] + pos[t.v[1]] + pos[t.v[2]]) / 3.0);
-    const auto& [lo, hi] = box.at(root(t.v[0]));
+    const auto& [lo, hi] = box.at(component[t.v[0]]);
     bool reaches_out = false;
     for (int a = 0; a < 3; ++a) reaches_out |= lo[a] < c[a] - 1 || hi[a] > c[a] + 1;
     if (reaches_out) candidates.insert({c, t.material});
@@ -239,13 +228,10 @@ std::vector<Ijk> grow_to_simple_faces(const Srg& grid, const Voxelization& vox, 
   return {marked.begin(), marked.end()};
 }
 
-CellTestResult cell_test(const Srg& grid, const Voxelization& vox, const std::vector<Ijk>& also_marked) {
+CellTestResult cell_test(const Srg& grid, const Voxelization& vox) {
   CellTestResult out;
   EdgeTable table(grid, vox);
   std::set<Ijk> marked;
-  for (const Ijk& c : also_marked) {
-    if (table.cell_exists(c)) marked.insert(c);
-  }
   // Each edge once, from its lower node: a ridging edge makes its (up to) four cells complex.
   for (int c = 0; c < grid.cell_count(); ++c) out.cells_tested += grid.cell_level(c) >= kMeshLevel ? 8 : 0;
   for (int n = 0; n < grid.node_count(kMeshLevel); ++n) {

@@ -32,8 +32,8 @@ struct CellTestResult {
   int cells_tested = 0;
 };
 
-/// Marks the cells incident to ridging edges, and the cells of `also_marked`, then floods.
-CellTestResult cell_test(const Srg& grid, const Voxelization& vox, const std::vector<Ijk>& also_marked = {});
+/// Marks the cells incident to ridging edges, then floods.
+CellTestResult cell_test(const Srg& grid, const Voxelization& vox);
 
 /// Cells that a material's surface passes through as a sub-cell neck: the cell holds triangles
 /// of a component that reaches beyond the cell's neighbours, yet none of its nodes is inside

@@ -18,7 +18,6 @@ struct Cutter {
   std::vector<Vec3> pos;
   std::vector<MaterialId> mat;
   std::unordered_map<std::uint64_t, int> split;  // edge -> the vertex it was cut at
-  const MarkedCells& cells;
   double eps;  // in world units
 
   int side(int v, int axis, double plane) const {
@@ -84,7 +83,7 @@ struct Cutter {
 ClipResult clip_out_cells(const SurfaceMesh& s, const MarkedCells& cells, double snap) {
   ClipResult out;
   const double eps = snap * cells.spacing();
-  Cutter cut{s.positions(), s.vertex_materials(), {}, cells, eps};
+  Cutter cut{s.positions(), s.vertex_materials(), {}, eps};
   const auto& tris = s.triangles();
 
   // Triangles whose box (grown by eps) meets a marked cell are cut; the rest are kept whole.

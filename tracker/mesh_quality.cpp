@@ -3,7 +3,6 @@
 #include "tracker/mesh_quality.hpp"
 
 #include <algorithm>
-#include <numeric>
 #include <cmath>
 #include <map>
 #include <tuple>
@@ -448,41 +447,19 @@ int pinch_singular_vertices(SurfaceMesh& mesh) {
 }
 
 int remove_debris(SurfaceMesh& mesh, double size) {
-  std::vector<int> parent(mesh.vertex_count());
-  std::iota(parent.begin(), parent.end(), 0);
-  auto root = [&](int v) {
-    while (parent[v] != v) v = parent[v] = parent[parent[v]];
-    return v;
-  };
-  for (const Triangle& t : mesh.triangles()) {
-    parent[root(t.v[0])] = root(t.v[1]);
-    parent[root(t.v[1])] = root(t.v[2]);
-  }
+  const std::vector<int> component = vertex_components(mesh);
   std::vector<Aabb> box(mesh.vertex_count());
-  for (int v = 0; v < mesh.vertex_count(); ++v) box[root(v)].extend(mesh.positions()[v]);
+  for (const Triangle& t : mesh.triangles()) {
+    for (int v : t.v) box[component[v]].extend(mesh.positions()[v]);
+  }
   std::vector<char> debris(mesh.vertex_count(), 0);
   int removed = 0;
-  for (int v = 0; v < mesh.vertex_count(); ++v) {
-    if (root(v) != v || box[v].empty()) continue;
-    if ((box[v].size().array() < size).all()) {
-      debris[v] = 1;
-      ++removed;
-    }
+  for (int c = 0; c < mesh.vertex_count(); ++c) {
+    if (box[c].empty() || !(box[c].size().array() < size).all()) continue;
+    debris[c] = 1;
+    ++removed;
   }
-  if (removed == 0) return 0;
-  SurfaceMesh kept;
-  std::vector<int> remap(mesh.vertex_count(), -1);
-  for (const Triangle& t : mesh.triangles()) {
-    if (debris[root(t.v[0])]) continue;
-    std::array<int, 3> v;
-    for (int k = 0; k < 3; ++k) {
-      int& r = remap[t.v[k]];
-      if (r < 0) r = kept.add_vertex(mesh.positions()[t.v[k]], t.material);
-      v[k] = r;
-    }
-    kept.add_triangle(v[0], v[1], v[2], t.material);
-  }
-  mesh = std::move(kept);
+  if (removed > 0) mesh.remove_triangles([&](const Triangle& t) { return debris[component[t.v[0]]] != 0; });
   return removed;
 }
 

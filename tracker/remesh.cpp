@@ -178,24 +178,20 @@ class Remesher {
   int stencil(Attempt& at, const OpenBoundary& boundary, const MarkedCells& cells,
               std::unordered_map<std::uint64_t, int>& interior, std::uint64_t id, const Ijk& lower, int axis,
               int na, int nb, MaterialId x) const {
+    // The edge lies on the region boundary when one of its four cells is not marked.
     const int u = (axis + 1) % 3, w = (axis + 2) % 3;
-    bool on_boundary = false;
+    std::vector<Ijk> unmarked;
     for (int d = 0; d < 4; ++d) {
       Ijk c = lower;
       c[u] -= d & 1;
       c[w] -= d >> 1;
-      if (!cells.contains(c)) on_boundary = true;
+      if (!cells.contains(c)) unmarked.push_back(c);
     }
-    if (on_boundary) {
+    if (!unmarked.empty()) {
       // S is kept beyond the boundary face: its crossing is the stencil point (stitched later).
       const int v = boundary.vertex_on_edge(id, x);
       if (v >= 0) return v;
-      for (int d = 0; d < 4; ++d) {
-        Ijk c = lower;
-        c[u] -= d & 1;
-        c[w] -= d >> 1;
-        if (!cells.contains(c)) at.grow.insert(c);
-      }
+      at.grow.insert(unmarked.begin(), unmarked.end());
     }
     auto [it, inserted] = interior.try_emplace(id * 64 + x, -1);
     if (!inserted) return it->second;

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <array>
+#include <functional>
 #include <span>
 #include <vector>
 
@@ -41,6 +42,8 @@ class SurfaceMesh {
   void append(const MaterialMesh& m);
   /// Removes every vertex and triangle of material m.
   void remove_material(MaterialId m);
+  /// Removes the triangles `drop` picks, then the vertices no triangle uses.
+  void remove_triangles(const std::function<bool(const Triangle&)>& drop);
   /// Removes the vertices no triangle uses (renumbering the others in order).
   void remove_unused_vertices();
 
@@ -63,6 +66,9 @@ class SurfaceMesh {
   std::vector<MaterialId> vertex_materials_;
   std::vector<Triangle> triangles_;
 };
+
+/// Per vertex, a label shared by exactly the vertices of its edge-connected component.
+std::vector<int> vertex_components(const SurfaceMesh& mesh);
 
 /// Signed enclosed volume of a set of triangles (paper Eq. 1).
 double enclosed_volume(std::span<const Vec3> positions, std::span<const std::array<int, 3>> tris);

@@ -26,33 +26,13 @@ void SurfaceTracker::advance(const VelocityField& u, double t, double dt) {
   }
 }
 
-namespace {
-
-void add(TopologyStats& sum, const TopologyStats& s) {
-  sum.voxelize_seconds += s.voxelize_seconds;
-  sum.distance_seconds += s.distance_seconds;
-  sum.estimate_seconds += s.estimate_seconds;
-  sum.cell_test_seconds += s.cell_test_seconds;
-  sum.remesh_seconds += s.remesh_seconds;
-  sum.cells_tested += s.cells_tested;
-  sum.complex_cells += s.complex_cells;
-  sum.thin_necks += s.thin_necks;
-  sum.regions += s.regions;
-  sum.invalid_nodes += s.invalid_nodes;
-  sum.ridging_edges += s.ridging_edges;
-  sum.ditching_edges += s.ditching_edges;
-  sum.remesh += s.remesh;
-}
-
-}  // namespace
-
 void SurfaceTracker::topology_pass(const VelocityField* u, double t) {
   const double period = period_;
   std::function<Vec3(const Vec3&)> back_trace;
   if (u) back_trace = [u, t, period](const Vec3& x) { return Vec3(x - period * u->at(x, t)); };
   const TopologyStats s = tracker::resolve_topology(mesh_, options_.quality.h, options_.topology_options,
                                                     back_trace, memory_);
-  add(pending_, s);
+  pending_ += s;
   period_ = 0.0;
   ++passes_;
   if (options_.check) {

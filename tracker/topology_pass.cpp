@@ -10,6 +10,105 @@
 #include "tracker/voxelize.hpp"
 
 namespace meniscus::tracker {
+namespace {
+
+std::vector<int> flagged(const std::vector<char>& flags) {
+  std::vector<int> out;
+  for (int i = 0; i < static_cast<int>(flags.size()); ++i) {
+    if (flags[i]) out.push_back(i);
+  }
+  return out;
+}
+
+// Eq. 11 for the invalid nodes: the previous pass's (m, d_S) around each back-traced position,
+// with d_S there computed now, from the previous S, for just those stencils.
+void estimate_invalid_nodes(MaterialField& field, const Srg& grid, const Voxelization& vox, double radius,
+                            const std::function<Vec3(const Vec3&)>& back_trace, TopologyMemory& memory) {
+  const auto identity = [](const Vec3& x) { return x; };
+  const std::function<Vec3(const Vec3&)>& trace = back_trace ? back_trace : identity;
+  if (memory.grid) {
+    std::vector<char> wanted(memory.grid->node_count(1), 0);
+    for (int l = 0; l < Srg::kLevels; ++l) {
+      for (int i = 0; i < grid.node_count(l); ++i) {
+        if (field[l][i].code >= 0) continue;
+        const Srg::Stencil st = memory.grid->locate(trace(grid.node_position(l, i)));
+        if (st.level != 1) continue;
+        for (int n : st.nodes) wanted[n] = 1;
+      }
+    }
+    fill_distances(memory.field, memory.mesh, *memory.grid, flagged(wanted), radius);
+  }
+  const PreviousMaterials previous{memory.grid.get(), memory.grid ? &memory.field : nullptr};
+  estimate_materials(field, grid, vox, trace, previous, nullptr);
+}
+
+// Exact d_S only where remeshing may read it (Eq. 16): the cells to remesh and two layers
+// around them, which covers what growth usually adds; beyond, d is the cap and Eq. 16 falls
+// back to the edge midpoint.
+void distances_near(MaterialField& field, const SurfaceMesh& mesh, const Srg& grid, double radius,
+                    const std::vector<std::vector<Ijk>>& cell_sets) {
+  std::vector<char> wanted(grid.node_count(1), 0);
+  for (const auto& cells : cell_sets) {
+    for (const Ijk& c : cells) {
+      for (int d = 0; d < 6 * 6 * 6; ++d) {
+        const int n = grid.find_node(1, {c[0] + d % 6 - 2, c[1] + d / 6 % 6 - 2, c[2] + d / 36 - 2});
+        if (n >= 0) wanted[n] = 1;
+      }
+    }
+  }
+  fill_distances(field, mesh, grid, flagged(wanted), radius);
+}
+
+// Necks one by one, each with a limit on its size: a neck's region stays small (its thin cells
+// and the layers where it flares out), while from the rim of a sheet thinner than a cell the
+// region runs through the sheet, which remeshing would erase. Necks next to what was just
+// remeshed wait for the next pass (the voxelization there is out of date).
+void remesh_necks(SurfaceMesh& mesh, const Srg& grid, const Voxelization& vox, const MaterialField& field,
+                  const std::vector<std::pair<std::vector<Ijk>, int>>& necks, const TopologyOptions& options,
+                  TopologyStats& stats) {
+  for (const auto& [region, n] : necks) {
+    bool near = false;
+    for (const Ijk& c : region) {
+      for (int d = 0; d < 27 && !near; ++d) {
+        const Ijk q{c[0] + d % 3 - 1, c[1] + d / 3 % 3 - 1, c[2] + d / 9 - 1};
+        near = std::binary_search(stats.remesh.region.begin(), stats.remesh.region.end(), q);
+      }
+    }
+    if (near || n == 0) continue;
+    RemeshOptions limited = options.remesh;
+    limited.max_cells = static_cast<int>(options.neck_region_limit * n);
+    if (static_cast<int>(region.size()) > limited.max_cells) {
+      ++stats.remesh.skipped;
+      continue;
+    }
+    const RemeshStats r = remesh_cells(mesh, grid, vox, field, region, limited);
+    if (!r.skipped) {
+      stats.thin_necks += n;
+      ++stats.regions;
+    }
+    stats.remesh += r;
+  }
+}
+
+}  // namespace
+
+
+TopologyStats& TopologyStats::operator+=(const TopologyStats& o) {
+  voxelize_seconds += o.voxelize_seconds;
+  distance_seconds += o.distance_seconds;
+  estimate_seconds += o.estimate_seconds;
+  cell_test_seconds += o.cell_test_seconds;
+  remesh_seconds += o.remesh_seconds;
+  cells_tested += o.cells_tested;
+  complex_cells += o.complex_cells;
+  thin_necks += o.thin_necks;
+  regions += o.regions;
+  invalid_nodes += o.invalid_nodes;
+  ridging_edges += o.ridging_edges;
+  ditching_edges += o.ditching_edges;
+  remesh += o.remesh;
+  return *this;
+}
 
 TopologyStats resolve_topology(SurfaceMesh& mesh, double h, const TopologyOptions& options,
                                const std::function<Vec3(const Vec3&)>& back_trace, TopologyMemory& memory) {
@@ -31,30 +130,7 @@ TopologyStats resolve_topology(SurfaceMesh& mesh, double h, const TopologyOption
   stats.distance_seconds = clock.lap();
 
   for (const RlsValue& v : field[1]) stats.invalid_nodes += v.code < 0;
-  if (stats.invalid_nodes > 0) {
-    const auto identity = [](const Vec3& x) { return x; };
-    const std::function<Vec3(const Vec3&)>& trace = back_trace ? back_trace : identity;
-    if (memory.grid) {
-      // Eq. 11 interpolates (m, d_S) of the previous pass around each back-traced position:
-      // d_S there is computed now, from the previous S, for just those stencils.
-      std::vector<char> wanted(memory.grid->node_count(1), 0);
-      for (int l = 0; l < Srg::kLevels; ++l) {
-        for (int i = 0; i < grid->node_count(l); ++i) {
-          if (field[l][i].code >= 0) continue;
-          const Srg::Stencil st = memory.grid->locate(trace(grid->node_position(l, i)));
-          if (st.level != 1) continue;
-          for (int n : st.nodes) wanted[n] = 1;
-        }
-      }
-      std::vector<int> nodes;
-      for (int i = 0; i < static_cast<int>(wanted.size()); ++i) {
-        if (wanted[i]) nodes.push_back(i);
-      }
-      fill_distances(memory.field, memory.mesh, *memory.grid, nodes, radius);
-    }
-    const PreviousMaterials previous{memory.grid.get(), memory.grid ? &memory.field : nullptr};
-    estimate_materials(field, *grid, vox, trace, previous, nullptr);
-  }
+  if (stats.invalid_nodes > 0) estimate_invalid_nodes(field, *grid, vox, radius, back_trace, memory);
   stats.estimate_seconds = clock.lap();
 
   const CellTestResult test = cell_test(*grid, vox);
@@ -77,55 +153,12 @@ TopologyStats resolve_topology(SurfaceMesh& mesh, double h, const TopologyOption
   stats.ditching_edges = test.ditching_edges;
   stats.cell_test_seconds = clock.lap();
 
-  // Exact d_S only where remeshing may read it (Eq. 16): the cells to remesh and two layers
-  // around them, which covers what growth usually adds; beyond, d is the cap and Eq. 16 falls
-  // back to the edge midpoint.
-  {
-    std::vector<char> wanted(grid->node_count(1), 0);
-    auto add_cells = [&](const std::vector<Ijk>& cells) {
-      for (const Ijk& c : cells) {
-        for (int d = 0; d < 6 * 6 * 6; ++d) {
-          const int n = grid->find_node(1, {c[0] + d % 6 - 2, c[1] + d / 6 % 6 - 2, c[2] + d / 36 - 2});
-          if (n >= 0) wanted[n] = 1;
-        }
-      }
-    };
-    add_cells(marked);
-    for (const auto& [region, n] : necks) add_cells(region);
-    std::vector<int> near_remesh;
-    for (int i = 0; i < static_cast<int>(wanted.size()); ++i) {
-      if (wanted[i]) near_remesh.push_back(i);
-    }
-    fill_distances(field, mesh, *grid, near_remesh, radius);
-  }
+  std::vector<std::vector<Ijk>> to_remesh = {marked};
+  for (const auto& [region, n] : necks) to_remesh.push_back(region);
+  distances_near(field, mesh, *grid, radius, to_remesh);
   stats.distance_seconds += clock.lap();
   if (!marked.empty()) stats.remesh = remesh_cells(mesh, *grid, vox, field, marked, options.remesh);
-  // Necks one by one, each with a limit on its size: a neck's region stays small (its thin
-  // cells and the layers where it flares out), while from the rim of a sheet thinner than a
-  // cell the region runs through the sheet, which remeshing would erase. Necks next to what
-  // was just remeshed wait for the next pass (the voxelization there is out of date).
-  for (const auto& [region, n] : necks) {
-    bool near = false;
-    for (const Ijk& c : region) {
-      for (int d = 0; d < 27 && !near; ++d) {
-        const Ijk q{c[0] + d % 3 - 1, c[1] + d / 3 % 3 - 1, c[2] + d / 9 - 1};
-        near = std::binary_search(stats.remesh.region.begin(), stats.remesh.region.end(), q);
-      }
-    }
-    if (near || n == 0) continue;
-    RemeshOptions limited = options.remesh;
-    limited.max_cells = static_cast<int>(options.neck_region_limit * n);
-    if (static_cast<int>(region.size()) > limited.max_cells) {
-      ++stats.remesh.skipped;
-      continue;
-    }
-    const RemeshStats r = remesh_cells(mesh, *grid, vox, field, region, limited);
-    if (!r.skipped) {
-      stats.thin_necks += n;
-      ++stats.regions;
-    }
-    stats.remesh += r;
-  }
+  remesh_necks(mesh, *grid, vox, field, necks, options, stats);
   if (stats.remesh.cells > 0) mesh.remove_unused_vertices();
   stats.remesh_seconds = clock.lap();
   memory.grid = std::move(grid);

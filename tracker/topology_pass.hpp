@@ -31,6 +31,8 @@ struct TopologyStats {
   int ridging_edges = 0, ditching_edges = 0;
   RemeshStats remesh;
   double fraction_remeshed() const { return cells_tested ? double(remesh.cells) / cells_tested : 0.0; }
+  /// Sums the figures of another pass (the tracker reports the passes of a frame together).
+  TopologyStats& operator+=(const TopologyStats& o);
 };
 
 /// What a pass keeps for the next one's material estimation: G_old, its field, and S as the
