@@ -37,6 +37,7 @@ pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
 list(APPEND CMAKE_MODULE_PATH /usr/lib/${CMAKE_LIBRARY_ARCHITECTURE}/cmake/OpenVDB)
 find_package(OpenVDB REQUIRED)
 
+add_subdirectory(base)
 add_subdirectory(tracker)
 add_subdirectory(render)
 add_subdirectory(pipeline)

@@ -15,9 +15,9 @@ using namespace meniscus;
 void BM_AdvectMesh(benchmark::State& state) {
   const int threads = static_cast<int>(state.range(1));
   tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
-  tracker::Aabb domain;
-  domain.extend(tracker::Vec3::Zero());
-  domain.extend(tracker::Vec3::Ones());
+  Aabb domain;
+  domain.extend(Vec3::Zero());
+  domain.extend(Vec3::Ones());
   const fluid::CurlNoiseField u(domain, {});
   tracker::SurfaceMesh mesh =
       tracker::make_icosphere({0.5, 0.5, 0.5}, 0.3, 1.0 / static_cast<double>(state.range(0)), tracker::kFirstLiquid);

@@ -7,12 +7,12 @@
 
 #include "render/image.hpp"
 #include "render/preview.hpp"
-#include "tracker/vec.hpp"
+#include "base/vec.hpp"
 
 namespace meniscus::bench {
 
-inline void write_preview_png(render::RenderScene scene, const std::filesystem::path& file, const tracker::Vec3& eye,
-                              const tracker::Vec3& at) {
+inline void write_preview_png(render::RenderScene scene, const std::filesystem::path& file, const Vec3& eye,
+                              const Vec3& at) {
   scene.camera.position = eye.cast<float>();
   scene.camera.look_at = at.cast<float>();
   scene.camera.fov_deg = 30;

@@ -22,11 +22,10 @@ namespace {
 using namespace meniscus;
 using fluid::FluidSolver;
 using tracker::CellGrid;
-using tracker::Vec3;
 
 double now() { return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count(); }
 
-CellGrid box_grid(const Vec3& size, int n) { return CellGrid::covering(tracker::Aabb{Vec3::Zero(), size}, 1.0 / n); }
+CellGrid box_grid(const Vec3& size, int n) { return CellGrid::covering(Aabb{Vec3::Zero(), size}, 1.0 / n); }
 
 // Water below 0.4 with a tilted top, oil to 0.75, air above: the tilt makes the flow.
 tracker::SurfaceMesh layered_liquids(double edge) {

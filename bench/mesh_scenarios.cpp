@@ -26,14 +26,13 @@
 #include "tracker/primitive_meshes.hpp"
 #include "tracker/regional_level_set.hpp"
 #include "tracker/rls_contour.hpp"
-#include "tracker/stopwatch.hpp"
+#include "base/stopwatch.hpp"
 #include "tracker/surface_tracker.hpp"
 #include "tracker/voxelize.hpp"
 
 namespace {
 
 using namespace meniscus;
-using tracker::Vec3;
 
 void write_preview(const tracker::SurfaceMesh& mesh, const std::string& file, const Vec3& eye, const Vec3& at) {
   render::RenderScene scene;
@@ -61,8 +60,8 @@ double volume(const tracker::SurfaceMesh& m) {
   return v;
 }
 
-tracker::Aabb unit() {
-  tracker::Aabb b;
+Aabb unit() {
+  Aabb b;
   b.extend(Vec3::Zero());
   b.extend(Vec3::Ones());
   return b;
@@ -88,7 +87,7 @@ tracker::TrackerOptions tracker_options(double h) {
 
 // One step: advect, the topology pass when due, the quality pass.
 void step(tracker::SurfaceTracker& tr, const tracker::VelocityField& u, double t, double dt, int i, int every, Run& run) {
-  tracker::Stopwatch watch;
+  Stopwatch watch;
   tr.advance(u, t, dt);
   run.advect += watch.lap();
   if ((i + 1) % every == 0) {

@@ -25,14 +25,13 @@ namespace {
 
 using namespace meniscus;
 using tracker::RlsScheme;
-using tracker::Vec3;
 
 const char* name(RlsScheme s) {
   return s == RlsScheme::sl_linear ? "SL-linear" : s == RlsScheme::sl_cubic ? "SL-cubic" : "BFECC";
 }
 
-tracker::Aabb box(double lo, double hi) {
-  tracker::Aabb b;
+Aabb box(double lo, double hi) {
+  Aabb b;
   b.extend(Vec3::Constant(lo));
   b.extend(Vec3::Constant(hi));
   return b;

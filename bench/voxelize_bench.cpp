@@ -9,6 +9,7 @@
 
 namespace {
 
+using namespace meniscus;
 using namespace meniscus::tracker;
 
 Srg grid_for(const SurfaceMesh& mesh) {

@@ -3,7 +3,7 @@
 
 #include <cmath>
 
-#include "tracker/check.hpp"
+#include "base/check.hpp"
 
 namespace meniscus::pipeline {
 namespace {

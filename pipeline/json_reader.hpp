@@ -10,12 +10,11 @@
 #include <vector>
 
 #include "pipeline/input_error.hpp"
-#include "tracker/vec.hpp"
+#include "base/vec.hpp"
 
 namespace meniscus::pipeline {
 
 using Json = nlohmann::json;
-using tracker::Vec3;
 
 /// Closest candidate to `word` by edit distance, or "" when none is close enough to be a typo.
 std::string suggest(const std::string& word, const std::vector<std::string>& candidates);

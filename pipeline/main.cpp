@@ -13,7 +13,7 @@
 #include "pipeline/memory_estimate.hpp"
 #include "pipeline/run_scene.hpp"
 #include "pipeline/scene_parse.hpp"
-#include "tracker/check.hpp"
+#include "base/check.hpp"
 
 namespace {
 

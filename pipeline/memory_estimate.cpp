@@ -10,8 +10,8 @@
 
 namespace meniscus::pipeline {
 
-std::uint64_t estimate_grid_bytes(const tracker::Aabb& domain, int resolution) {
-  const tracker::Vec3 size = domain.size();
+std::uint64_t estimate_grid_bytes(const Aabb& domain, int resolution) {
+  const Vec3 size = domain.size();
   const double h = size.maxCoeff() / resolution;
   double fine = 1.0, coarse = 1.0;
   for (int a = 0; a < 3; ++a) {
@@ -21,8 +21,8 @@ std::uint64_t estimate_grid_bytes(const tracker::Aabb& domain, int resolution) {
   return static_cast<std::uint64_t>(128.0 * coarse + 16.0 * fine);
 }
 
-std::uint64_t estimate_fluid_bytes(const tracker::Aabb& domain, int fluid_resolution) {
-  const tracker::Vec3 size = domain.size();
+std::uint64_t estimate_fluid_bytes(const Aabb& domain, int fluid_resolution) {
+  const Vec3 size = domain.size();
   const double dx = size.maxCoeff() / fluid_resolution;
   double cells = 1.0;
   for (int a = 0; a < 3; ++a) cells *= std::max(2.0, std::ceil(size[a] / dx - 1e-6));

@@ -1,7 +1,7 @@
 // Conversion of tracker meshes (double) to render meshes (float) with scene materials.
 #include "pipeline/render_bridge.hpp"
 
-#include "tracker/check.hpp"
+#include "base/check.hpp"
 
 namespace meniscus::pipeline {
 namespace {

@@ -15,8 +15,8 @@
 #include "render/camera.hpp"
 #include "render/path_tracer.hpp"
 #include "render/preview.hpp"
-#include "tracker/check.hpp"
-#include "tracker/stopwatch.hpp"
+#include "base/check.hpp"
+#include "base/stopwatch.hpp"
 #include "tracker/mesh_validate.hpp"
 #include "tracker/surface_tracker.hpp"
 
@@ -67,7 +67,7 @@ RunResult run_scene(const SceneDesc& scene, const RunOptions& opt) {
   const double frame_dt = 1.0 / scene.time.fps;
   for (int frame = 0; frame <= last_frame; ++frame) {
     if (frame >= opt.first_frame) {
-      tracker::Stopwatch watch;
+      Stopwatch watch;
       FrameStats st;
       st.frame = frame;
       st.time = t;
@@ -140,7 +140,7 @@ RunResult run_scene(const SceneDesc& scene, const RunOptions& opt) {
     // Advance one frame interval.
     advance = velocity.advance_frame(tracker, t, frame_dt);
     t = (frame + 1) * frame_dt;
-    tracker::Stopwatch watch;
+    Stopwatch watch;
     if (scene.tracker.options.topology) {
       const tracker::TopologyStats ts = tracker.resolve_topology(&velocity.field(), t);
       advance.seconds.emplace_back("topology", watch.lap());

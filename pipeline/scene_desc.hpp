@@ -16,9 +16,7 @@
 
 namespace meniscus::pipeline {
 
-using tracker::Aabb;
 using tracker::MaterialId;
-using tracker::Vec3;
 
 enum class MaterialKind { liquid, air, solid };
 

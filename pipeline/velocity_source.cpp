@@ -8,7 +8,7 @@
 
 #include "pipeline/body_shapes.hpp"
 #include "tracker/fluid/analytic_fields.hpp"
-#include "tracker/stopwatch.hpp"
+#include "base/stopwatch.hpp"
 
 namespace meniscus::pipeline {
 namespace {
@@ -116,7 +116,7 @@ FrameAdvance VelocitySource::advance_frame(tracker::SurfaceTracker& tracker, dou
       const double travel = tracker.max_speed(*field_, t) * dt_frame;
       n = std::max(n, static_cast<int>(std::ceil(travel / (scene_.time.cfl * scene_.h()))));
     }
-    tracker::Stopwatch watch;
+    Stopwatch watch;
     for (int s = 0; s < n; ++s) tracker.advance(*field_, t + s * dt_frame / n, dt_frame / n);
     fa.substeps = n;
     fa.seconds.emplace_back("advect", watch.lap());
@@ -134,7 +134,7 @@ FrameAdvance VelocitySource::advance_frame(tracker::SurfaceTracker& tracker, dou
     const double remaining = t_end - now;
     const double limit = std::min(dt_max, solver_->stable_dt());
     const double dt = remaining / std::max(1.0, std::ceil(remaining / limit - 1e-9));
-    tracker::Stopwatch watch;
+    Stopwatch watch;
     const tracker::CellMaterials cm = sampler_->sample(tracker.mesh(), tracker.rls());
     s_materials += watch.lap();
     solver_->step(cm, now, dt);

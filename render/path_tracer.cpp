@@ -3,6 +3,8 @@
 // are passed without scattering, and repeated reports of one surface are dropped.
 #include "render/path_tracer.hpp"
 
+#include "base/check.hpp"
+
 #include <embree3/rtcore.h>
 #include <tbb/blocked_range2d.h>
 #include <tbb/parallel_for.h>
@@ -272,7 +274,7 @@ PathTracer::PathTracer(const RenderScene& scene, const PathTracerOptions& option
   Impl& im = *impl_;
   im.scene = scene;
   im.options = options;
-  if (options.width <= 0 || options.height <= 0 || options.spp <= 0) throw std::runtime_error("path tracer: bad image size or spp");
+  MENISCUS_CHECK(options.width > 0 && options.height > 0 && options.spp > 0, "path tracer: bad image size or spp");
   im.device = rtcNewDevice(nullptr);
   if (!im.device) throw std::runtime_error("Embree: cannot create a device");
   im.bvh = rtcNewScene(im.device);

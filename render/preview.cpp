@@ -4,6 +4,8 @@
 #define GL_GLEXT_PROTOTYPES 1
 #include "render/preview.hpp"
 
+#include "base/check.hpp"
+
 #include <GL/osmesa.h>
 #include <GL/gl.h>
 #include <GL/glext.h>
@@ -149,7 +151,7 @@ struct Preview::Gl {
 };
 
 Preview::Preview(const PreviewOptions& options) : options_(options), gl_(std::make_unique<Gl>()) {
-  if (options.width <= 0 || options.height <= 0) throw std::runtime_error("preview size must be positive");
+  MENISCUS_CHECK(options.width > 0 && options.height > 0, "preview size must be positive");
   setenv("GALLIUM_DRIVER", "llvmpipe", 0);  // reproducible images unless the user insists
   // GL 4.5 core (llvmpipe has it); the shaders need only 3.3, which is the fallback.
   for (const auto& [major, minor] : {std::pair{4, 5}, std::pair{3, 3}}) {

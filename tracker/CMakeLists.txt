@@ -1,6 +1,6 @@
 add_library(meniscus_tracker STATIC
-  check.cpp
   surface_mesh.cpp
+  mesh_connectivity.cpp
   mesh_validate.cpp
   primitive_meshes.cpp
   winding_number.cpp
@@ -27,6 +27,6 @@ add_library(meniscus_tracker STATIC
   advect_mesh.cpp
   surface_tracker.cpp)
 target_include_directories(meniscus_tracker PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(meniscus_tracker PUBLIC Eigen3::Eigen TBB::tbb)
+target_link_libraries(meniscus_tracker PUBLIC meniscus_base Eigen3::Eigen TBB::tbb)
 
 add_subdirectory(fluid)

@@ -4,7 +4,7 @@
 
 #include <tbb/parallel_for.h>
 
-#include "tracker/check.hpp"
+#include "base/check.hpp"
 #include "tracker/voxelize.hpp"
 
 namespace meniscus::tracker {

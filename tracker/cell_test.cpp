@@ -9,6 +9,7 @@
 #include <set>
 
 #include "tracker/marked_cells.hpp"
+#include "tracker/mesh_connectivity.hpp"
 
 namespace meniscus::tracker {
 namespace {

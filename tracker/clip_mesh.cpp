@@ -3,13 +3,10 @@
 
 #include <unordered_map>
 
+#include "base/edge_key.hpp"
+
 namespace meniscus::tracker {
 namespace {
-
-std::uint64_t edge_key(int a, int b) {
-  if (a > b) std::swap(a, b);
-  return (std::uint64_t(std::uint32_t(a)) << 32) | std::uint32_t(b);
-}
 
 // The vertex ids and positions under construction, with one split vertex per cut edge: an
 // edge is cut by the planes it crosses in the order axis, then plane index ascending, and both

@@ -7,6 +7,8 @@
 #include <map>
 #include <tuple>
 
+#include "tracker/mesh_connectivity.hpp"
+
 namespace meniscus::tracker {
 namespace {
 
@@ -397,45 +399,21 @@ MeshQualityStats improve_mesh_quality(SurfaceMesh& mesh, const MeshQualityOption
 }
 
 int pinch_singular_vertices(SurfaceMesh& mesh) {
-  // Fans around each vertex: triangles joined across the edges that contain the vertex.
+  const MeshConnectivity conn(mesh);
   const auto& tris = mesh.triangles();
-  std::vector<std::vector<int>> vt(mesh.vertex_count());
-  for (int t = 0; t < mesh.triangle_count(); ++t) {
-    for (int v : tris[t].v) vt[v].push_back(t);
-  }
   SurfaceMesh out;
   for (int v = 0; v < mesh.vertex_count(); ++v) out.add_vertex(mesh.positions()[v], mesh.vertex_materials()[v]);
   std::vector<std::array<int, 3>> tv(tris.size());
   for (int t = 0; t < mesh.triangle_count(); ++t) tv[t] = tris[t].v;
   int added = 0;
   for (int v = 0; v < mesh.vertex_count(); ++v) {
-    const std::vector<int>& inc = vt[v];
-    std::vector<int> fan(inc.size(), -1);
-    int fans = 0;
-    for (size_t s = 0; s < inc.size(); ++s) {
-      if (fan[s] >= 0) continue;
-      std::vector<size_t> stack{s};
-      fan[s] = fans;
-      while (!stack.empty()) {
-        const size_t q = stack.back();
-        stack.pop_back();
-        for (size_t r = 0; r < inc.size(); ++r) {
-          if (fan[r] >= 0) continue;
-          int shared = 0;  // vertices other than v that the two triangles share
-          for (int x : tris[inc[q]].v) {
-            for (int y : tris[inc[r]].v) shared += x == y && x != v;
-          }
-          if (shared >= 1) fan[r] = fans, stack.push_back(r);
-        }
-      }
-      ++fans;
-    }
-    for (int f = 1; f < fans; ++f) {
+    const std::vector<std::vector<int>> fans = conn.fans(v);
+    // The first fan keeps v; every other fan gets a copy of it.
+    for (size_t f = 1; f < fans.size(); ++f) {
       const int copy = out.add_vertex(mesh.positions()[v], mesh.vertex_materials()[v]);
       ++added;
-      for (size_t s = 0; s < inc.size(); ++s) {
-        if (fan[s] != f) continue;
-        for (int& x : tv[inc[s]]) {
+      for (int t : fans[f]) {
+        for (int& x : tv[t]) {
           if (x == v) x = copy;
         }
       }

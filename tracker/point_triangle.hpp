@@ -2,7 +2,7 @@
 // distance d_S from grid nodes to mesh triangles (Eq. 4, 16) and RLS redistancing.
 #pragma once
 
-#include "tracker/vec.hpp"
+#include "base/vec.hpp"
 
 namespace meniscus::tracker {
 

@@ -5,7 +5,8 @@
 #include <cmath>
 #include <unordered_map>
 
-#include "tracker/check.hpp"
+#include "base/check.hpp"
+#include "base/edge_key.hpp"
 
 namespace meniscus::tracker {
 
@@ -24,10 +25,9 @@ SurfaceMesh make_icosphere(const Vec3& center, double radius, double target_edge
   int levels = static_cast<int>(std::ceil(std::log2(std::max(1.0, base_edge / target_edge))));
   levels = std::clamp(levels, 1, 7);
   for (int l = 0; l < levels; ++l) {
-    std::unordered_map<long long, int> mid;
+    std::unordered_map<std::uint64_t, int> mid;
     auto midpoint = [&](int a, int b) {
-      const long long key = static_cast<long long>(std::min(a, b)) << 32 | std::max(a, b);
-      auto [it, inserted] = mid.try_emplace(key, static_cast<int>(p.size()));
+      auto [it, inserted] = mid.try_emplace(edge_key(a, b), static_cast<int>(p.size()));
       if (inserted) p.push_back((p[a] + p[b]).normalized());
       return it->second;
     };

@@ -3,7 +3,7 @@
 // finer path decides), and with their coincident twins on the other levels.
 #include "tracker/region_rearrange.hpp"
 
-#include <numeric>
+#include "base/union_find.hpp"
 
 namespace meniscus::tracker {
 
@@ -13,16 +13,8 @@ int rearrange_regions(RegionalLevelSet& rls) {
   std::array<int, Srg::kLevels> base{};
   int total = 0;
   for (int l = Srg::kLevels - 1; l >= 0; --l) base[l] = total, total += g.node_count(l);
-  std::vector<int> parent(total);
-  std::iota(parent.begin(), parent.end(), 0);
-  auto root = [&](int i) {
-    while (parent[i] != i) i = parent[i] = parent[parent[i]];
-    return i;
-  };
-  auto unite = [&](int a, int b) {
-    a = root(a), b = root(b);
-    if (a != b) parent[std::max(a, b)] = std::min(a, b);  // smallest index is the root
-  };
+  UnionFind sets(total);
+  auto unite = [&](int a, int b) { sets.unite(a, b); };
   for (int l = 0; l < Srg::kLevels; ++l) {
     for (int i = 0; i < g.node_count(l); ++i) {
       const int code = values[l][i].code;
@@ -54,7 +46,7 @@ int rearrange_regions(RegionalLevelSet& rls) {
     for (int i = 0; i < g.node_count(l); ++i) {
       RlsValue& v = values[l][i];
       if (v.code <= 0) continue;
-      const int r = root(base[l] + i);
+      const int r = sets.find(base[l] + i);
       if (new_code[r] < 0) {
         if (keeper[v.code] < 0) {
           keeper[v.code] = r;

@@ -6,7 +6,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "tracker/check.hpp"
+#include "base/check.hpp"
 #include "tracker/triangle_grid.hpp"
 #include "tracker/voxelize.hpp"
 

@@ -12,6 +12,7 @@
 #include "tracker/cell_test.hpp"
 #include "tracker/clip_mesh.hpp"
 #include "tracker/marching_cubes.hpp"
+#include "tracker/mesh_connectivity.hpp"
 #include "tracker/stitch.hpp"
 
 namespace meniscus::tracker {
@@ -34,50 +35,25 @@ struct Attempt {
 
 // The first defect of S around the vertices flagged (those of the triangles that changed), or "".
 // Every edge at a flagged vertex has all its triangles among those that touch a flagged vertex,
-// so the edge and fan checks there are exact, at the cost of the neighbourhood, not of S.
+// so the check there is exact, at the cost of the neighbourhood, not of S.
 std::string local_defect(const SurfaceMesh& s, const std::vector<char>& flag) {
-  const auto& tris = s.triangles();
-  const auto& pos = s.positions();
-  std::vector<int> local;
-  for (size_t t = 0; t < tris.size(); ++t) {
-    if (flag[tris[t].v[0]] || flag[tris[t].v[1]] || flag[tris[t].v[2]]) local.push_back(static_cast<int>(t));
-  }
-  std::unordered_map<std::uint64_t, std::pair<int, int>> edges;  // (min, max) -> (count, orientation sum)
-  std::unordered_map<int, std::vector<std::pair<int, int>>> link;
-  for (int t : local) {
-    const auto& v = tris[t].v;
-    const double area2 = (pos[v[1]] - pos[v[0]]).cross(pos[v[2]] - pos[v[0]]).squaredNorm();
-    if (!std::isfinite(area2) || area2 == 0.0) return "a degenerate triangle";
-    for (int k = 0; k < 3; ++k) {
-      const int a = v[k], b = v[(k + 1) % 3];
-      if (flag[a] || flag[b]) {
-        auto& e = edges[(std::uint64_t(std::min(a, b)) << 32) | std::uint32_t(std::max(a, b))];
-        ++e.first;
-        e.second += a < b ? 1 : -1;
-      }
-      if (flag[v[k]]) link[v[k]].push_back({v[(k + 1) % 3], v[(k + 2) % 3]});
+  std::unordered_map<int, int> local_id;  // vertex of S -> compact id
+  std::vector<Vec3> pos;
+  std::vector<std::array<int, 3>> tris;
+  std::vector<int> flagged;
+  auto local = [&](int v) {
+    auto [it, inserted] = local_id.try_emplace(v, static_cast<int>(pos.size()));
+    if (inserted) {
+      pos.push_back(s.positions()[v]);
+      if (flag[v]) flagged.push_back(it->second);
     }
+    return it->second;
+  };
+  for (const Triangle& t : s.triangles()) {
+    if (flag[t.v[0]] || flag[t.v[1]] || flag[t.v[2]]) tris.push_back({local(t.v[0]), local(t.v[1]), local(t.v[2])});
   }
-  for (const auto& [key, e] : edges) {
-    if (e.first == 1) return "a boundary edge";
-    if (e.first > 2) return "a non-manifold edge";
-    if (e.second != 0) return "an inconsistently oriented edge";
-  }
-  for (auto& [v, l] : link) {
-    // One fan: following next -> prev from any link edge visits all of them.
-    std::sort(l.begin(), l.end());
-    size_t visited = 1;
-    const int start = l[0].first;
-    int cur = l[0].second;
-    while (cur != start && visited <= l.size()) {
-      auto it = std::lower_bound(l.begin(), l.end(), std::make_pair(cur, -1));
-      if (it == l.end() || it->first != cur) return "a vertex whose fan does not close";
-      cur = it->second;
-      ++visited;
-    }
-    if (visited != l.size()) return "a non-manifold vertex";
-  }
-  return "";
+  const MeshConnectivity conn(static_cast<int>(pos.size()), tris);
+  return validate_around(conn, pos, flagged).first();
 }
 
 class Remesher {

@@ -5,7 +5,7 @@
 #include <cmath>
 #include <limits>
 
-#include "tracker/check.hpp"
+#include "base/check.hpp"
 
 namespace meniscus::tracker {
 

@@ -4,7 +4,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "tracker/check.hpp"
+#include "base/check.hpp"
 
 namespace meniscus::tracker {
 

@@ -8,8 +8,8 @@
 #include <cstdint>
 #include <vector>
 
-#include "tracker/node_hash.hpp"
-#include "tracker/vec.hpp"
+#include "base/node_hash.hpp"
+#include "base/vec.hpp"
 
 namespace meniscus::tracker {
 

@@ -3,15 +3,14 @@
 
 #include <algorithm>
 #include <cmath>
-#include <map>
 #include <set>
+
+#include "tracker/mesh_connectivity.hpp"
 
 namespace meniscus::tracker {
 namespace {
 
 constexpr double kOnPlane = 1e-7;  // in cell units; cut vertices sit exactly on their planes
-
-std::uint64_t directed(int a, int b) { return (std::uint64_t(std::uint32_t(a)) << 32) | std::uint32_t(b); }
 
 bool near_plane(const MarkedCells& cells, int axis, double x, int* index) {
   const double q = cells.coordinate(axis, x);
@@ -57,17 +56,8 @@ void centroid_fan(SurfaceMesh& mesh, const std::vector<int>& poly, MaterialId m)
 
 OpenBoundary::OpenBoundary(const SurfaceMesh& clipped, const std::vector<int>& near, const std::vector<int>& cut,
                            const MarkedCells& cells) {
-  const auto& tris = clipped.triangles();
-  std::unordered_map<std::uint64_t, int> edges;
-  edges.reserve(near.size() * 3);
-  for (int t : near) {
-    for (int k = 0; k < 3; ++k) edges.emplace(directed(tris[t].v[k], tris[t].v[(k + 1) % 3]), t);
-  }
-  for (int t : cut) {
-    for (int k = 0; k < 3; ++k) {
-      const int a = tris[t].v[k], b = tris[t].v[(k + 1) % 3];
-      if (!edges.count(directed(b, a))) half_edges_.push_back({a, b, t});
-    }
+  for (const BoundaryHalfEdge& h : boundary_half_edges(clipped.triangles(), cut, near)) {
+    half_edges_.push_back({h.from, h.to, h.triangle});
   }
   on_line_.assign(clipped.vertex_count(), 0);
   for (size_t i = 0; i < half_edges_.size(); ++i) leaving_[half_edges_[i].from].push_back(static_cast<int>(i));
@@ -189,44 +179,12 @@ StitchResult stitch(SurfaceMesh& mesh, const OpenBoundary& boundary, const std::
 }
 
 int fill_mesh_holes(SurfaceMesh& mesh) {
-  const auto& tris = mesh.triangles();
-  std::unordered_map<std::uint64_t, int> edges;
-  for (const Triangle& t : tris) {
-    for (int k = 0; k < 3; ++k) ++edges[directed(t.v[k], t.v[(k + 1) % 3])];
-  }
-  std::map<int, std::vector<int>> leaving;  // boundary half-edge a -> b, listed at a
-  for (const Triangle& t : tris) {
-    for (int k = 0; k < 3; ++k) {
-      const int a = t.v[k], b = t.v[(k + 1) % 3];
-      if (!edges.count(directed(b, a))) leaving[a].push_back(b);
-    }
-  }
   int holes = 0;
-  std::vector<std::pair<std::vector<int>, MaterialId>> cycles;
-  for (auto& [start, list] : leaving) {
-    while (!list.empty()) {
-      std::vector<int> cycle = {start};
-      int cur = start;
-      bool closed = false;
-      while (true) {
-        auto& l = leaving[cur];
-        if (l.empty()) break;
-        const int next = l.back();
-        l.pop_back();
-        if (next == start) {
-          closed = true;
-          break;
-        }
-        cycle.push_back(next);
-        cur = next;
-      }
-      if (closed && cycle.size() >= 3) cycles.emplace_back(std::move(cycle), mesh.vertex_materials()[start]);
-    }
-  }
-  for (auto& [cycle, m] : cycles) {
+  for (std::vector<int>& loop : boundary_loops(mesh)) {
     // The hole's boundary runs a -> b in the mesh; the filling needs b -> a.
-    std::reverse(cycle.begin(), cycle.end());
-    centroid_fan(mesh, cycle, m);
+    const MaterialId m = mesh.vertex_materials()[loop[0]];
+    std::reverse(loop.begin(), loop.end());
+    centroid_fan(mesh, loop, m);
     ++holes;
   }
   return holes;

@@ -2,9 +2,8 @@
 #include "tracker/surface_mesh.hpp"
 
 #include <algorithm>
-#include <numeric>
 
-#include "tracker/check.hpp"
+#include "base/check.hpp"
 
 namespace meniscus::tracker {
 
@@ -103,21 +102,6 @@ Aabb SurfaceMesh::bounds() const {
   Aabb b;
   for (const Vec3& p : positions_) b.extend(p);
   return b;
-}
-
-std::vector<int> vertex_components(const SurfaceMesh& mesh) {
-  std::vector<int> parent(mesh.vertex_count());
-  std::iota(parent.begin(), parent.end(), 0);
-  auto root = [&](int v) {
-    while (parent[v] != v) v = parent[v] = parent[parent[v]];
-    return v;
-  };
-  for (const Triangle& t : mesh.triangles()) {
-    parent[root(t.v[0])] = root(t.v[1]);
-    parent[root(t.v[1])] = root(t.v[2]);
-  }
-  for (int v = 0; v < mesh.vertex_count(); ++v) parent[v] = root(v);
-  return parent;
 }
 
 double enclosed_volume(std::span<const Vec3> positions, std::span<const std::array<int, 3>> tris) {

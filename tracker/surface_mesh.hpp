@@ -8,7 +8,7 @@
 #include <span>
 #include <vector>
 
-#include "tracker/vec.hpp"
+#include "base/vec.hpp"
 
 namespace meniscus::tracker {
 
@@ -66,9 +66,6 @@ class SurfaceMesh {
   std::vector<MaterialId> vertex_materials_;
   std::vector<Triangle> triangles_;
 };
-
-/// Per vertex, a label shared by exactly the vertices of its edge-connected component.
-std::vector<int> vertex_components(const SurfaceMesh& mesh);
 
 /// Signed enclosed volume of a set of triangles (paper Eq. 1).
 double enclosed_volume(std::span<const Vec3> positions, std::span<const std::array<int, 3>> tris);

@@ -5,7 +5,7 @@
 #include <map>
 
 #include "tracker/advect_mesh.hpp"
-#include "tracker/check.hpp"
+#include "base/check.hpp"
 #include "tracker/mesh_validate.hpp"
 #include "tracker/mesh_quality.hpp"
 #include "tracker/redistance_rls.hpp"

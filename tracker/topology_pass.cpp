@@ -6,7 +6,7 @@
 #include <set>
 
 #include "tracker/material_estimate.hpp"
-#include "tracker/stopwatch.hpp"
+#include "base/stopwatch.hpp"
 #include "tracker/voxelize.hpp"
 
 namespace meniscus::tracker {

@@ -6,7 +6,7 @@
 #include <span>
 #include <vector>
 
-#include "tracker/vec.hpp"
+#include "base/vec.hpp"
 
 namespace meniscus::tracker {
 

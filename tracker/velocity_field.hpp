@@ -2,7 +2,7 @@
 // fields and the fluid solver (tracker/fluid/) both provide one.
 #pragma once
 
-#include "tracker/vec.hpp"
+#include "base/vec.hpp"
 
 namespace meniscus::tracker {
 

@@ -5,7 +5,7 @@
 #include <array>
 #include <span>
 
-#include "tracker/vec.hpp"
+#include "base/vec.hpp"
 
 namespace meniscus::tracker {
 

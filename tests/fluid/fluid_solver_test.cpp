@@ -21,7 +21,7 @@ using tracker::kAir;
 using tracker::kFirstLiquid;
 using tracker::MaterialId;
 
-CellGrid box_grid(const Vec3& size, double dx) { return CellGrid::covering(tracker::Aabb{Vec3::Zero(), size}, dx); }
+CellGrid box_grid(const Vec3& size, double dx) { return CellGrid::covering(Aabb{Vec3::Zero(), size}, dx); }
 
 // Materials from a level-set description: material(x), and a signed function whose zero set
 // is the interface, for the crossings (linear interpolation between cell centres).

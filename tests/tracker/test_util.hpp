@@ -1,7 +1,7 @@
 // Shared helpers of the tracker tests.
 #pragma once
 
-#include "tracker/vec.hpp"
+#include "base/vec.hpp"
 
 namespace meniscus::tracker::testing {
 

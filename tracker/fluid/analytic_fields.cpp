@@ -4,7 +4,7 @@
 #include <cmath>
 #include <numbers>
 
-#include "tracker/check.hpp"
+#include "base/check.hpp"
 
 namespace meniscus::fluid {
 namespace {

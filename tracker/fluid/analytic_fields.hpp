@@ -9,8 +9,6 @@
 
 namespace meniscus::fluid {
 
-using tracker::Aabb;
-using tracker::Vec3;
 
 /// Rigid rotation about the line through `center` along `axis`, one turn per `period`.
 class RotationField final : public tracker::VelocityField {

@@ -3,7 +3,7 @@
 
 #include <algorithm>
 
-#include "tracker/check.hpp"
+#include "base/check.hpp"
 
 namespace meniscus::fluid {
 

@@ -14,7 +14,6 @@ namespace meniscus::fluid {
 
 using tracker::CellGrid;
 using tracker::Ijk;
-using tracker::Vec3;
 
 class BlockLayout {
  public:

@@ -7,8 +7,8 @@
 #include <algorithm>
 #include <cmath>
 
-#include "tracker/check.hpp"
-#include "tracker/stopwatch.hpp"
+#include "base/check.hpp"
+#include "base/stopwatch.hpp"
 
 namespace meniscus::fluid {
 namespace {
@@ -164,7 +164,7 @@ void FluidSolver::step(const tracker::CellMaterials& materials_in, double t, dou
   stats_.gap_cells = phases.gap_cells;
   stats_.sliver_cells = phases.sliver_cells;
   update_layout(materials);
-  tracker::Stopwatch watch;
+  Stopwatch watch;
   stats_.clamped = advect_velocity(vel_, dt, options_.advection);
   stats_.seconds_advect = watch.lap();
   apply_forces(t, dt);

@@ -2,13 +2,15 @@
 // pressure-gradient update of the faces.
 #include "tracker/fluid/pressure_projection.hpp"
 
+#include "base/union_find.hpp"
+
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
 #include <cmath>
 
-#include "tracker/check.hpp"
-#include "tracker/stopwatch.hpp"
+#include "base/check.hpp"
+#include "base/stopwatch.hpp"
 
 namespace meniscus::fluid {
 namespace {
@@ -84,7 +86,7 @@ ProjectionStats project(MacVelocity& vel, std::vector<double>& pressure, const P
   const CellGrid& g = L.grid();
   const Context cx{vel, in, g};
   ProjectionStats st;
-  tracker::Stopwatch watch;
+  Stopwatch watch;
   st.divergence_before = max_divergence(vel, in);
 
   // Number the solved cells in (z, y, x) order, grouped in lines along x for the
@@ -149,17 +151,11 @@ ProjectionStats project(MacVelocity& vel, std::vector<double>& pressure, const P
   // sum(b) = 0 holds only to round-off: remove the mean of b over each such region. Regions
   // are the connected components of the couplings, numbered in index order.
   {
-    std::vector<int> parent(n);
-    for (int r = 0; r < n; ++r) parent[r] = r;
-    const auto find = [&](int r) {
-      while (parent[r] != r) r = parent[r] = parent[parent[r]];
-      return r;
-    };
+    UnionFind sets(n);
+    const auto find = [&](int r) { return sets.find(r); };
     for (int r = 0; r < n; ++r) {
       for (int a = 0; a < 3; ++a) {
-        if (A.lo[a][r] < 0) continue;
-        const int x1 = find(r), x2 = find(A.lo[a][r]);
-        if (x1 != x2) parent[std::max(x1, x2)] = std::min(x1, x2);
+        if (A.lo[a][r] >= 0) sets.unite(r, A.lo[a][r]);
       }
     }
     std::vector<double> sum(n, 0.0);

@@ -13,10 +13,9 @@
 namespace meniscus::fluid {
 
 using tracker::CellGrid;
-using tracker::Vec3;
 
 /// Signed distance to the union of the solids, negative inside.
-using SolidSdf = std::function<double(const tracker::Vec3&)>;
+using SolidSdf = std::function<double(const Vec3&)>;
 
 class SolidFractions {
  public:

@@ -1,5 +1,5 @@
 // Out-of-line failure path of MENISCUS_CHECK, so the macro stays small at every call site.
-#include "tracker/check.hpp"
+#include "base/check.hpp"
 
 namespace meniscus {
 

@@ -7,7 +7,7 @@
 #include <cstdint>
 #include <vector>
 
-namespace meniscus::tracker {
+namespace meniscus {
 
 class NodeHash {
  public:
@@ -56,4 +56,4 @@ class NodeHash {
   size_t mask_ = 0, size_ = 0;
 };
 
-}  // namespace meniscus::tracker
+}  // namespace meniscus

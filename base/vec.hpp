@@ -6,7 +6,7 @@
 #include <algorithm>
 #include <limits>
 
-namespace meniscus::tracker {
+namespace meniscus {
 
 using Vec3 = Eigen::Vector3d;
 
@@ -34,4 +34,4 @@ struct Aabb {
   Vec3 center() const { return 0.5 * (min + max); }
 };
 
-}  // namespace meniscus::tracker
+}  // namespace meniscus
