@@ -23,6 +23,13 @@ add_library(meniscus_tracker STATIC
   remesh.cpp
   topology_pass.cpp
   cell_materials.cpp
+  contact_twins.cpp
+  quality_mesh.cpp
+  edge_split.cpp
+  edge_collapse.cpp
+  edge_flip.cpp
+  smooth_vertices.cpp
+  pinch_vertices.cpp
   mesh_quality.cpp
   advect_mesh.cpp
   surface_tracker.cpp)

@@ -1,0 +1,105 @@
+// Edge collapse (paper §7): edges shorter than min_edge * h are collapsed, shortest first,
+// under the link condition, without folds, long edges or a volume change above the bound; a
+// feature vertex or the one end on a contact interface stays where it is.
+#include <algorithm>
+#include <iterator>
+
+#include "tracker/quality_mesh.hpp"
+
+namespace meniscus::tracker {
+namespace {
+
+// Whether collapsing b into a, with a moved to p, keeps the mesh manifold and well shaped.
+bool collapse_ok(const QualityMesh& q, int a, int b, const Vec3& p, double& dv) {
+  const EdgeTriangles e = q.conn.edge(a, b);
+  if (!e.manifold()) return false;
+  const int t1 = e.forward, t2 = e.backward;
+  const int c = q.conn.opposite(t1, a, b), d = q.conn.opposite(t2, a, b);
+  const std::vector<int> na = q.conn.one_ring(a), nb = q.conn.one_ring(b);
+  std::vector<int> common, all;
+  std::set_intersection(na.begin(), na.end(), nb.begin(), nb.end(), std::back_inserter(common));
+  std::set_union(na.begin(), na.end(), nb.begin(), nb.end(), std::back_inserter(all));
+  if (common.size() != 2 || !std::binary_search(common.begin(), common.end(), c) ||
+      !std::binary_search(common.begin(), common.end(), d)) {
+    return false;  // the link condition
+  }
+  if (all.size() < 6) return false;  // all includes a and b: a tetrahedron would flatten
+  const double max_len = q.o.max_edge * q.o.h;
+  dv = -q.volume(t1) - q.volume(t2);
+  for (int v : {a, b}) {
+    for (int t : q.conn.triangles_at(v)) {
+      if (t == t1 || t == t2) continue;
+      const std::array<int, 3>& w = q.conn.triangle(t);
+      std::array<Vec3, 3> x;
+      for (int i = 0; i < 3; ++i) x[i] = w[i] == a || w[i] == b ? p : q.pos[w[i]];
+      const Vec3 before = q.normal(t), after = (x[1] - x[0]).cross(x[2] - x[0]);
+      if (after.dot(before) <= 0.2 * after.norm() * before.norm() || after.norm() < 1e-12 * q.o.h * q.o.h) return false;
+      for (int i = 0; i < 3; ++i) {
+        if ((x[i] - x[(i + 1) % 3]).norm() > max_len) return false;
+      }
+      dv += QualityMesh::volume_of(x[0], x[1], x[2]) - q.volume(t);
+    }
+  }
+  return std::abs(dv) <= q.o.max_volume_change * q.h3();
+}
+
+void collapse(QualityMesh& q, int a, int b, const Vec3& p) {
+  const EdgeTriangles e = q.conn.edge(a, b);
+  q.conn.remove_triangle(e.forward);
+  q.conn.remove_triangle(e.backward);
+  const std::vector<int> moving = q.conn.triangles_at(b);
+  for (int t : moving) {
+    std::array<int, 3> v = q.conn.triangle(t);
+    for (int& x : v) {
+      if (x == b) x = a;
+    }
+    q.conn.set_triangle(t, v);
+  }
+  q.vert_dead[b] = 1;
+  q.pos[a] = p;
+  ++q.stats.collapses;
+}
+
+bool try_collapse(QualityMesh& q, int a, int b) {
+  if (!q.conn.edge(a, b).manifold()) return false;
+  const ContactTwins::EdgePlan plan = q.twins.plan(a, b);
+  if (plan.refused) return ++q.stats.rejected, false;
+  const bool fa = q.feature_vertex(a) || (plan.ta >= 0 && plan.tb < 0);
+  const bool fb = q.feature_vertex(b) || (plan.tb >= 0 && plan.ta < 0);
+  if (fa && fb) return ++q.stats.rejected, false;
+  // Keep a fixed vertex (feature, or the one end on a contact interface) where it is.
+  int keep = a, gone = b;
+  if (fb) std::swap(keep, gone);
+  const Vec3 p = fa || fb ? q.pos[keep] : Vec3(0.5 * (q.pos[a] + q.pos[b]));
+  double dv;
+  if (!collapse_ok(q, keep, gone, p, dv)) return ++q.stats.rejected, false;
+  if (plan.mirrored) {
+    const int k2 = q.twins.of(keep), g2 = q.twins.of(gone);
+    double dv2;
+    if (!collapse_ok(q, k2, g2, p, dv2)) return ++q.stats.rejected, false;
+    collapse(q, keep, gone, p);
+    collapse(q, k2, g2, p);
+    q.stats.volume_change += std::abs(dv) + std::abs(dv2);
+    return true;
+  }
+  collapse(q, keep, gone, p);
+  q.stats.volume_change += std::abs(dv);
+  return true;
+}
+
+}  // namespace
+
+void collapse_pass(QualityMesh& q) {
+  if (!q.o.collapse) return;
+  auto e = q.edges();
+  const double lim = q.o.min_edge * q.o.h;
+  std::erase_if(e, [&](const auto& x) { return q.length(x) >= lim; });
+  std::stable_sort(e.begin(), e.end(), [&](const auto& x, const auto& y) { return q.length(x) < q.length(y); });
+  for (const auto& [a, b] : e) {
+    if (!q.vert_dead[a] && !q.vert_dead[b] && (q.pos[a] - q.pos[b]).norm() < lim && try_collapse(q, a, b)) {
+      q.checkpoint();
+    }
+  }
+}
+
+}  // namespace meniscus::tracker

@@ -1,0 +1,80 @@
+// Delaunay edge flips (paper §7): an edge whose opposite angles sum above pi is flipped,
+// unless it is a feature, the flip would fold or duplicate an edge, or change the volume too
+// much; on a contact interface the twin edge flips too, or neither does.
+#include <algorithm>
+#include <cmath>
+
+#include "tracker/quality_mesh.hpp"
+
+namespace meniscus::tracker {
+namespace {
+
+constexpr double kPi = 3.14159265358979;
+
+double angle_at(const Vec3& apex, const Vec3& p, const Vec3& r) {
+  const Vec3 u = p - apex, v = r - apex;
+  return std::atan2(u.cross(v).norm(), u.dot(v));
+}
+
+// Whether flipping (a, b) is allowed and wanted, with its volume change.
+bool flip_ok(const QualityMesh& q, int a, int b, bool require_delaunay, int& c, int& d, double& dv) {
+  const EdgeTriangles e = q.conn.edge(a, b);
+  if (!e.manifold()) return false;
+  const int t1 = e.forward, t2 = e.backward;
+  c = q.conn.opposite(t1, a, b), d = q.conn.opposite(t2, a, b);
+  const auto& p = q.pos;
+  // The Delaunay test first: most edges pass it, and it is the cheapest check.
+  if (require_delaunay && angle_at(p[c], p[a], p[b]) + angle_at(p[d], p[b], p[a]) <= kPi + 1e-6) return false;
+  if (c == d || q.conn.triangles_at(a).size() <= 3 || q.conn.triangles_at(b).size() <= 3) return false;
+  if (q.conn.edge(c, d).count > 0) return false;  // (c, d) exists already
+  const Vec3 n1 = q.normal(t1), n2 = q.normal(t2);
+  if (n1.dot(n2) < q.cos_feature * n1.norm() * n2.norm()) return false;  // a feature
+  const Vec3 m1 = (p[d] - p[a]).cross(p[c] - p[a]), m2 = (p[b] - p[d]).cross(p[c] - p[d]);
+  const Vec3 avg = n1 + n2;
+  if (m1.dot(avg) <= 0 || m2.dot(avg) <= 0) return false;  // would fold
+  dv = QualityMesh::volume_of(p[a], p[d], p[c]) + QualityMesh::volume_of(p[d], p[b], p[c]) - q.volume(t1) -
+       q.volume(t2);
+  return std::abs(dv) <= q.o.max_volume_change * q.h3();
+}
+
+void flip(QualityMesh& q, int a, int b) {
+  const EdgeTriangles e = q.conn.edge(a, b);
+  const int c = q.conn.opposite(e.forward, a, b), d = q.conn.opposite(e.backward, a, b);
+  q.conn.set_triangle(e.forward, {a, d, c});
+  q.conn.set_triangle(e.backward, {d, b, c});
+  ++q.stats.flips;
+}
+
+bool try_flip(QualityMesh& q, int a, int b) {
+  int c, d;
+  double dv;
+  if (!flip_ok(q, a, b, true, c, d, dv)) return false;
+  const int ta = q.twins.of(a), tb = q.twins.of(b), tc = q.twins.of(c), td = q.twins.of(d);
+  const int none = ContactTwins::kNone;
+  if (ta != none || tb != none || tc != none || td != none) {
+    // The quad touches a contact: all four corners must have twins that form the same quad.
+    if (ta < 0 || tb < 0 || tc < 0 || td < 0) return ++q.stats.rejected, false;
+    int c2, d2;
+    double dv2;
+    if (!flip_ok(q, ta, tb, false, c2, d2, dv2) || std::minmax(c2, d2) != std::minmax(tc, td)) {
+      return ++q.stats.rejected, false;
+    }
+    flip(q, a, b), flip(q, ta, tb);
+    q.stats.volume_change += std::abs(dv) + std::abs(dv2);
+    return true;
+  }
+  flip(q, a, b);
+  q.stats.volume_change += std::abs(dv);
+  return true;
+}
+
+}  // namespace
+
+void flip_pass(QualityMesh& q) {
+  if (!q.o.flip) return;
+  for (const auto& [a, b] : q.edges()) {
+    if (!q.vert_dead[a] && !q.vert_dead[b] && try_flip(q, a, b)) q.checkpoint();
+  }
+}
+
+}  // namespace meniscus::tracker

@@ -1,0 +1,92 @@
+// Shared state and predicates of the §7 edge operations.
+#include "tracker/quality_mesh.hpp"
+
+#include <cmath>
+
+namespace meniscus::tracker {
+
+QualityMesh::QualityMesh(const SurfaceMesh& m, const MeshQualityOptions& options)
+    : pos(m.positions()),
+      vmat(m.vertex_materials()),
+      vert_dead(m.vertex_count(), 0),
+      conn(m),
+      twins(m.positions(), m.vertex_materials()),
+      o(options),
+      cos_feature(std::cos(options.feature_angle * 3.14159265358979 / 180.0)) {
+  tmat.reserve(m.triangle_count());
+  for (const Triangle& t : m.triangles()) tmat.push_back(t.material);
+}
+
+Vec3 QualityMesh::normal(int t) const {
+  const auto& v = conn.triangle(t);
+  return (pos[v[1]] - pos[v[0]]).cross(pos[v[2]] - pos[v[0]]);
+}
+
+double QualityMesh::volume(int t) const {
+  const auto& v = conn.triangle(t);
+  return volume_of(pos[v[0]], pos[v[1]], pos[v[2]]);
+}
+
+double QualityMesh::total_volume() const {
+  double v = 0;
+  for (int t = 0; t < conn.triangle_slots(); ++t) {
+    if (conn.alive(t)) v += volume(t);
+  }
+  return v;
+}
+
+bool QualityMesh::feature_edge(int a, int b) const {
+  const EdgeTriangles e = conn.edge(a, b);
+  if (!e.manifold()) return true;
+  const Vec3 n1 = normal(e.forward), n2 = normal(e.backward);
+  return n1.dot(n2) < cos_feature * n1.norm() * n2.norm();
+}
+
+bool QualityMesh::feature_vertex(int v) const {
+  for (int w : conn.one_ring(v)) {
+    if (feature_edge(v, w)) return true;
+  }
+  return false;
+}
+
+int QualityMesh::add_vertex(const Vec3& p, MaterialId m) {
+  pos.push_back(p), vmat.push_back(m), vert_dead.push_back(0);
+  twins.add_vertex();
+  return conn.add_vertex();
+}
+
+int QualityMesh::add_triangle(const std::array<int, 3>& v, MaterialId m) {
+  tmat.push_back(m);
+  return conn.add_triangle(v);
+}
+
+std::vector<std::pair<int, int>> QualityMesh::edges() const {
+  std::vector<std::pair<int, int>> e;
+  for (int t = 0; t < conn.triangle_slots(); ++t) {
+    if (!conn.alive(t)) continue;
+    const auto& v = conn.triangle(t);
+    for (int i = 0; i < 3; ++i) {
+      if (v[i] < v[(i + 1) % 3]) e.emplace_back(v[i], v[(i + 1) % 3]);
+    }
+  }
+  return e;
+}
+
+void QualityMesh::checkpoint() const {
+  if (o.after_operation) o.after_operation(result());
+}
+
+SurfaceMesh QualityMesh::result() const {
+  SurfaceMesh out;
+  std::vector<int> remap(pos.size(), -1);
+  for (int v = 0; v < static_cast<int>(pos.size()); ++v) {
+    if (!vert_dead[v] && !conn.triangles_at(v).empty()) remap[v] = out.add_vertex(pos[v], vmat[v]);
+  }
+  for (int t = 0; t < conn.triangle_slots(); ++t) {
+    const auto& v = conn.triangle(t);
+    if (conn.alive(t)) out.add_triangle(remap[v[0]], remap[v[1]], remap[v[2]], tmat[t]);
+  }
+  return out;
+}
+
+}  // namespace meniscus::tracker

@@ -1,0 +1,52 @@
+// The editable state of the mesh quality pass (paper §7): S's geometry and materials beside its
+// connectivity (tracker/mesh_connectivity) and contact twins, with the geometric predicates
+// every edge operation shares. Internal to the quality operations (edge_split, edge_collapse,
+// edge_flip, smooth_vertices); the public entry points are in tracker/mesh_quality.hpp.
+#pragma once
+
+#include <utility>
+#include <vector>
+
+#include "tracker/contact_twins.hpp"
+#include "tracker/mesh_connectivity.hpp"
+#include "tracker/mesh_quality.hpp"
+
+namespace meniscus::tracker {
+
+struct QualityMesh {
+  std::vector<Vec3> pos;
+  std::vector<MaterialId> vmat;
+  std::vector<MaterialId> tmat;
+  std::vector<char> vert_dead;
+  MeshConnectivity conn;
+  ContactTwins twins;
+  MeshQualityOptions o;
+  double cos_feature = 0;
+  MeshQualityStats stats;
+
+  QualityMesh(const SurfaceMesh& m, const MeshQualityOptions& options);
+
+  Vec3 normal(int t) const;  ///< twice the area, outward
+  static double volume_of(const Vec3& a, const Vec3& b, const Vec3& c) { return a.dot(b.cross(c)) / 6.0; }
+  double volume(int t) const;
+  double total_volume() const;
+  double h3() const { return o.h * o.h * o.h; }
+  bool feature_edge(int a, int b) const;  ///< dihedral angle sharper than the feature angle, or not manifold
+  bool feature_vertex(int v) const;
+  int add_vertex(const Vec3& p, MaterialId m);
+  int add_triangle(const std::array<int, 3>& v, MaterialId m);
+  /// Undirected edges (a < b) of the alive triangles, in triangle order.
+  std::vector<std::pair<int, int>> edges() const;
+  double length(const std::pair<int, int>& e) const { return (pos[e.first] - pos[e.second]).norm(); }
+  /// Reports the mesh to options.after_operation, if set.
+  void checkpoint() const;
+  SurfaceMesh result() const;
+};
+
+// One pass of each operation over the whole mesh (each in its own file).
+void split_pass(QualityMesh& q);
+void collapse_pass(QualityMesh& q);
+void flip_pass(QualityMesh& q);
+void smooth_pass(QualityMesh& q);
+
+}  // namespace meniscus::tracker

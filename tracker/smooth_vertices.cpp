@@ -1,0 +1,51 @@
+// Tangential smoothing (paper §7): each free vertex moves part of the way to the centroid of
+// its one-ring, within its tangent plane, unless an incident triangle would fold; a twin moves
+// with its partner, locked and feature vertices stay.
+#include "tracker/quality_mesh.hpp"
+
+namespace meniscus::tracker {
+namespace {
+
+// The move of v, or zero when v stays.
+Vec3 smoothing_move(const QualityMesh& q, int v) {
+  const std::vector<int> ring = q.conn.one_ring(v);
+  Vec3 c = Vec3::Zero(), nrm = Vec3::Zero();
+  for (int w : ring) c += q.pos[w];
+  c /= static_cast<double>(ring.size());
+  for (int t : q.conn.triangles_at(v)) nrm += q.normal(t);
+  if (nrm.norm() == 0) return Vec3::Zero();
+  nrm.normalize();
+  Vec3 d = q.o.smoothing * (c - q.pos[v]);
+  d -= d.dot(nrm) * nrm;
+  for (int t : q.conn.triangles_at(v)) {  // no incident triangle may fold
+    std::array<Vec3, 3> x;
+    const auto& w = q.conn.triangle(t);
+    for (int i = 0; i < 3; ++i) x[i] = q.pos[w[i]] + (w[i] == v ? d : Vec3::Zero());
+    if ((x[1] - x[0]).cross(x[2] - x[0]).dot(q.normal(t)) <= 0) return Vec3::Zero();
+  }
+  return d.norm() < 1e-9 * q.o.h ? Vec3::Zero() : d;
+}
+
+}  // namespace
+
+void smooth_pass(QualityMesh& q) {
+  if (q.o.smoothing <= 0) return;
+  const int n = static_cast<int>(q.pos.size());
+  std::vector<Vec3> moved = q.pos;
+  for (int v = 0; v < n; ++v) {
+    const int twin = q.twins.of(v);
+    if (q.vert_dead[v] || q.conn.triangles_at(v).empty() || twin == ContactTwins::kLocked || (twin >= 0 && twin < v)) {
+      continue;
+    }
+    if (q.feature_vertex(v)) continue;
+    const Vec3 d = smoothing_move(q, v);
+    if (d == Vec3::Zero()) continue;
+    moved[v] = q.pos[v] + d;
+    if (twin >= 0) moved[twin] = moved[v];
+    ++q.stats.smoothed;
+  }
+  q.pos = std::move(moved);
+  q.checkpoint();
+}
+
+}  // namespace meniscus::tracker
