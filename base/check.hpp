@@ -23,8 +23,13 @@ class InvariantError : public std::logic_error {
   } while (0)
 
 #ifdef NDEBUG
+// Not evaluated, but still compiled, so its variables count as used.
 #define MENISCUS_DCHECK(cond, msg) \
   do {                             \
+    if (false) {                   \
+      (void)(cond);                \
+      (void)(msg);                 \
+    }                              \
   } while (0)
 #else
 #define MENISCUS_DCHECK(cond, msg) MENISCUS_CHECK(cond, msg)

@@ -16,3 +16,6 @@ target_link_libraries(fluid_bench PRIVATE meniscus_fluid)
 
 add_executable(mesh_scenarios mesh_scenarios.cpp)
 target_link_libraries(mesh_scenarios PRIVATE meniscus_fluid meniscus_render)
+
+add_executable(remesh_locality remesh_locality.cpp)
+target_link_libraries(remesh_locality PRIVATE meniscus_tracker)

@@ -20,6 +20,7 @@ add_library(meniscus_tracker STATIC
   cell_test.cpp
   clip_mesh.cpp
   stitch.cpp
+  triangle_bins.cpp
   remesh.cpp
   topology_pass.cpp
   cell_materials.cpp

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <string>
 #include <iterator>
+#include <optional>
 #include <set>
 #include <unordered_map>
 
@@ -14,6 +15,7 @@
 #include "tracker/marching_cubes.hpp"
 #include "tracker/mesh_connectivity.hpp"
 #include "tracker/stitch.hpp"
+#include "tracker/triangle_bins.hpp"
 
 namespace meniscus::tracker {
 namespace {
@@ -56,6 +58,67 @@ std::string local_defect(const SurfaceMesh& s, const std::vector<char>& flag) {
   return validate_around(conn, pos, flagged).first();
 }
 
+// How far around the marked cells (in cells, by triangle centroid) a patch reaches: the cut
+// triangles lie within one cell, their neighbours within two, and the neighbours' neighbours
+// (whose fans the local check reads) within three, while edges stay shorter than a cell.
+constexpr int kPatchReach = 3;
+
+// The part of S an attempt works on, as a mesh of its own with compact vertex ids.
+struct Patch {
+  std::vector<int> slots;   // triangles of S, ascending
+  std::vector<int> global;  // patch vertex -> vertex of S
+  SurfaceMesh mesh;
+  std::vector<char> rim;    // patch vertices on the patch's own open boundary
+};
+
+Patch extract_patch(const SurfaceMesh& s, const TriangleBins& bins, const MarkedCells& cells) {
+  Patch p;
+  p.slots = bins.near(cells, kPatchReach);
+  std::unordered_map<int, int> local;
+  for (int t : p.slots) {
+    const Triangle& tri = s.triangles()[t];
+    std::array<int, 3> v;
+    for (int k = 0; k < 3; ++k) {
+      auto [it, inserted] = local.try_emplace(tri.v[k], static_cast<int>(p.global.size()));
+      if (inserted) {
+        p.global.push_back(tri.v[k]);
+        p.mesh.add_vertex(s.positions()[tri.v[k]], s.vertex_materials()[tri.v[k]]);
+      }
+      v[k] = it->second;
+    }
+    p.mesh.add_triangle(v[0], v[1], v[2], tri.material);
+  }
+  p.rim.assign(p.mesh.vertex_count(), 0);
+  std::vector<int> all(p.mesh.triangle_count());
+  for (int t = 0; t < p.mesh.triangle_count(); ++t) all[t] = t;
+  for (const BoundaryHalfEdge& h : boundary_half_edges(p.mesh.triangles(), all, all)) p.rim[h.from] = p.rim[h.to] = 1;
+  return p;
+}
+
+// Puts the remeshed patch into S: the patch's vertices take its positions (the cut snaps some
+// onto lattice planes), its new vertices that a triangle uses are appended, its triangles
+// replace the patch's.
+void splice(SurfaceMesh& s, TriangleBins& bins, const Patch& p, const SurfaceMesh& result) {
+  std::vector<char> used(result.vertex_count(), 0);
+  for (const Triangle& t : result.triangles()) used[t.v[0]] = used[t.v[1]] = used[t.v[2]] = 1;
+  std::vector<int> global(result.vertex_count(), -1);
+  for (int v = 0; v < result.vertex_count(); ++v) {
+    if (v < static_cast<int>(p.global.size())) {
+      global[v] = p.global[v];
+      s.mutable_positions()[global[v]] = result.positions()[v];
+    } else if (used[v]) {
+      global[v] = s.add_vertex(result.positions()[v], result.vertex_materials()[v]);
+    }
+  }
+  std::vector<Triangle> added;
+  added.reserve(result.triangle_count());
+  for (const Triangle& t : result.triangles()) {
+    added.push_back({{global[t.v[0]], global[t.v[1]], global[t.v[2]]}, t.material});
+  }
+  const auto moves = s.replace_triangles(p.slots, added);
+  bins.replaced(s, p.slots, static_cast<int>(added.size()), moves);
+}
+
 class Remesher {
  public:
   Remesher(const Srg& grid, const Voxelization& vox, const MaterialField& field, const RemeshOptions& opt)
@@ -68,7 +131,8 @@ class Remesher {
     return true;
   }
 
-  Attempt run(const SurfaceMesh& s, const MarkedCells& cells, bool fill_holes) const {
+  /// One try on the patch `s`; `rim` flags the patch's own open boundary (left open).
+  Attempt run(const SurfaceMesh& s, const std::vector<char>& rim, const MarkedCells& cells, bool fill_holes) const {
     Attempt at;
     ClipResult clip = clip_out_cells(s, cells);
     at.removed = clip.triangles_removed;
@@ -143,7 +207,8 @@ class Remesher {
         }
       }
     }
-    at.stitch = stitch(at.mesh, boundary, polygons, cells, fill_holes);
+    at.stitch = stitch(at.mesh, boundary, polygons, cells, false);
+    if (fill_holes && at.stitch.unmatched > 0) at.stitch.holes_filled = fill_mesh_holes(at.mesh, &rim);
     at.grow.insert(at.stitch.grow.begin(), at.stitch.grow.end());
     at.added = at.mesh.triangle_count() - before;
     return at;
@@ -226,7 +291,7 @@ RemeshStats& RemeshStats::operator+=(const RemeshStats& o) {
 }
 
 RemeshStats remesh_cells(SurfaceMesh& mesh, const Srg& grid, const Voxelization& vox, const MaterialField& field,
-                         const std::vector<Ijk>& marked, const RemeshOptions& options) {
+                         const std::vector<Ijk>& marked, const RemeshOptions& options, TriangleBins* bins) {
   RemeshStats stats;
   if (marked.empty()) return stats;
   const Remesher remesher(grid, vox, field, options);
@@ -234,10 +299,14 @@ RemeshStats remesh_cells(SurfaceMesh& mesh, const Srg& grid, const Voxelization&
   for (const Ijk& c : marked) {
     if (remesher.remeshable(c)) cells.insert(c);
   }
+  std::optional<TriangleBins> own;
+  if (!bins) bins = &own.emplace(mesh, cells);
   Attempt at;
+  Patch patch;
   for (int round = 0;; ++round) {
     const bool last = round >= options.max_growth_rounds;
-    at = remesher.run(mesh, cells, last && options.fill_holes);
+    patch = extract_patch(mesh, *bins, cells);
+    at = remesher.run(patch.mesh, patch.rim, cells, last && options.fill_holes);
     if ((at.stitch.unmatched == 0 && at.grow.empty()) || last) break;
     // Grow, then flood again: the new cells' other faces must be simple too.
     std::vector<Ijk> wanted = cells.sorted();
@@ -258,7 +327,7 @@ RemeshStats remesh_cells(SurfaceMesh& mesh, const Srg& grid, const Voxelization&
     if (grown == 0) {
       // Nothing left to grow into: go straight to the last resort.
       if (!options.fill_holes) break;
-      at = remesher.run(mesh, cells, true);
+      at = remesher.run(patch.mesh, patch.rim, cells, true);
       break;
     }
     ++stats.growth_rounds;
@@ -280,7 +349,7 @@ RemeshStats remesh_cells(SurfaceMesh& mesh, const Srg& grid, const Voxelization&
     stats.failure = "remeshing left " + defect;
     return stats;
   }
-  mesh = std::move(at.mesh);  // unused vertices stay until the caller drops them
+  splice(mesh, *bins, patch, at.mesh);  // unused vertices stay until the caller drops them
   return stats;
 }
 

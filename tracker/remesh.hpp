@@ -15,6 +15,8 @@
 
 namespace meniscus::tracker {
 
+class TriangleBins;
+
 struct RemeshOptions {
   int max_growth_rounds = 6;  ///< times a region may grow because its stitch did not close
   bool fill_holes = true;     ///< last resort: triangulate holes that still do not close
@@ -44,7 +46,10 @@ struct RemeshStats {
 /// Remeshes the level-1 cells `marked` (min-corner coordinates) of `grid`; vertices that no
 /// triangle uses any more stay in `mesh` (SurfaceMesh::remove_unused_vertices drops them). `field` holds every
 /// level-1 node's material (after material estimation) and d_S.
+/// Each attempt works on the patch of S around the cells (found in `bins`, which follows the
+/// splice; without it one is built), so its cost follows the region, not S.
 RemeshStats remesh_cells(SurfaceMesh& mesh, const Srg& grid, const Voxelization& vox, const MaterialField& field,
-                         const std::vector<Ijk>& marked, const RemeshOptions& options = {});
+                         const std::vector<Ijk>& marked, const RemeshOptions& options = {},
+                         TriangleBins* bins = nullptr);
 
 }  // namespace meniscus::tracker

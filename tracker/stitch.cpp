@@ -178,9 +178,14 @@ StitchResult stitch(SurfaceMesh& mesh, const OpenBoundary& boundary, const std::
   return out;
 }
 
-int fill_mesh_holes(SurfaceMesh& mesh) {
+int fill_mesh_holes(SurfaceMesh& mesh, const std::vector<char>* keep_open) {
   int holes = 0;
   for (std::vector<int>& loop : boundary_loops(mesh)) {
+    if (keep_open && std::any_of(loop.begin(), loop.end(), [&](int v) {
+          return v < static_cast<int>(keep_open->size()) && (*keep_open)[v];
+        })) {
+      continue;
+    }
     // The hole's boundary runs a -> b in the mesh; the filling needs b -> a.
     const MaterialId m = mesh.vertex_materials()[loop[0]];
     std::reverse(loop.begin(), loop.end());

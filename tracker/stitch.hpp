@@ -65,8 +65,8 @@ struct StitchResult {
 StitchResult stitch(SurfaceMesh& mesh, const OpenBoundary& boundary, const std::vector<PatchPolygon>& polygons,
                     const MarkedCells& cells, bool fill_holes);
 
-/// Triangulates every hole of every material's mesh (a fan from the hole's centroid).
-/// Returns the number of holes filled.
-int fill_mesh_holes(SurfaceMesh& mesh);
+/// Triangulates every hole of every material's mesh (a fan from the hole's centroid), except
+/// holes through a vertex that `keep_open` flags (a patch's own rim). Returns the number filled.
+int fill_mesh_holes(SurfaceMesh& mesh, const std::vector<char>* keep_open = nullptr);
 
 }  // namespace meniscus::tracker

@@ -50,6 +50,28 @@ void SurfaceMesh::remove_triangles(const std::function<bool(const Triangle&)>& d
   remove_unused_vertices();
 }
 
+std::vector<std::pair<int, int>> SurfaceMesh::replace_triangles(std::span<const int> removed,
+                                                                 std::span<const Triangle> added) {
+  for (const Triangle& t : added) {
+    for (int v : t.v) MENISCUS_DCHECK(v >= 0 && v < vertex_count() && vertex_materials_[v] == t.material, "bad splice");
+  }
+  size_t k = 0;
+  for (; k < removed.size() && k < added.size(); ++k) triangles_[removed[k]] = added[k];
+  for (size_t a = k; a < added.size(); ++a) triangles_.push_back(added[a]);
+  // Slots left over, from the highest: each slot above the current one is kept by now, so the
+  // last triangle is either this slot itself or one to keep.
+  std::vector<std::pair<int, int>> moves;
+  for (size_t i = removed.size(); i-- > k;) {
+    const int last = triangle_count() - 1;
+    if (last != removed[i]) {
+      triangles_[removed[i]] = triangles_[last];
+      moves.emplace_back(last, removed[i]);
+    }
+    triangles_.pop_back();
+  }
+  return moves;
+}
+
 void SurfaceMesh::remove_unused_vertices() {
   std::vector<int> remap(positions_.size(), -1);
   for (const Triangle& t : triangles_) {

@@ -6,6 +6,7 @@
 #include <array>
 #include <functional>
 #include <span>
+#include <utility>
 #include <vector>
 
 #include "base/vec.hpp"
@@ -44,6 +45,11 @@ class SurfaceMesh {
   void remove_material(MaterialId m);
   /// Removes the triangles `drop` picks, then the vertices no triangle uses.
   void remove_triangles(const std::function<bool(const Triangle&)>& drop);
+  /// Splices a patch into S in time proportional to the patch: the triangles in the slots
+  /// `removed` (ascending, distinct) go, `added` take those slots in order and then are
+  /// appended; if fewer are added, the last triangles move into the slots left over. Returns
+  /// the moves (from slot, to slot). Vertices are kept (remove_unused_vertices drops them).
+  std::vector<std::pair<int, int>> replace_triangles(std::span<const int> removed, std::span<const Triangle> added);
   /// Removes the vertices no triangle uses (renumbering the others in order).
   void remove_unused_vertices();
 

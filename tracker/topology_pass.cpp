@@ -3,10 +3,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <set>
 
 #include "tracker/material_estimate.hpp"
 #include "base/stopwatch.hpp"
+#include "tracker/triangle_bins.hpp"
 #include "tracker/voxelize.hpp"
 
 namespace meniscus::tracker {
@@ -65,7 +67,7 @@ void distances_near(MaterialField& field, const SurfaceMesh& mesh, const Srg& gr
 // remeshed wait for the next pass (the voxelization there is out of date).
 void remesh_necks(SurfaceMesh& mesh, const Srg& grid, const Voxelization& vox, const MaterialField& field,
                   const std::vector<std::pair<std::vector<Ijk>, int>>& necks, const TopologyOptions& options,
-                  TopologyStats& stats) {
+                  TriangleBins& bins, TopologyStats& stats) {
   for (const auto& [region, n] : necks) {
     bool near = false;
     for (const Ijk& c : region) {
@@ -81,7 +83,7 @@ void remesh_necks(SurfaceMesh& mesh, const Srg& grid, const Voxelization& vox, c
       ++stats.remesh.skipped;
       continue;
     }
-    const RemeshStats r = remesh_cells(mesh, grid, vox, field, region, limited);
+    const RemeshStats r = remesh_cells(mesh, grid, vox, field, region, limited, &bins);
     if (!r.skipped) {
       stats.thin_necks += n;
       ++stats.regions;
@@ -99,6 +101,7 @@ TopologyStats& TopologyStats::operator+=(const TopologyStats& o) {
   estimate_seconds += o.estimate_seconds;
   cell_test_seconds += o.cell_test_seconds;
   remesh_seconds += o.remesh_seconds;
+  bookkeeping_seconds += o.bookkeeping_seconds;
   cells_tested += o.cells_tested;
   complex_cells += o.complex_cells;
   thin_necks += o.thin_necks;
@@ -157,10 +160,16 @@ TopologyStats resolve_topology(SurfaceMesh& mesh, double h, const TopologyOption
   for (const auto& [region, n] : necks) to_remesh.push_back(region);
   distances_near(field, mesh, *grid, radius, to_remesh);
   stats.distance_seconds += clock.lap();
-  if (!marked.empty()) stats.remesh = remesh_cells(mesh, *grid, vox, field, marked, options.remesh);
-  remesh_necks(mesh, *grid, vox, field, necks, options, stats);
-  if (stats.remesh.cells > 0) mesh.remove_unused_vertices();
+  std::optional<TriangleBins> bins;
+  if (!marked.empty() || !necks.empty()) {
+    bins.emplace(mesh, MarkedCells(grid->origin(), grid->spacing(1)));
+    stats.bookkeeping_seconds += clock.lap();
+    if (!marked.empty()) stats.remesh = remesh_cells(mesh, *grid, vox, field, marked, options.remesh, &*bins);
+    remesh_necks(mesh, *grid, vox, field, necks, options, *bins, stats);
+  }
   stats.remesh_seconds = clock.lap();
+  if (stats.remesh.cells > 0) mesh.remove_unused_vertices();
+  stats.bookkeeping_seconds += clock.lap();
   memory.grid = std::move(grid);
   memory.field = std::move(field);
   memory.mesh = mesh;

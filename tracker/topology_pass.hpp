@@ -23,6 +23,9 @@ struct TopologyOptions {
 
 struct TopologyStats {
   double voxelize_seconds = 0, distance_seconds = 0, estimate_seconds = 0, cell_test_seconds = 0, remesh_seconds = 0;
+  /// Linear in S, outside the remeshing itself: binning S's triangles for the patches, and
+  /// dropping the vertices remeshing left unused.
+  double bookkeeping_seconds = 0;
   int cells_tested = 0;    ///< 2h cells in the band
   int complex_cells = 0;   ///< marked by ridging edges, before the flood fill
   int thin_necks = 0;      ///< thin cells of the sub-cell necks remeshed
