@@ -79,7 +79,7 @@ bool g_split_necks = true;  // --no-necks turns off the thin-neck marking of the
 
 tracker::TrackerOptions tracker_options(double h) {
   tracker::TrackerOptions o;
-  o.quality.h = h;
+  o.h = h;
   o.quality.passes = 1;
   o.topology_options.split_thin_necks = g_split_necks;
   return o;

@@ -341,8 +341,8 @@ void parse_tracker(ObjectReader& top, SceneDesc& scene) {
                                                           : tracker::RlsScheme::bfecc;
   t.rls_band.band = r.number("rls_band", t.rls_band.band, {1.0, 16.0, false});
   t.options.rls_redistance = r.boolean("rls_redistance", t.options.rls_redistance);
+  t.options.h = scene.h();
   auto& q = t.options.quality;
-  q.h = scene.h();
   ObjectReader qr = r.object("quality");
   if (qr.valid()) {
     t.options.mesh_quality = qr.boolean("enabled", true);

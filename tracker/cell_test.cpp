@@ -14,7 +14,7 @@
 namespace meniscus::tracker {
 namespace {
 
-constexpr int kMeshLevel = 1;
+constexpr int kMeshLevel = Srg::kMeshLevel;
 // Two copies of a contact interface that cross by less than this fraction of the edge (0.1 h)
 // are a contact, not a ridge (§5.3: sums close to 2h are not marked).
 constexpr float kContactTolerance = 0.05f;

@@ -24,7 +24,7 @@ std::vector<std::uint8_t> mesh_band_levels(const SurfaceMesh& mesh, const Srg& g
       for (int y = lo[1]; y <= hi[1]; ++y) {
         for (int x = lo[0]; x <= hi[0]; ++x) {
           auto& l = levels[grid.cell_index({x, y, z})];
-          l = std::max<std::uint8_t>(l, 1);
+          l = std::max<std::uint8_t>(l, Srg::kMeshLevel);
         }
       }
     }

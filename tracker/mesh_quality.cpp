@@ -9,7 +9,7 @@
 
 namespace meniscus::tracker {
 
-MeshQualityStats improve_mesh_quality(SurfaceMesh& mesh, const MeshQualityOptions& options) {
+SurfaceMesh improved_mesh_quality(const SurfaceMesh& mesh, const MeshQualityOptions& options, MeshQualityStats& stats) {
   QualityMesh q(mesh, options);
   for (int pass = 0; pass < options.passes; ++pass) {
     split_pass(q);
@@ -19,8 +19,14 @@ MeshQualityStats improve_mesh_quality(SurfaceMesh& mesh, const MeshQualityOption
     smooth_pass(q);
     q.stats.volume_change += std::abs(q.total_volume() - before);
   }
-  mesh = q.result();
-  return q.stats;
+  stats = q.stats;
+  return q.result();
+}
+
+MeshQualityStats improve_mesh_quality(SurfaceMesh& mesh, const MeshQualityOptions& options) {
+  MeshQualityStats stats;
+  mesh = improved_mesh_quality(mesh, options, stats);
+  return stats;
 }
 
 int remove_debris(SurfaceMesh& mesh, double size) {

@@ -38,6 +38,8 @@ struct MeshQualityStats {
 /// Improves S in place. After it, every material's mesh is still closed, manifold and oriented
 /// if it was before; twins still coincide.
 MeshQualityStats improve_mesh_quality(SurfaceMesh& mesh, const MeshQualityOptions& options);
+/// The same, leaving `mesh` as it was: returns the improved mesh and its statistics in `stats`.
+SurfaceMesh improved_mesh_quality(const SurfaceMesh& mesh, const MeshQualityOptions& options, MeshQualityStats& stats);
 
 /// Splits vertices whose incident triangles form several fans (a singular vertex, where two
 /// sheets of one material touch at a point) into one vertex per fan. Returns how many were added.

@@ -20,7 +20,7 @@
 namespace meniscus::tracker {
 namespace {
 
-constexpr int kMeshLevel = 1;
+constexpr int kMeshLevel = Srg::kMeshLevel;
 
 MaterialId liquid_or_air(int code) { return code >= kFirstLiquid ? code : kAir; }
 

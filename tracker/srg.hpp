@@ -19,6 +19,7 @@ class Srg {
  public:
   static constexpr int kLevels = 3;   ///< 0: background 4h, 1: mesh level 2h, 2: RLS level h
   static constexpr int kFinest = kLevels - 1;
+  static constexpr int kMeshLevel = 1;  ///< the level S is voxelized, tested and remeshed on
 
   Srg() = default;
   /// Background lattice over `domain` (grown to whole 4h cells) with finest spacing h;

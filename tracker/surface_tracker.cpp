@@ -15,7 +15,12 @@
 namespace meniscus::tracker {
 
 SurfaceTracker::SurfaceTracker(SurfaceMesh initial, std::optional<RegionalLevelSet> rls, TrackerOptions options)
-    : mesh_(std::move(initial)), rls_(std::move(rls)), options_(options) {}
+    : mesh_(std::move(initial)), rls_(std::move(rls)), options_(options) {
+  options_.quality.h = options_.h;
+  // Per-frame passes hand S to the quality pass, which builds a new mesh: the tracker keeps
+  // the old one as the pass's memory then, instead of the pass copying S.
+  memory_.caller_keeps_mesh = options_.topology_substeps == 0 && options_.mesh_quality;
+}
 
 void SurfaceTracker::advance(const VelocityField& u, double t, double dt) {
   advect_mesh(mesh_, u, t, dt);
@@ -30,9 +35,10 @@ void SurfaceTracker::topology_pass(const VelocityField* u, double t) {
   const double period = period_;
   std::function<Vec3(const Vec3&)> back_trace;
   if (u) back_trace = [u, t, period](const Vec3& x) { return Vec3(x - period * u->at(x, t)); };
-  const TopologyStats s = tracker::resolve_topology(mesh_, options_.quality.h, options_.topology_options,
+  const TopologyStats s = tracker::resolve_topology(mesh_, options_.h, options_.topology_options,
                                                     back_trace, memory_);
   pending_ += s;
+  pass_since_quality_ = true;
   period_ = 0.0;
   ++passes_;
   if (options_.check) {
@@ -50,7 +56,10 @@ TopologyStats SurfaceTracker::resolve_topology(const VelocityField* u, double t)
 
 void SurfaceTracker::improve_and_convert() {
   if (options_.mesh_quality && mesh_.triangle_count() > 0) {
-    last_quality_ = improve_mesh_quality(mesh_, options_.quality);
+    SurfaceMesh improved = improved_mesh_quality(mesh_, options_.quality, last_quality_);
+    if (memory_.caller_keeps_mesh && pass_since_quality_) memory_.mesh = std::move(mesh_);
+    mesh_ = std::move(improved);
+    pass_since_quality_ = false;
     last_quality_.pinches += pinch_singular_vertices(mesh_);
     last_quality_.debris += remove_debris(mesh_, 0.5 * options_.quality.h);
   }

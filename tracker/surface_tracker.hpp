@@ -23,11 +23,14 @@ struct FrameSurfaces {
 };
 
 struct TrackerOptions {
+  /// Finest grid spacing (the RLS level); S is tested and remeshed on the 2h mesh level. The
+  /// quality and debris lengths are relative to it (the tracker sets quality.h from it).
+  double h = 1.0;
   AdvectRlsOptions rls_advection;
   bool rls_redistance = true;  ///< restore d to a distance once per frame
   bool mesh_quality = true;    ///< run the §7 edge operations on S once per frame
-  MeshQualityOptions quality;  ///< its lengths are relative to quality.h (the builder sets the grid's h)
-  bool topology = true;        ///< run topology passes on S (§5, §6.1); grid spacing quality.h
+  MeshQualityOptions quality;  ///< quality.h is ignored: the tracker's h is used
+  bool topology = true;        ///< run topology passes on S (§5, §6.1)
   /// Topology period: 0 runs one pass per frame (resolve_topology), N > 0 one pass every N
   /// substeps inside advance(). §6.1 allows slight intersections in between.
   int topology_substeps = 0;
@@ -70,6 +73,7 @@ class SurfaceTracker {
   TopologyStats pending_;  // summed over the passes since resolve_topology() last returned
   double period_ = 0.0;    // time since the last pass
   int substeps_ = 0, passes_ = 0;
+  bool pass_since_quality_ = false;  // S is still as the last topology pass left it
 };
 
 }  // namespace meniscus::tracker

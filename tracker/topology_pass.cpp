@@ -29,12 +29,12 @@ void estimate_invalid_nodes(MaterialField& field, const Srg& grid, const Voxeliz
   const auto identity = [](const Vec3& x) { return x; };
   const std::function<Vec3(const Vec3&)>& trace = back_trace ? back_trace : identity;
   if (memory.grid) {
-    std::vector<char> wanted(memory.grid->node_count(1), 0);
+    std::vector<char> wanted(memory.grid->node_count(Srg::kMeshLevel), 0);
     for (int l = 0; l < Srg::kLevels; ++l) {
       for (int i = 0; i < grid.node_count(l); ++i) {
         if (field[l][i].code >= 0) continue;
         const Srg::Stencil st = memory.grid->locate(trace(grid.node_position(l, i)));
-        if (st.level != 1) continue;
+        if (st.level != Srg::kMeshLevel) continue;
         for (int n : st.nodes) wanted[n] = 1;
       }
     }
@@ -49,11 +49,11 @@ void estimate_invalid_nodes(MaterialField& field, const Srg& grid, const Voxeliz
 // back to the edge midpoint.
 void distances_near(MaterialField& field, const SurfaceMesh& mesh, const Srg& grid, double radius,
                     const std::vector<std::vector<Ijk>>& cell_sets) {
-  std::vector<char> wanted(grid.node_count(1), 0);
+  std::vector<char> wanted(grid.node_count(Srg::kMeshLevel), 0);
   for (const auto& cells : cell_sets) {
     for (const Ijk& c : cells) {
       for (int d = 0; d < 6 * 6 * 6; ++d) {
-        const int n = grid.find_node(1, {c[0] + d % 6 - 2, c[1] + d / 6 % 6 - 2, c[2] + d / 36 - 2});
+        const int n = grid.find_node(Srg::kMeshLevel, {c[0] + d % 6 - 2, c[1] + d / 6 % 6 - 2, c[2] + d / 36 - 2});
         if (n >= 0) wanted[n] = 1;
       }
     }
@@ -132,7 +132,7 @@ TopologyStats resolve_topology(SurfaceMesh& mesh, double h, const TopologyOption
   MaterialField field = material_field(mesh, *grid, vox, radius, /*distances=*/false);
   stats.distance_seconds = clock.lap();
 
-  for (const RlsValue& v : field[1]) stats.invalid_nodes += v.code < 0;
+  for (const RlsValue& v : field[Srg::kMeshLevel]) stats.invalid_nodes += v.code < 0;
   if (stats.invalid_nodes > 0) estimate_invalid_nodes(field, *grid, vox, radius, back_trace, memory);
   stats.estimate_seconds = clock.lap();
 
@@ -162,7 +162,7 @@ TopologyStats resolve_topology(SurfaceMesh& mesh, double h, const TopologyOption
   stats.distance_seconds += clock.lap();
   std::optional<TriangleBins> bins;
   if (!marked.empty() || !necks.empty()) {
-    bins.emplace(mesh, MarkedCells(grid->origin(), grid->spacing(1)));
+    bins.emplace(mesh, MarkedCells(grid->origin(), grid->spacing(Srg::kMeshLevel)));
     stats.bookkeeping_seconds += clock.lap();
     if (!marked.empty()) stats.remesh = remesh_cells(mesh, *grid, vox, field, marked, options.remesh, &*bins);
     remesh_necks(mesh, *grid, vox, field, necks, options, *bins, stats);
@@ -172,7 +172,7 @@ TopologyStats resolve_topology(SurfaceMesh& mesh, double h, const TopologyOption
   stats.bookkeeping_seconds += clock.lap();
   memory.grid = std::move(grid);
   memory.field = std::move(field);
-  memory.mesh = mesh;
+  if (!memory.caller_keeps_mesh) memory.mesh = mesh;
   return stats;
 }
 

@@ -44,6 +44,9 @@ struct TopologyMemory {
   std::unique_ptr<Srg> grid;
   MaterialField field;
   SurfaceMesh mesh;
+  /// The pass leaves `mesh` alone: the caller puts S there before S changes (the tracker moves
+  /// S into it when the quality pass replaces S, so no pass copies S).
+  bool caller_keeps_mesh = false;
 };
 
 /// Runs one pass on S with finest spacing h (the mesh level is 2h). `back_trace` maps a node

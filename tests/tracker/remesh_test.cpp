@@ -226,7 +226,7 @@ TEST(Remesh, DumbbellNeckStretchedThinnerThan2hSplits) {
   expect_valid(s, "the dumbbell");
   ASSERT_EQ(validate(s).materials[0].component_volumes.size(), 1u);
   TrackerOptions opt;
-  opt.quality.h = kH;
+  opt.h = kH;
   SurfaceTracker tracker(std::move(s), std::nullopt, opt);
   const StretchField u(c);
   double t = 0;

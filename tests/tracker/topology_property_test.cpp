@@ -68,7 +68,7 @@ TEST_P(TopologyProperty, InvariantsHoldAfterEveryPass) {
   const int seed = GetParam();
   const int materials = 2 + seed % 4;  // 2..5
   TrackerOptions opt;
-  opt.quality.h = kH;
+  opt.h = kH;
   SurfaceTracker tracker(packing(seed, materials), std::nullopt, opt);
   fluid::CurlNoiseOptions noise;
   noise.seed = seed;
