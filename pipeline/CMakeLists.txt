@@ -8,8 +8,16 @@ add_library(meniscus_pipeline STATIC
   output_files.cpp
   frame_stats.cpp
   progress.cpp
+  frame_advance.cpp
   velocity_source.cpp
   render_bridge.cpp
+  simulation.cpp
+  frame_sink.cpp
+  preview_sink.cpp
+  render_sink.cpp
+  turntable_sink.cpp
+  mesh_export_sink.cpp
+  stats_sink.cpp
   run_scene.cpp)
 target_include_directories(meniscus_pipeline PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(meniscus_pipeline

@@ -7,6 +7,15 @@
 #include "pipeline/output_files.hpp"
 
 namespace meniscus::pipeline {
+namespace {
+
+nlohmann::ordered_json object_of(const std::vector<std::pair<std::string, double>>& fields) {
+  nlohmann::ordered_json o = nlohmann::ordered_json::object();
+  for (const auto& [key, v] : fields) o[key] = v;
+  return o;
+}
+
+}  // namespace
 
 std::string FrameStats::to_json_line() const {
   nlohmann::ordered_json j;
@@ -16,24 +25,10 @@ std::string FrameStats::to_json_line() const {
   nlohmann::ordered_json mats = nlohmann::ordered_json::object();
   for (const auto& m : materials) mats[m.name] = {{"triangles", m.triangles}, {"volume", m.volume}};
   j["materials"] = mats;
-  nlohmann::ordered_json secs = nlohmann::ordered_json::object();
-  for (const auto& [stage, s] : seconds) secs[stage] = s;
-  j["seconds"] = secs;
-  if (!quality.empty()) {
-    nlohmann::ordered_json q = nlohmann::ordered_json::object();
-    for (const auto& [key, v] : quality) q[key] = v;
-    j["quality"] = q;
-  }
-  if (!topology.empty()) {
-    nlohmann::ordered_json q = nlohmann::ordered_json::object();
-    for (const auto& [key, v] : topology) q[key] = v;
-    j["topology"] = q;
-  }
-  if (!fluid.empty()) {
-    nlohmann::ordered_json f = nlohmann::ordered_json::object();
-    for (const auto& [key, v] : fluid) f[key] = v;
-    j["fluid"] = f;
-  }
+  j["seconds"] = object_of(seconds);
+  if (quality) j["quality"] = object_of(quality->fields());
+  if (topology) j["topology"] = object_of(topology->fields());
+  if (fluid) j["fluid"] = object_of(fluid->fields());
   return j.dump();
 }
 

@@ -1,13 +1,19 @@
 // stats.jsonl: one JSON object per frame (frame, time, per-material triangles and volume,
-// seconds per stage). Lines of frames that this run does not write are kept as they were.
+// seconds per stage, and what the topology, quality and fluid stages did, each as its own
+// struct's fields()). Lines of frames that this run does not write are kept as they were.
 #pragma once
 
 #include <filesystem>
 #include <limits>
 #include <map>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
+
+#include "pipeline/frame_advance.hpp"
+#include "tracker/mesh_quality.hpp"
+#include "tracker/topology_pass.hpp"
 
 namespace meniscus::pipeline {
 
@@ -23,9 +29,9 @@ struct FrameStats {
   int substeps = 0;
   std::vector<MaterialStats> materials;
   std::vector<std::pair<std::string, double>> seconds;  ///< stage name -> seconds, in stage order
-  std::vector<std::pair<std::string, double>> fluid;    ///< fluid solver figures of the frame's substeps
-  std::vector<std::pair<std::string, double>> quality;  ///< mesh quality operations that led to this frame
-  std::vector<std::pair<std::string, double>> topology; ///< the topology pass that led to this frame
+  std::optional<FluidFrameStats> fluid;              ///< the fluid solver over the frame's substeps
+  std::optional<tracker::MeshQualityStats> quality;  ///< the mesh quality pass that led to this frame
+  std::optional<tracker::TopologyStats> topology;    ///< the topology pass that led to this frame
 
   std::string to_json_line() const;
 };

@@ -49,7 +49,7 @@ void write_file_atomic(const fs::path& path, const std::string& text) {
   write_atomic(path, text.data(), text.size());
 }
 
-void prepare_output_folder(const fs::path& dir) {
+fs::path prepare_output_folder(const fs::path& dir) {
   std::error_code ec;
   fs::create_directories(dir, ec);
   if (ec) throw InputError(dir.string() + ": cannot create output folder: " + ec.message());
@@ -63,6 +63,7 @@ void prepare_output_folder(const fs::path& dir) {
   if (!f) throw InputError(dir.string() + ": cannot write output folder: " + std::strerror(errno));
   std::fclose(f);
   fs::remove(probe, ec);
+  return dir;
 }
 
 std::string frame_file_name(const std::string& prefix, int frame, const std::string& ext) {

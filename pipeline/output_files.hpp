@@ -14,8 +14,8 @@ void write_file_atomic(const std::filesystem::path& path, const std::vector<std:
 void write_file_atomic(const std::filesystem::path& path, const std::string& text);
 
 /// Creates `dir` (and parents) and proves it writable; throws InputError
-/// "<dir>: cannot write output folder: <reason>" otherwise.
-void prepare_output_folder(const std::filesystem::path& dir);
+/// "<dir>: cannot write output folder: <reason>" otherwise. Returns `dir` (for initialisers).
+std::filesystem::path prepare_output_folder(const std::filesystem::path& dir);
 
 /// "frame_0007.png"-style name: prefix, frame zero-padded to 4 digits, extension.
 std::string frame_file_name(const std::string& prefix, int frame, const std::string& ext);

@@ -1,9 +1,10 @@
-// The frame loop: build the scene, advance the tracker substep by substep, and write each
-// requested frame's preview PNG, per-material PLY meshes and stats line.
+// `meniscus run`: build the scene's Simulation and sinks, then hand each requested frame to
+// every sink (preview, render, turntable, meshes, stats line), stepping between frames.
 #pragma once
 
 #include <filesystem>
 
+#include "pipeline/frame_sink.hpp"
 #include "pipeline/scene_desc.hpp"
 
 namespace meniscus::pipeline {
@@ -23,7 +24,8 @@ struct RunResult {
 };
 
 /// Throws InputError for bad input found while building (mesh files, output folder, frame
-/// range) and InvariantError when --check finds a defect.
-RunResult run_scene(const SceneDesc& scene, const RunOptions& options);
+/// range) and InvariantError when --check finds a defect. `extra_sinks` receive the frames
+/// too, after the scene's own outputs and before the stats log (make_sinks).
+RunResult run_scene(const SceneDesc& scene, const RunOptions& options, FrameSinks extra_sinks = {});
 
 }  // namespace meniscus::pipeline

@@ -125,7 +125,7 @@ FrameAdvance VelocitySource::advance_frame(tracker::SurfaceTracker& tracker, dou
   // Fluid: CFL-limited substeps (and at least time.substeps of them), each reading the
   // tracker's materials, stepping the solver, then moving the tracker with the new velocity.
   double s_materials = 0, s_advect = 0, s_forces = 0, s_project = 0, s_tracker = 0;
-  double iterations = 0, worst_residual = 0, worst_divergence = 0, clamped = 0;
+  FluidFrameStats figures;
   const double t_end = t + dt_frame;
   const double dt_max = dt_frame / scene_.time.substeps;
   double now = t;
@@ -142,10 +142,10 @@ FrameAdvance VelocitySource::advance_frame(tracker::SurfaceTracker& tracker, dou
     s_advect += st.seconds_advect;
     s_forces += st.seconds_forces;
     s_project += st.seconds_project;
-    iterations += st.projection.solve.iterations;
-    worst_residual = std::max(worst_residual, st.projection.solve.relative_residual);
-    worst_divergence = std::max(worst_divergence, st.projection.divergence_after);
-    clamped += static_cast<double>(st.clamped);
+    figures.pressure_iterations += st.projection.solve.iterations;
+    figures.worst_relative_residual = std::max(figures.worst_relative_residual, st.projection.solve.relative_residual);
+    figures.worst_divergence = std::max(figures.worst_divergence, st.projection.divergence_after);
+    figures.bfecc_clamped += st.clamped;
     watch.lap();
     tracker.advance(solver_->velocity(), now, dt);
     s_tracker += watch.lap();
@@ -156,15 +156,12 @@ FrameAdvance VelocitySource::advance_frame(tracker::SurfaceTracker& tracker, dou
   fa.seconds = {{"cell_materials", s_materials}, {"fluid_advect", s_advect}, {"fluid_forces", s_forces},
                 {"fluid_project", s_project}, {"advect", s_tracker}};
   const fluid::FluidStepStats& last = solver_->last_step();
-  fa.fluid = {{"pressure_iterations", iterations},
-              {"worst_relative_residual", worst_residual},
-              {"worst_divergence", worst_divergence},
-              {"bfecc_clamped", clamped},
-              {"max_speed", solver_->max_speed()},
-              {"unknowns", static_cast<double>(last.projection.unknowns)},
-              {"stored_blocks", static_cast<double>(last.stored_blocks)},
-              {"core_blocks", static_cast<double>(last.core_blocks)},
-              {"memory_mb", solver_->memory_bytes() / 1048576.0}};
+  figures.max_speed = solver_->max_speed();
+  figures.unknowns = last.projection.unknowns;
+  figures.stored_blocks = last.stored_blocks;
+  figures.core_blocks = last.core_blocks;
+  figures.memory_mb = solver_->memory_bytes() / 1048576.0;
+  fa.fluid = figures;
   return fa;
 }
 

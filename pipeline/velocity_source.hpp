@@ -9,6 +9,7 @@
 #include <utility>
 #include <vector>
 
+#include "pipeline/frame_advance.hpp"
 #include "pipeline/initial_surfaces.hpp"
 #include "pipeline/scene_desc.hpp"
 #include "tracker/cell_materials.hpp"
@@ -18,13 +19,6 @@
 namespace meniscus::pipeline {
 
 std::unique_ptr<tracker::VelocityField> make_velocity_field(const SceneDesc& scene);
-
-/// What advancing one frame cost and did.
-struct FrameAdvance {
-  int substeps = 0;
-  std::vector<std::pair<std::string, double>> seconds;  ///< stage -> seconds
-  std::vector<std::pair<std::string, double>> fluid;    ///< fluid figures (empty without the solver)
-};
 
 class VelocitySource {
  public:

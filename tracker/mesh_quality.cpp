@@ -442,3 +442,13 @@ int remove_debris(SurfaceMesh& mesh, double size) {
 }
 
 }  // namespace meniscus::tracker
+
+namespace meniscus::tracker {
+
+std::vector<std::pair<std::string, double>> MeshQualityStats::fields() const {
+  // volume_change is left out: stats.jsonl has never carried it, and its lines must not change.
+  return {{"splits", splits}, {"collapses", collapses}, {"flips", flips}, {"smoothed", smoothed},
+          {"pinches", pinches}, {"debris", debris}, {"rejected", rejected}};
+}
+
+}  // namespace meniscus::tracker

@@ -8,6 +8,9 @@
 #pragma once
 
 #include <functional>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include "tracker/surface_mesh.hpp"
 
@@ -33,6 +36,8 @@ struct MeshQualityStats {
   int debris = 0;             ///< components below the resolution removed
   int rejected = 0;           ///< candidate operations refused by a check
   double volume_change = 0;   ///< sum over operations of |dV| (signed-volume change), in volume units
+  /// The operation counts as key/value pairs, in the order of stats.jsonl's "quality" object.
+  std::vector<std::pair<std::string, double>> fields() const;
 };
 
 /// Improves S in place. After it, every material's mesh is still closed, manifold and oriented

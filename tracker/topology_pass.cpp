@@ -110,6 +110,18 @@ TopologyStats& TopologyStats::operator+=(const TopologyStats& o) {
   return *this;
 }
 
+std::vector<std::pair<std::string, double>> TopologyStats::fields() const {
+  // The order is the one stats.jsonl has had since each key was added; readers may rely on it.
+  return {{"voxelize_seconds", voxelize_seconds}, {"estimate_seconds", estimate_seconds},
+          {"cell_test_seconds", cell_test_seconds}, {"remesh_seconds", remesh_seconds},
+          {"cells_tested", cells_tested}, {"complex_cells", complex_cells},
+          {"regions", regions}, {"invalid_nodes", invalid_nodes}, {"thin_necks", thin_necks},
+          {"distance_seconds", distance_seconds}, {"skipped_regions", remesh.skipped},
+          {"cells_remeshed", remesh.cells}, {"fraction_remeshed", fraction_remeshed()},
+          {"growth_rounds", remesh.growth_rounds}, {"holes_filled", remesh.holes_filled},
+          {"reverted", remesh.reverted ? 1.0 : 0.0}};
+}
+
 TopologyStats resolve_topology(SurfaceMesh& mesh, double h, const TopologyOptions& options,
                                const std::function<Vec3(const Vec3&)>& back_trace, TopologyMemory& memory) {
   TopologyStats stats;

@@ -5,6 +5,9 @@
 
 #include <functional>
 #include <memory>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include "tracker/cell_test.hpp"
 #include "tracker/mesh_distance.hpp"
@@ -33,6 +36,8 @@ struct TopologyStats {
   double fraction_remeshed() const { return cells_tested ? double(remesh.cells) / cells_tested : 0.0; }
   /// Sums the figures of another pass (the tracker reports the passes of a frame together).
   TopologyStats& operator+=(const TopologyStats& o);
+  /// The figures as key/value pairs, in the order of stats.jsonl's "topology" object.
+  std::vector<std::pair<std::string, double>> fields() const;
 };
 
 /// What a pass keeps for the next one's material estimation: G_old, its field, and S as the

@@ -1,0 +1,62 @@
+// The simulation of one scene (DESIGN.md "one frame, as data"): the tracker, its velocity
+// source, scene time and frame index. step() advances one frame (substeps §4, topology pass
+// §5-6.1, quality pass §7); frame() is what the sinks are handed.
+#pragma once
+
+#include <memory>
+#include <optional>
+#include <vector>
+
+#include "pipeline/frame_advance.hpp"
+#include "pipeline/frame_stats.hpp"
+#include "pipeline/initial_surfaces.hpp"
+#include "pipeline/scene_desc.hpp"
+#include "pipeline/velocity_source.hpp"
+#include "tracker/surface_tracker.hpp"
+
+namespace meniscus::pipeline {
+
+struct SimulationOptions {
+  bool check = false;  ///< validate S when built and after every pass; stop at the first defect
+};
+
+/// One frame as data. `stats` repeats index, time and substeps because it is the frame's
+/// stats line; sinks add their seconds to a copy of it.
+struct Frame {
+  int index = 0;
+  double time = 0.0;  ///< index / fps
+  int substeps = 0;   ///< substeps that led here from the previous frame; 0 for frame 0
+  tracker::FrameSurfaces surfaces;                       ///< closed per-material meshes, S+ appended
+  std::shared_ptr<const std::vector<SolidMesh>> solids;  ///< static; every frame shares them
+  FrameStats stats;
+};
+
+class Simulation {
+ public:
+  /// Starts at frame 0, the initial state. `scene` must outlive the simulation. Throws
+  /// InvariantError when options.check finds a defect in the initial surfaces.
+  Simulation(const SceneDesc& scene, InitialSurfaces initial, const SimulationOptions& options = {});
+
+  /// Advances one frame interval: the substeps, the topology pass, the quality pass, then the
+  /// --check validation (InvariantError at the first defect).
+  void step();
+  /// The current frame: its surfaces (extracted now) and the statistics of the step that led to it.
+  Frame frame() const;
+  int frame_index() const { return frame_; }
+  double time() const { return time_; }
+
+ private:
+  FrameStats stats_of(const tracker::FrameSurfaces& surfaces) const;
+
+  const SceneDesc& scene_;
+  bool check_;
+  std::shared_ptr<const std::vector<SolidMesh>> solids_;
+  tracker::SurfaceTracker tracker_;
+  VelocitySource velocity_;
+  int frame_ = 0;
+  double time_ = 0.0;  // frame_ * (1 / fps), from frame_ so that no rounding error accumulates
+  FrameAdvance advance_;                            // what the last step's substeps did
+  std::optional<tracker::TopologyStats> topology_;  // the last step's topology pass
+};
+
+}  // namespace meniscus::pipeline
