@@ -122,7 +122,7 @@ std::vector<std::pair<std::string, double>> TopologyStats::fields() const {
           {"distance_seconds", distance_seconds}, {"skipped_regions", remesh.skipped},
           {"cells_remeshed", remesh.cells}, {"fraction_remeshed", fraction_remeshed()},
           {"growth_rounds", remesh.growth_rounds}, {"holes_filled", remesh.holes_filled},
-          {"reverted", remesh.reverted ? 1.0 : 0.0}};
+          {"reverted", remesh.reverted ? 1.0 : 0.0}, {"bookkeeping_seconds", bookkeeping_seconds}};
 }
 
 TopologyStats resolve_topology(SurfaceMesh& mesh, double h, const TopologyOptions& options,

@@ -83,7 +83,7 @@ TEST(Simulation, StatsLineKeepsItsKeysInOrder) {
             (std::vector<std::string>{"voxelize_seconds", "estimate_seconds", "cell_test_seconds", "remesh_seconds",
                                       "cells_tested", "complex_cells", "regions", "invalid_nodes", "thin_necks",
                                       "distance_seconds", "skipped_regions", "cells_remeshed", "fraction_remeshed",
-                                      "growth_rounds", "holes_filled", "reverted"}));
+                                      "growth_rounds", "holes_filled", "reverted", "bookkeeping_seconds"}));
   EXPECT_GT(line["topology"]["cells_tested"].get<double>(), 0.0);
 }
 
