@@ -35,8 +35,7 @@ void print_summary(const SceneDesc& s, const InitialSurfaces& init) {
   std::printf("  %d frames at %g fps; grids need about %.1f MiB\n", s.time.frames, s.time.fps,
               (estimate_grid_bytes(s.domain, s.resolution) +
                (s.velocity.type == VelocityType::fluid
-                    ? estimate_fluid_bytes(s.domain, s.velocity.fluid_resolution > 0 ? s.velocity.fluid_resolution
-                                                                                     : std::max(8, s.resolution / 2))
+                    ? estimate_fluid_bytes(s.domain, s.fluid_resolution())
                     : 0)) /
                   1048576.0);
   for (const auto& w : init.warnings) std::printf("  warning: %s\n", w.c_str());

@@ -2,6 +2,7 @@
 // Every field has been checked by parse_scene; builders can trust it.
 #pragma once
 
+#include <algorithm>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -19,6 +20,11 @@ namespace meniscus::pipeline {
 using tracker::MaterialId;
 
 enum class MaterialKind { liquid, air, solid };
+
+/// Density when a material does not give one, kg/m^3 (air at 20 C, water, glass).
+constexpr double default_density(MaterialKind k) {
+  return k == MaterialKind::air ? 1.2 : k == MaterialKind::solid ? 2500.0 : 1000.0;
+}
 
 struct MaterialDesc {
   std::string name;
@@ -121,6 +127,11 @@ struct SceneDesc {
 
   /// Grid spacing h of the finest level.
   double h() const { return domain.size().maxCoeff() / resolution; }
+  /// Fluid grid cells along the domain's longest axis: velocity.fluid_resolution, or by
+  /// default half the scene's resolution (at least 8).
+  int fluid_resolution() const {
+    return velocity.fluid_resolution > 0 ? velocity.fluid_resolution : std::max(8, resolution / 2);
+  }
   const MaterialDesc* find_material(const std::string& name) const;
 };
 

@@ -46,8 +46,7 @@ void parse_materials(ObjectReader& top, SceneDesc& scene, Diagnostics& diag) {
     m.name = r.required_string("name").value_or("");
     const std::string kind = r.choice("kind", {"liquid", "air", "solid"}, "liquid");
     m.kind = kind == "air" ? MaterialKind::air : kind == "solid" ? MaterialKind::solid : MaterialKind::liquid;
-    const double default_density = m.kind == MaterialKind::air ? 1.2 : m.kind == MaterialKind::solid ? 2500.0 : 1000.0;
-    m.density = r.number("density", default_density, positive());
+    m.density = r.number("density", default_density(m.kind), positive());
     m.color = r.vec3("color", m.color, unit_interval());
     m.ior = r.number("ior", m.kind == MaterialKind::air ? 1.0 : m.kind == MaterialKind::solid ? 1.5 : 1.33,
                      {1.0, 4.0, false});
@@ -83,7 +82,7 @@ void parse_materials(ObjectReader& top, SceneDesc& scene, Diagnostics& diag) {
     MaterialDesc air;
     air.name = "air";
     air.kind = MaterialKind::air;
-    air.density = 1.2;
+    air.density = default_density(MaterialKind::air);
     air.ior = 1.0;
     air.id = tracker::kAir;
     if (!scene.find_material("air")) scene.materials.push_back(air);
@@ -285,7 +284,7 @@ void parse_velocity(ObjectReader& top, SceneDesc& scene, Diagnostics& diag) {
     if (v.fluid_resolution != 0 && v.fluid_resolution < 8) {
       r.error("resolution", std::to_string(v.fluid_resolution) + " is too coarse; expected 0 (half the scene's) or 8..2048");
     } else if (!scene.domain.empty()) {
-      const int res = v.fluid_resolution > 0 ? v.fluid_resolution : std::max(8, scene.resolution / 2);
+      const int res = scene.fluid_resolution();
       const std::uint64_t need = estimate_fluid_bytes(scene.domain, res);
       const std::uint64_t have = available_memory_bytes();
       if (need > have) {
@@ -358,10 +357,10 @@ void parse_tracker(ObjectReader& top, SceneDesc& scene) {
   ObjectReader tr = r.object("topology");
   if (tr.valid()) {
     t.options.topology = tr.boolean("enabled", true);
-    t.options.topology_substeps = tr.integer("every_substeps", 0, 0, 1000000);
+    t.options.topology_every_substeps = tr.integer("every_substeps", 0, 0, 1000000);
     auto& to = t.options.topology_options;
     to.band = tr.number("band", to.band, {2.0, 32.0, false});
-    to.remesh.max_growth_rounds = tr.integer("max_growth", to.remesh.max_growth_rounds, 0, 1000);
+    to.remesh.max_growth = tr.integer("max_growth", to.remesh.max_growth, 0, 1000);
     to.remesh.fill_holes = tr.boolean("fill_holes", to.remesh.fill_holes);
     tr.finish();
   }

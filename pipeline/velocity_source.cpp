@@ -63,7 +63,7 @@ std::vector<double> phase_densities(const SceneDesc& scene) {
     if (static_cast<size_t>(m.id) >= rho.size()) rho.resize(m.id + 1, 0.0);
     rho[m.id] = m.density;
   }
-  if (rho[tracker::kAir] <= 0) rho[tracker::kAir] = 1.2;
+  if (rho[tracker::kAir] <= 0) rho[tracker::kAir] = default_density(MaterialKind::air);
   return rho;
 }
 
@@ -87,9 +87,7 @@ std::unique_ptr<tracker::VelocityField> make_velocity_field(const SceneDesc& sce
 }
 
 tracker::CellGrid fluid_grid(const SceneDesc& scene) {
-  const int res = scene.velocity.fluid_resolution > 0 ? scene.velocity.fluid_resolution
-                                                      : std::max(8, scene.resolution / 2);
-  return tracker::CellGrid::covering(scene.domain, scene.domain.size().maxCoeff() / res);
+  return tracker::CellGrid::covering(scene.domain, scene.domain.size().maxCoeff() / scene.fluid_resolution());
 }
 
 VelocitySource::VelocitySource(const SceneDesc& scene, const std::vector<SolidMesh>& solids)

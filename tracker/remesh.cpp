@@ -304,7 +304,7 @@ RemeshStats remesh_cells(SurfaceMesh& mesh, const Srg& grid, const Voxelization&
   Attempt at;
   Patch patch;
   for (int round = 0;; ++round) {
-    const bool last = round >= options.max_growth_rounds;
+    const bool last = round >= options.max_growth;
     patch = extract_patch(mesh, *bins, cells);
     at = remesher.run(patch.mesh, patch.rim, cells, last && options.fill_holes);
     if ((at.stitch.unmatched == 0 && at.grow.empty()) || last) break;

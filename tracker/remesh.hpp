@@ -18,7 +18,7 @@ namespace meniscus::tracker {
 class TriangleBins;
 
 struct RemeshOptions {
-  int max_growth_rounds = 6;  ///< times a region may grow because its stitch did not close
+  int max_growth = 6;  ///< times a region may grow because its stitch did not close
   bool fill_holes = true;     ///< last resort: triangulate holes that still do not close
   /// New stencil points stay at least this fraction of an edge away from its nodes, so no
   /// triangle collapses onto a node.

@@ -19,14 +19,14 @@ SurfaceTracker::SurfaceTracker(SurfaceMesh initial, std::optional<RegionalLevelS
   options_.quality.h = options_.h;
   // Per-frame passes hand S to the quality pass, which builds a new mesh: the tracker keeps
   // the old one as the pass's memory then, instead of the pass copying S.
-  memory_.caller_keeps_mesh = options_.topology_substeps == 0 && options_.mesh_quality;
+  memory_.caller_keeps_mesh = options_.topology_every_substeps == 0 && options_.mesh_quality;
 }
 
 void SurfaceTracker::advance(const VelocityField& u, double t, double dt) {
   advect_mesh(mesh_, u, t, dt);
   if (rls_ && rls_->region_count() > 1) advect_rls(*rls_, u, t, dt, options_.rls_advection);
   period_ += dt;
-  if (options_.topology && options_.topology_substeps > 0 && ++substeps_ % options_.topology_substeps == 0) {
+  if (options_.topology && options_.topology_every_substeps > 0 && ++substeps_ % options_.topology_every_substeps == 0) {
     topology_pass(&u, t + dt);
   }
 }
@@ -48,7 +48,7 @@ void SurfaceTracker::topology_pass(const VelocityField* u, double t) {
 }
 
 TopologyStats SurfaceTracker::resolve_topology(const VelocityField* u, double t) {
-  if (options_.topology && options_.topology_substeps == 0 && mesh_.triangle_count() > 0) topology_pass(u, t);
+  if (options_.topology && options_.topology_every_substeps == 0 && mesh_.triangle_count() > 0) topology_pass(u, t);
   TopologyStats out = pending_;
   pending_ = {};
   return out;

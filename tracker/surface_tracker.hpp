@@ -33,7 +33,7 @@ struct TrackerOptions {
   bool topology = true;        ///< run topology passes on S (§5, §6.1)
   /// Topology period: 0 runs one pass per frame (resolve_topology), N > 0 one pass every N
   /// substeps inside advance(). §6.1 allows slight intersections in between.
-  int topology_substeps = 0;
+  int topology_every_substeps = 0;
   TopologyOptions topology_options;
   bool check = false;          ///< validate S after every topology pass; stop at the first defect
 };
@@ -46,7 +46,7 @@ class SurfaceTracker {
 
   /// Moves the surface by the velocity u from time t to t + dt (§4).
   void advance(const VelocityField& u, double t, double dt);
-  /// The per-frame topology pass (with topology_substeps == 0; otherwise the passes already ran
+  /// The per-frame topology pass (with topology_every_substeps == 0; otherwise the passes already ran
   /// in advance()). `u` at time t back-traces node materials over the period (may be null).
   /// Returns the statistics of the passes since the previous call, summed.
   TopologyStats resolve_topology(const VelocityField* u = nullptr, double t = 0.0);
