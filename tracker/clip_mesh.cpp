@@ -75,6 +75,41 @@ struct Cutter {
   }
 };
 
+// Triangles whose box (grown by eps) meets a marked cell are cut; the rest are kept whole.
+std::vector<char> select_triangles(const std::vector<Vec3>& pos, const std::vector<Triangle>& tris,
+                                   const MarkedCells& cells, double eps) {
+  std::vector<char> selected(tris.size(), 0);
+  for (size_t t = 0; t < tris.size(); ++t) {
+    Aabb b;
+    for (int v : tris[t].v) b.extend(pos[v]);
+    const Ijk lo = cells.cell_of(b.min - Vec3::Constant(eps)), hi = cells.cell_of(b.max + Vec3::Constant(eps));
+    for (int z = lo[2]; z <= hi[2] && !selected[t]; ++z) {
+      for (int y = lo[1]; y <= hi[1] && !selected[t]; ++y) {
+        for (int x = lo[0]; x <= hi[0] && !selected[t]; ++x) selected[t] = cells.contains({x, y, z});
+      }
+    }
+  }
+  return selected;
+}
+
+// Moves the vertices of cut triangles within eps of a lattice plane onto it.
+void snap_to_planes(std::vector<Vec3>& pos, const std::vector<Triangle>& tris, const std::vector<char>& selected,
+                    const MarkedCells& cells, double eps) {
+  std::vector<char> snapped(pos.size(), 0);
+  for (size_t t = 0; t < tris.size(); ++t) {
+    if (!selected[t]) continue;
+    for (int v : tris[t].v) {
+      if (snapped[v]) continue;
+      snapped[v] = 1;
+      for (int a = 0; a < 3; ++a) {
+        const double q = cells.coordinate(a, pos[v][a]);
+        const double r = std::round(q);
+        if (std::abs(q - r) * cells.spacing() <= eps) pos[v][a] = cells.plane(a, static_cast<int>(r));
+      }
+    }
+  }
+}
+
 }  // namespace
 
 ClipResult clip_out_cells(const SurfaceMesh& s, const MarkedCells& cells, double snap) {
@@ -83,32 +118,8 @@ ClipResult clip_out_cells(const SurfaceMesh& s, const MarkedCells& cells, double
   Cutter cut{s.positions(), s.vertex_materials(), {}, eps};
   const auto& tris = s.triangles();
 
-  // Triangles whose box (grown by eps) meets a marked cell are cut; the rest are kept whole.
-  std::vector<char> selected(tris.size(), 0);
-  for (size_t t = 0; t < tris.size(); ++t) {
-    Aabb b;
-    for (int v : tris[t].v) b.extend(cut.pos[v]);
-    const Ijk lo = cells.cell_of(b.min - Vec3::Constant(eps)), hi = cells.cell_of(b.max + Vec3::Constant(eps));
-    for (int z = lo[2]; z <= hi[2] && !selected[t]; ++z) {
-      for (int y = lo[1]; y <= hi[1] && !selected[t]; ++y) {
-        for (int x = lo[0]; x <= hi[0] && !selected[t]; ++x) selected[t] = cells.contains({x, y, z});
-      }
-    }
-  }
-  // Snap the vertices of cut triangles onto planes within eps.
-  std::vector<char> snapped(cut.pos.size(), 0);
-  for (size_t t = 0; t < tris.size(); ++t) {
-    if (!selected[t]) continue;
-    for (int v : tris[t].v) {
-      if (snapped[v]) continue;
-      snapped[v] = 1;
-      for (int a = 0; a < 3; ++a) {
-        const double q = cells.coordinate(a, cut.pos[v][a]);
-        const double r = std::round(q);
-        if (std::abs(q - r) * cells.spacing() <= eps) cut.pos[v][a] = cells.plane(a, static_cast<int>(r));
-      }
-    }
-  }
+  const std::vector<char> selected = select_triangles(cut.pos, tris, cells, eps);
+  snap_to_planes(cut.pos, tris, selected, cells, eps);
   // Cut each selected triangle by every plane it crosses; keep the pieces outside marked cells.
   std::vector<std::array<int, 3>> pieces, next;
   std::vector<Triangle> kept;

@@ -72,6 +72,12 @@ std::vector<std::pair<int, int>> SurfaceMesh::replace_triangles(std::span<const 
   return moves;
 }
 
+void SurfaceMesh::reserve(int vertices, int triangles) {
+  positions_.reserve(vertices);
+  vertex_materials_.reserve(vertices);
+  triangles_.reserve(triangles);
+}
+
 void SurfaceMesh::remove_unused_vertices() {
   std::vector<int> remap(positions_.size(), -1);
   for (const Triangle& t : triangles_) {

@@ -50,6 +50,8 @@ class SurfaceMesh {
   /// appended; if fewer are added, the last triangles move into the slots left over. Returns
   /// the moves (from slot, to slot). Vertices are kept (remove_unused_vertices drops them).
   std::vector<std::pair<int, int>> replace_triangles(std::span<const int> removed, std::span<const Triangle> added);
+  /// Room for this many vertices and triangles without reallocation.
+  void reserve(int vertices, int triangles);
   /// Removes the vertices no triangle uses (renumbering the others in order).
   void remove_unused_vertices();
 

@@ -174,6 +174,9 @@ TopologyStats resolve_topology(SurfaceMesh& mesh, double h, const TopologyOption
   stats.distance_seconds += clock.lap();
   std::optional<TriangleBins> bins;
   if (!marked.empty() || !necks.empty()) {
+    // Room for what the splices add, so that no splice copies S to grow it.
+    mesh.reserve(mesh.vertex_count() + mesh.vertex_count() / 8 + 1024,
+                 mesh.triangle_count() + mesh.triangle_count() / 8 + 1024);
     bins.emplace(mesh, MarkedCells(grid->origin(), grid->spacing(Srg::kMeshLevel)));
     stats.bookkeeping_seconds += clock.lap();
     if (!marked.empty()) stats.remesh = remesh_cells(mesh, *grid, vox, field, marked, options.remesh, &*bins);

@@ -16,6 +16,7 @@ std::uint64_t key(const Ijk& c) {
 
 TriangleBins::TriangleBins(const SurfaceMesh& mesh, const MarkedCells& lattice)
     : origin_(lattice.origin()), spacing_(lattice.spacing()), bin_(mesh.triangle_count()) {
+  bin_.reserve(mesh.triangle_count() + mesh.triangle_count() / 8 + 1024);  // as topology_pass reserves S
   bins_.reserve(mesh.triangle_count() / 4 + 16);
   for (int t = 0; t < mesh.triangle_count(); ++t) insert(bin_[t] = bin_of(mesh, t), t);
 }
