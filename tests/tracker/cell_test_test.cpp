@@ -140,8 +140,12 @@ TEST(MaterialEstimate, AmbiguousNodesTakeThePreviousMaterial) {
     for (int i = 0; i < g.node_count(l); ++i) {
       if (vn.states[l][i].kind != NodeState::Kind::intra_intersecting) continue;
       const double x = g.node_position(l, i).x();
-      if (x < 0.49) EXPECT_EQ(field[l][i].code, kFirstLiquid) << x;
-      if (x > 0.51) EXPECT_EQ(field[l][i].code, kFirstLiquid + 1) << x;
+      if (x < 0.49) {
+        EXPECT_EQ(field[l][i].code, kFirstLiquid) << x;
+      }
+      if (x > 0.51) {
+        EXPECT_EQ(field[l][i].code, kFirstLiquid + 1) << x;
+      }
     }
   }
 }

@@ -107,7 +107,9 @@ TEST(Srg, UsesFarLessMemoryThanADenseGrid) {
     const double ratio = dense / rls.memory_bytes();
     EXPECT_GT(ratio, 1.5 * previous) << n;
     previous = ratio;
-    if (n == 256) EXPECT_GT(ratio, 3.5);
+    if (n == 256) {
+      EXPECT_GT(ratio, 3.5);
+    }
   }
 }
 

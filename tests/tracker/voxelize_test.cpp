@@ -33,7 +33,9 @@ TEST(Voxelize, SphereStatesAndAxisAgreement) {
         EXPECT_EQ(st.material, kFirstLiquid);
         ++inside;
       }
-      if (r > 0.301) EXPECT_EQ(st.kind, NodeState::Kind::empty);
+      if (r > 0.301) {
+        EXPECT_EQ(st.kind, NodeState::Kind::empty);
+      }
     }
   }
   EXPECT_GT(inside, 1000);
