@@ -19,8 +19,9 @@ if(MENISCUS_STRICT)
   add_compile_options(-Werror)
 endif()
 if(MENISCUS_SANITIZE)
-  add_compile_options(-fsanitize=${MENISCUS_SANITIZE} -fno-omit-frame-pointer)
-  add_link_options(-fsanitize=${MENISCUS_SANITIZE})
+  # Every finding stops the test that met it (UBSan would otherwise print and go on).
+  add_compile_options(-fsanitize=${MENISCUS_SANITIZE} -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=${MENISCUS_SANITIZE} -fno-sanitize-recover=all)
 endif()
 
 # Dependencies: Debian 12 packages only. TBB must be found before OpenVDB's module path is
