@@ -21,6 +21,7 @@ struct MaterialStats {
   std::string name;
   int triangles = 0;
   double volume = 0.0;
+  double area = 0.0;  ///< area of the material's closed mesh
 };
 
 struct FrameStats {

@@ -67,8 +67,12 @@ FrameStats Simulation::stats_of(const tracker::FrameSurfaces& surfaces) const {
   st.time = time_;
   st.substeps = advance_.substeps;
   for (const auto& m : surfaces.materials) {
+    double area = 0;
+    for (const auto& t : m.triangles) {
+      area += 0.5 * (m.positions[t[1]] - m.positions[t[0]]).cross(m.positions[t[2]] - m.positions[t[0]]).norm();
+    }
     st.materials.push_back({scene_.materials[scene_material_of(scene_, m.material)].name,
-                            static_cast<int>(m.triangles.size()), tracker::enclosed_volume(m.positions, m.triangles)});
+                            static_cast<int>(m.triangles.size()), tracker::enclosed_volume(m.positions, m.triangles), area});
   }
   st.seconds = advance_.seconds;
   st.fluid = advance_.fluid;

@@ -1,6 +1,7 @@
-// The multi-phase fluid solver: hydrostatic rest, divergence after projection (with solids and
-// a 1000:1 density jump), no flow through container walls, the Rayleigh-Taylor linear growth
-// rate, and buoyant rise of a light drop and of an air bubble.
+// The multi-phase fluid solver: hydrostatic rest (open, in a cup with a gap at the wall, in a
+// sealed container), divergence after projection (with solids and a 1000:1 density jump), no
+// flow through container walls, the Rayleigh-Taylor linear growth rate, and buoyant rise of a
+// light drop and of an air bubble.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -136,6 +137,33 @@ TEST(FluidSolver, NoFlowThroughContainerWalls) {
   EXPECT_LT(worst, 0.75 * wall) << "a particle went " << worst << " into the wall";
 }
 
+// Water standing in a cup with an air gap of under a cell between it and the wall: the solver
+// fills the gap (and the cells centred in the wall) with water, and their free surface must
+// continue the water's beside them, off the cell centres, or the density faces tilt against
+// gravity and the water boils.
+TEST(FluidSolver, WaterRestsInACupWithAGapAtTheWall) {
+  const double dx = 1.0 / 24;
+  const CellGrid g = box_grid(Vec3(1, 1, 1), dx);
+  const Vec3 axis_base(0.5, 0.1, 0.5);
+  const double inner = 0.3, wall = 0.1, gap = 0.6 * dx, top = 0.57;
+  const auto cup = [&](const Vec3& x) {
+    const double r = std::hypot(x[0] - axis_base[0], x[2] - axis_base[2]);
+    const double ring = std::max(r - (inner + wall), inner - r);
+    const double base = std::max(r - (inner + wall), std::abs(x[1] - (axis_base[1] - wall / 2)) - wall / 2);
+    return std::min(std::max(ring, x[1] - 0.8), base);
+  };
+  const auto mat = [&](const Vec3& x) {
+    const double r = std::hypot(x[0] - axis_base[0], x[2] - axis_base[2]);
+    return r < inner - gap && x[1] > axis_base[1] && x[1] < top ? kFirstLiquid : kAir;
+  };
+  const CellMaterials cm = analytic_materials(g, mat, [&](const Vec3& x) { return x[1] - top; });
+  FluidSolver solver(g, {0, 1.2, 1000}, SolidFractions(g, cup, true), FluidOptions{});
+  for (int s = 0; s < 50; ++s) solver.step(cm, s * 0.01, 0.01);
+  EXPECT_GT(solver.last_step().gap_cells, 0);
+  EXPECT_GT(solver.last_step().sliver_cells, 0);
+  EXPECT_LT(solver.max_speed(), 1e-3 * std::sqrt(9.81 * 1.0)) << solver.max_speed();
+}
+
 // A sealed container (two spherical bulbs joined by a neck, the paper's Fig. 15) in a closed
 // domain: the air inside it and the air outside are two separate pure-Neumann regions, each
 // with its own pressure constant. Water resting in the lower bulb stays at rest.
@@ -158,9 +186,9 @@ TEST(FluidSolver, WaterRestsInASealedDoubleBulb) {
     solver.step(cm, s * 0.01, 0.01);
     if (s == 9) after_10 = solver.max_speed();
   }
-  // The free surface meets the curved wall in cut cells, whose first step leaves a small
-  // spurious current (0.4% of sqrt(g L)); it must not grow.
-  EXPECT_LT(solver.max_speed(), 1e-2 * std::sqrt(9.81 * 1.0)) << solver.max_speed();
+  // The free surface meets the curved wall in cut cells; the cells centred in the wall take
+  // the water's phase and its free surface's height, and nothing moves.
+  EXPECT_LT(solver.max_speed(), 1e-3 * std::sqrt(9.81 * 1.0)) << solver.max_speed();
   EXPECT_LE(solver.max_speed(), 1.01 * after_10);
 }
 

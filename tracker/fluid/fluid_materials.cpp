@@ -106,7 +106,27 @@ FluidMaterials fluid_materials(const tracker::CellMaterials& in, const SolidFrac
     }
   }
 
-  // Interfaces next to a changed cell: none where the materials now agree, else midway.
+  // Interfaces next to a changed cell: none where the materials now agree. Where they differ
+  // and the mesh gave none, the filled cells continue their neighbours' phases, so the
+  // interface continues the neighbouring lines' crossing of the same pair of phases (a gap
+  // column's free surface at the height of the liquid's beside it): a crossing at mid-cell
+  // instead would tilt the density faces against gravity, and the projection cannot balance
+  // such a density field at rest. Lines with no such neighbour, even after the others have
+  // taken theirs, keep mid-cell.
+  struct Pending {
+    int a, cl, ch;
+    tracker::Ijk lo;
+  };
+  std::vector<Pending> pending;
+  std::vector<std::uint8_t> known_crossing[3];
+  for (int a = 0; a < 3; ++a) {
+    known_crossing[a].assign(g.count(), 0);
+  }
+  for (int a = 0; a < 3; ++a) {
+    for (int cell = 0; cell < g.count(); ++cell) {
+      known_crossing[a][cell] = out.cells.crossing[a][cell] >= 0;
+    }
+  }
   for (const int cell : changed) {
     const tracker::Ijk c{cell % g.n[0], (cell / g.n[0]) % g.n[1], cell / (g.n[0] * g.n[1])};
     for (int a = 0; a < 3; ++a) {
@@ -120,10 +140,49 @@ FluidMaterials fluid_materials(const tracker::CellMaterials& in, const SolidFrac
         const bool was_interface = raw[cl] != raw[ch] && in.crossing[a][cl] >= 0;
         if (mat[cl] == mat[ch]) {
           out.cells.crossing[a][cl] = -1.0f;
+          known_crossing[a][cl] = 0;
         } else if (!was_interface) {
           out.cells.crossing[a][cl] = 0.5f;
+          known_crossing[a][cl] = 0;
+          pending.push_back({a, cl, ch, lo});
         }
       }
+    }
+  }
+  for (int round = 0; round < options.max_gap_cells + 4 && !pending.empty(); ++round) {
+    std::vector<std::pair<int, float>> found;  // (index into pending, crossing)
+    std::vector<Pending> still;
+    for (const Pending& q : pending) {
+      if (known_crossing[q.a][q.cl]) continue;  // the same pair seen from both of its cells
+      double sum = 0;
+      int count = 0;
+      for (int d = 0; d < 3; ++d) {
+        if (d == q.a) continue;
+        for (int s = -1; s <= 1; s += 2) {
+          tracker::Ijk lo = q.lo, hi = q.lo;
+          lo[d] += s, hi[d] += s, ++hi[q.a];
+          if (lo[d] < 0 || lo[d] >= g.n[d]) continue;
+          const int nl = g.index(lo[0], lo[1], lo[2]), nh = g.index(hi[0], hi[1], hi[2]);
+          if (!known_crossing[q.a][nl] || mat[nl] != mat[q.cl] || mat[nh] != mat[q.ch]) continue;
+          sum += out.cells.crossing[q.a][nl];
+          ++count;
+        }
+      }
+      if (count) {
+        found.push_back({int(still.size()), float(sum / count)});
+      }
+      still.push_back(q);
+    }
+    if (found.empty()) break;
+    std::vector<std::uint8_t> done(still.size(), 0);
+    for (const auto& [i, t] : found) {
+      out.cells.crossing[still[i].a][still[i].cl] = t;
+      known_crossing[still[i].a][still[i].cl] = 1;
+      done[i] = 1;
+    }
+    pending.clear();
+    for (size_t i = 0; i < still.size(); ++i) {
+      if (!done[i]) pending.push_back(still[i]);
     }
   }
   return out;
