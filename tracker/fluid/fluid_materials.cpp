@@ -10,15 +10,20 @@ using tracker::kAir;
 using tracker::kFirstLiquid;
 using tracker::MaterialId;
 
-FluidMaterials fluid_materials(const tracker::CellMaterials& in, const SolidFractions& solids,
-                               const FluidMaterialsOptions& options) {
-  FluidMaterials out{in, 0, 0};
+namespace {
+
+// An interface crossing that gap or sliver filling left undecided (axis, lower and upper cell).
+struct Pending {
+  int a, cl, ch;
+  tracker::Ijk lo;
+};
+
+void fill_gaps(const tracker::CellMaterials& in, const SolidFractions& solids, const FluidMaterialsOptions& options,
+               FluidMaterials& out, std::vector<int>& changed) {
   const CellGrid& g = in.grid;
   const std::vector<MaterialId>& raw = in.material;
   std::vector<MaterialId>& mat = out.cells.material;
-  std::vector<int> changed;
   const auto wall = [&](int i, int j, int k) { return solids.center_in_solid(i, j, k); };
-
   // Runs of air along each axis bounded by liquid at one end and liquid or wall (a solid
   // cell or the domain's side, not its open top) at the other.
   for (int a = 0; a < 3; ++a) {
@@ -65,7 +70,13 @@ FluidMaterials fluid_materials(const tracker::CellMaterials& in, const SolidFrac
       }
     }
   }
+}
 
+void fill_slivers(const tracker::CellMaterials& in, const SolidFractions& solids, FluidMaterials& out,
+                  std::vector<int>& changed) {
+  const CellGrid& g = in.grid;
+  std::vector<MaterialId>& mat = out.cells.material;
+  const auto wall = [&](int i, int j, int k) { return solids.center_in_solid(i, j, k); };
   // Sliver cells: the phase across the most open face to a cell outside the solids, or, for
   // cells deep in a wall, to a sliver cell already given one (a few layers, in a fixed order).
   if (solids.has_solids()) {
@@ -105,50 +116,14 @@ FluidMaterials fluid_materials(const tracker::CellMaterials& in, const SolidFrac
       }
     }
   }
+}
 
-  // Interfaces next to a changed cell: none where the materials now agree. Where they differ
-  // and the mesh gave none, the filled cells continue their neighbours' phases, so the
-  // interface continues the neighbouring lines' crossing of the same pair of phases (a gap
-  // column's free surface at the height of the liquid's beside it): a crossing at mid-cell
-  // instead would tilt the density faces against gravity, and the projection cannot balance
-  // such a density field at rest. Lines with no such neighbour, even after the others have
-  // taken theirs, keep mid-cell.
-  struct Pending {
-    int a, cl, ch;
-    tracker::Ijk lo;
-  };
-  std::vector<Pending> pending;
-  std::vector<std::uint8_t> known_crossing[3];
-  for (int a = 0; a < 3; ++a) {
-    known_crossing[a].assign(g.count(), 0);
-  }
-  for (int a = 0; a < 3; ++a) {
-    for (int cell = 0; cell < g.count(); ++cell) {
-      known_crossing[a][cell] = out.cells.crossing[a][cell] >= 0;
-    }
-  }
-  for (const int cell : changed) {
-    const tracker::Ijk c{cell % g.n[0], (cell / g.n[0]) % g.n[1], cell / (g.n[0] * g.n[1])};
-    for (int a = 0; a < 3; ++a) {
-      for (int s = 0; s < 2; ++s) {
-        tracker::Ijk lo = c;
-        if (s == 0) --lo[a];
-        if (lo[a] < 0 || lo[a] + 1 >= g.n[a]) continue;
-        tracker::Ijk hi = lo;
-        ++hi[a];
-        const int cl = g.index(lo[0], lo[1], lo[2]), ch = g.index(hi[0], hi[1], hi[2]);
-        const bool was_interface = raw[cl] != raw[ch] && in.crossing[a][cl] >= 0;
-        if (mat[cl] == mat[ch]) {
-          out.cells.crossing[a][cl] = -1.0f;
-          known_crossing[a][cl] = 0;
-        } else if (!was_interface) {
-          out.cells.crossing[a][cl] = 0.5f;
-          known_crossing[a][cl] = 0;
-          pending.push_back({a, cl, ch, lo});
-        }
-      }
-    }
-  }
+// Each undecided crossing takes the average of the neighbouring lines' crossings of the same
+// ordered pair of phases, a few rounds, so that it reaches through the filled cells.
+void continue_crossings(const tracker::CellMaterials& in, const FluidMaterialsOptions& options, FluidMaterials& out,
+                        std::vector<Pending> pending, std::vector<std::uint8_t> (&known_crossing)[3]) {
+  const CellGrid& g = in.grid;
+  const std::vector<MaterialId>& mat = out.cells.material;
   for (int round = 0; round < options.max_gap_cells + 4 && !pending.empty(); ++round) {
     std::vector<std::pair<int, float>> found;  // (index into pending, crossing)
     std::vector<Pending> still;
@@ -185,7 +160,66 @@ FluidMaterials fluid_materials(const tracker::CellMaterials& in, const SolidFrac
       if (!done[i]) pending.push_back(still[i]);
     }
   }
+}
+
+void set_crossings(const tracker::CellMaterials& in, const FluidMaterialsOptions& options, FluidMaterials& out,
+                   const std::vector<int>& changed) {
+  const CellGrid& g = in.grid;
+  const std::vector<MaterialId>& raw = in.material;
+  const std::vector<MaterialId>& mat = out.cells.material;
+  // Interfaces next to a changed cell: none where the materials now agree. Where they differ
+  // and the mesh gave none, the filled cells continue their neighbours' phases, so the
+  // interface continues the neighbouring lines' crossing of the same pair of phases (a gap
+  // column's free surface at the height of the liquid's beside it): a crossing at mid-cell
+  // instead would tilt the density faces against gravity, and the projection cannot balance
+  // such a density field at rest. Lines with no such neighbour, even after the others have
+  // taken theirs, keep mid-cell.
+  std::vector<Pending> pending;
+  std::vector<std::uint8_t> known_crossing[3];
+  for (int a = 0; a < 3; ++a) {
+    known_crossing[a].assign(g.count(), 0);
+  }
+  for (int a = 0; a < 3; ++a) {
+    for (int cell = 0; cell < g.count(); ++cell) {
+      known_crossing[a][cell] = out.cells.crossing[a][cell] >= 0;
+    }
+  }
+  for (const int cell : changed) {
+    const tracker::Ijk c{cell % g.n[0], (cell / g.n[0]) % g.n[1], cell / (g.n[0] * g.n[1])};
+    for (int a = 0; a < 3; ++a) {
+      for (int s = 0; s < 2; ++s) {
+        tracker::Ijk lo = c;
+        if (s == 0) --lo[a];
+        if (lo[a] < 0 || lo[a] + 1 >= g.n[a]) continue;
+        tracker::Ijk hi = lo;
+        ++hi[a];
+        const int cl = g.index(lo[0], lo[1], lo[2]), ch = g.index(hi[0], hi[1], hi[2]);
+        const bool was_interface = raw[cl] != raw[ch] && in.crossing[a][cl] >= 0;
+        if (mat[cl] == mat[ch]) {
+          out.cells.crossing[a][cl] = -1.0f;
+          known_crossing[a][cl] = 0;
+        } else if (!was_interface) {
+          out.cells.crossing[a][cl] = 0.5f;
+          known_crossing[a][cl] = 0;
+          pending.push_back({a, cl, ch, lo});
+        }
+      }
+    }
+  }
+  continue_crossings(in, options, out, std::move(pending), known_crossing);
+}
+
+}  // namespace
+
+FluidMaterials fluid_materials(const tracker::CellMaterials& in, const SolidFractions& solids,
+                               const FluidMaterialsOptions& options) {
+  FluidMaterials out{in, 0, 0};
+  std::vector<int> changed;
+  fill_gaps(in, solids, options, out, changed);
+  fill_slivers(in, solids, out, changed);
+  set_crossings(in, options, out, changed);
   return out;
 }
+
 
 }  // namespace meniscus::fluid
