@@ -52,7 +52,9 @@ void write_preview(const tracker::RegionalLevelSet& rls, const std::string& file
   for (const auto& r : tracker::contour_regions(rls)) {
     render::RenderMesh m;
     m.material = static_cast<int>(scene.materials.size());
-    scene.materials.push_back({"r" + std::to_string(r.code), colors[(r.code - 1) % 4], 1.0f, 1.33f});
+    std::string name = "r";  // not "r" + to_string(): g++ 12 warns falsely there (-Wrestrict, GCC PR 105651)
+    name += std::to_string(r.code);
+    scene.materials.push_back({name, colors[(r.code - 1) % 4], 1.0f, 1.33f});
     for (const auto& p : r.mesh.positions) m.positions.push_back(p.cast<float>());
     for (const auto& t : r.mesh.triangles) m.triangles.push_back({std::uint32_t(t[0]), std::uint32_t(t[1]), std::uint32_t(t[2])});
     scene.meshes.push_back(std::move(m));

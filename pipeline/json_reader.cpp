@@ -56,13 +56,31 @@ std::string escape_token(const std::string& key) {
   return out;
 }
 
+
+// The choices as "a", "b", ...; a long list ends in "..." with its size, so that an error line
+// stays under 200 characters.
 std::string quoted_list(const std::vector<std::string>& v) {
+  constexpr size_t kMax = 90;
   std::string s;
-  for (size_t i = 0; i < v.size(); ++i) s += (i ? ", \"" : "\"") + v[i] + "\"";
+  for (size_t i = 0; i < v.size(); ++i) {
+    std::string item = i ? ", \"" : "\"";
+    item.append(v[i]).append("\"");
+    if (s.size() + item.size() > kMax) return s.append(", ... (").append(std::to_string(v.size())).append(" in all)");
+    s += item;
+  }
   return s;
 }
 
 }  // namespace
+
+std::string echo_value(const std::string& value) {
+  constexpr size_t kMax = 24;
+  std::string out = "\"";
+  if (value.size() <= kMax) return out.append(value).append("\"");
+  size_t cut = kMax;
+  while (cut > 0 && (static_cast<unsigned char>(value[cut]) & 0xC0) == 0x80) --cut;  // not inside a UTF-8 character
+  return out.append(value, 0, cut).append("...\" (").append(std::to_string(value.size())).append(" characters)");
+}
 
 std::string suggest(const std::string& word, const std::vector<std::string>& candidates) {
   std::string best;
@@ -87,7 +105,9 @@ ObjectReader::ObjectReader(const Json* value, std::string pointer, Diagnostics& 
 bool ObjectReader::has(const std::string& key) const { return object_ && object_->contains(key); }
 
 std::string ObjectReader::pointer_of(const std::string& key) const {
-  return pointer_ + "/" + escape_token(key);
+  // A long key (it is part of every error about it) is cut like an echoed value.
+  const std::string token = escape_token(key);
+  return pointer_ + "/" + (token.size() <= 24 ? token : token.substr(0, 24) + "...");
 }
 
 const Json* ObjectReader::take(const std::string& key) {
@@ -199,7 +219,7 @@ std::optional<std::string> ObjectReader::required_choice(const std::string& key,
   const std::string s = v->get<std::string>();
   if (std::find(choices.begin(), choices.end(), s) != choices.end()) return s;
   const std::string guess = suggest(s, choices);
-  error(key, "\"" + s + "\" is not one of " + quoted_list(choices) +
+  error(key, echo_value(s) + " is not one of " + quoted_list(choices) +
                  (guess.empty() ? "" : "; did you mean \"" + guess + "\"?"));
   return std::nullopt;
 }

@@ -19,7 +19,10 @@ std::uint64_t estimate_grid_bytes(const Aabb& domain, int resolution);
 /// fractions, the scanning grid of the cell materials).
 std::uint64_t estimate_fluid_bytes(const Aabb& domain, int fluid_resolution);
 
-/// Physical memory this process may use: MemAvailable from /proc/meminfo, else total RAM.
+/// Memory this process may use: the environment variable MENISCUS_MEMORY_LIMIT when set (bytes,
+/// or a number with K, M, G or T for powers of 1024: a job's limit on a shared node, or a
+/// fixed figure for tests), else MemAvailable from /proc/meminfo, else total RAM. Throws
+/// InputError for a limit that is not a positive size.
 std::uint64_t available_memory_bytes();
 
 }  // namespace meniscus::pipeline

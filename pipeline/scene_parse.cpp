@@ -62,7 +62,7 @@ void parse_materials(ObjectReader& top, SceneDesc& scene, Diagnostics& diag) {
                            -1000, 1000);
     r.finish();
     if (!m.name.empty() && scene.find_material(m.name)) {
-      r.error("name", "duplicate material name \"" + m.name + "\"");
+      r.error("name", "duplicate material name " + echo_value(m.name));
     }
     if (m.kind == MaterialKind::air) {
       if (have_air) r.error("kind", "a second air material; a scene has at most one");
@@ -118,7 +118,7 @@ void parse_bodies(ObjectReader& top, SceneDesc& scene, Diagnostics& diag, const 
       body_material = m;
       if (!m) {
         const std::string guess = suggest(*name, material_names(scene));
-        r.error("material", "unknown material \"" + *name + "\"" +
+        r.error("material", "unknown material " + echo_value(*name) +
                                 (guess.empty() ? "" : "; did you mean \"" + guess + "\"?"));
       } else {
         b.material = static_cast<int>(m - scene.materials.data());
@@ -130,7 +130,7 @@ void parse_bodies(ObjectReader& top, SceneDesc& scene, Diagnostics& diag, const 
         r.error("representation", "\"rls\" is for bodies inside the domain (sphere, box, slotted_sphere, "
                                   "mesh); a layer body needs \"mesh\"");
       } else if (body_material && body_material->kind != MaterialKind::liquid) {
-        r.error("representation", "\"rls\" regions are liquids; material \"" + body_material->name + "\" is not");
+        r.error("representation", "\"rls\" regions are liquids; material " + echo_value(body_material->name) + " is not");
       }
     }
     b.edge_length = r.number("edge_length", 0.0, non_negative());
@@ -208,7 +208,7 @@ void parse_bodies(ObjectReader& top, SceneDesc& scene, Diagnostics& diag, const 
       if (container) b.wall = r.required_number("wall", positive()).value_or(0.0);
       if (b.radius > 0 && b.neck > b.radius) r.error("neck", "expected neck <= radius");
       if (container && body_material && body_material->kind != MaterialKind::solid) {
-        r.error("shape", "a double_bulb is a container; expected a solid material, not \"" + body_material->name + "\"");
+        r.error("shape", "a double_bulb is a container; expected a solid material, not " + echo_value(body_material->name));
       }
       const double reach = b.radius + b.wall;
       bounds.extend(b.center - Vec3(reach, 0.5 * b.height + reach, reach));

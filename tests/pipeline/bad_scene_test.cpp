@@ -1,7 +1,9 @@
 // Every bad scene gets located one-line errors that say what was expected; all are collected.
 #include <gtest/gtest.h>
 
+#include <cstdlib>
 #include <functional>
+#include <sstream>
 
 #include "scene_test_util.hpp"
 
@@ -177,6 +179,42 @@ TEST(BadScene, OverflowingNumberIsRejectedAsNotFinite) {
   text.replace(text.find(key), key.size(), "\"radius\":1e999");
   const std::string errors = parse_errors(text);
   EXPECT_EQ(errors, "scene.json: invalid JSON: number overflow parsing '1e999'") << errors;
+}
+
+TEST(BadScene, LongValuesAndKeysAreEchoedAsShortPrefixes) {
+  json j = small_scene();
+  j["bodies"][0]["shape"] = std::string(5000, 'x');
+  j["materials"][0][std::string(5000, 'k')] = 1;
+  const std::string errors = parse_errors(j.dump());
+  ASSERT_FALSE(errors.empty());
+  std::istringstream lines(errors);
+  int count = 0;
+  for (std::string line; std::getline(lines, line); ++count) EXPECT_LT(line.size(), 200u) << line.substr(0, 300);
+  EXPECT_EQ(count, 2) << errors.substr(0, 600);
+  EXPECT_NE(errors.find("(5000 characters)"), std::string::npos) << errors.substr(0, 600);
+}
+
+// The memory limit is injectable (MENISCUS_MEMORY_LIMIT), so these do not depend on the host.
+class MemoryLimit : public ::testing::Test {
+ protected:
+  void TearDown() override { unsetenv("MENISCUS_MEMORY_LIMIT"); }
+};
+
+TEST_F(MemoryLimit, AResolutionBeyondTheLimitIsRejectedAndOneWithinIsNot) {
+  json j = small_scene();
+  j["resolution"] = 512;  // about 2.4 GiB of grids
+  setenv("MENISCUS_MEMORY_LIMIT", "1G", 1);
+  const std::string errors = parse_errors(j.dump());
+  EXPECT_NE(errors.find("/resolution: 512 would need about"), std::string::npos) << errors;
+  EXPECT_NE(errors.find("but 1 GiB is available"), std::string::npos) << errors;
+  setenv("MENISCUS_MEMORY_LIMIT", "64G", 1);
+  EXPECT_EQ(parse_errors(j.dump()), "");
+}
+
+TEST_F(MemoryLimit, ABadLimitIsALocatedInputError) {
+  setenv("MENISCUS_MEMORY_LIMIT", "lots", 1);
+  const std::string errors = parse_errors(small_scene().dump());
+  EXPECT_NE(errors.find("MENISCUS_MEMORY_LIMIT=lots: expected a positive size"), std::string::npos) << errors;
 }
 
 TEST(BadScene, RootMustBeAnObject) {
