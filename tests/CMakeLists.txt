@@ -16,7 +16,7 @@ function(meniscus_tests name)
 endfunction()
 
 meniscus_tests(tracker_tests
-  SOURCES tracker/primitive_meshes_test.cpp tracker/mesh_validate_test.cpp tracker/mesh_connectivity_test.cpp
+  SOURCES tracker/primitive_meshes_test.cpp tracker/mesh_validate_test.cpp tracker/mesh_connectivity_test.cpp tracker/triangle_bins_test.cpp
           tracker/advect_mesh_test.cpp tracker/winding_number_test.cpp
           tracker/rls_value_test.cpp tracker/srg_test.cpp tracker/marching_cubes_test.cpp
           tracker/rls_test.cpp tracker/redistance_test.cpp tracker/voxelize_test.cpp

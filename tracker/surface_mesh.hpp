@@ -47,8 +47,9 @@ class SurfaceMesh {
   void remove_triangles(const std::function<bool(const Triangle&)>& drop);
   /// Splices a patch into S in time proportional to the patch: the triangles in the slots
   /// `removed` (ascending, distinct) go, `added` take those slots in order and then are
-  /// appended; if fewer are added, the last triangles move into the slots left over. Returns
-  /// the moves (from slot, to slot). Vertices are kept (remove_unused_vertices drops them).
+  /// appended; if fewer are added, the last triangles move into the slots left over, highest
+  /// slot first. Returns the moves (from slot, to slot) in the order they were made (a triangle
+  /// may move twice). Vertices are kept (remove_unused_vertices drops them).
   std::vector<std::pair<int, int>> replace_triangles(std::span<const int> removed, std::span<const Triangle> added);
   /// Room for this many vertices and triangles without reallocation.
   void reserve(int vertices, int triangles);
