@@ -51,6 +51,17 @@ CellMaterials analytic_materials(const CellGrid& g, const std::function<Material
   return cm;
 }
 
+// An open cup standing on `axis_base` (inner radius, wall and base thickness, rim at y = 0.8) as
+// a solid signed distance, negative inside the wall ring and the base.
+std::function<double(const Vec3&)> cup_sdf(const Vec3& axis_base, double inner, double wall) {
+  return [=](const Vec3& x) {
+    const double r = std::hypot(x[0] - axis_base[0], x[2] - axis_base[2]);
+    const double ring = std::max(r - (inner + wall), inner - r);
+    const double base = std::max(r - (inner + wall), std::abs(x[1] - (axis_base[1] - wall / 2)) - wall / 2);
+    return std::min(std::max(ring, x[1] - 0.8), base);
+  };
+}
+
 TEST(FluidSolver, StratifiedColumnStaysAtRest) {
   const CellGrid g = box_grid(Vec3(1, 1, 1), 1.0 / 16);
   // Water below 0.3, oil to 0.6, air above; interfaces off the cell centres.
@@ -99,12 +110,7 @@ TEST(FluidSolver, NoFlowThroughContainerWalls) {
   const CellGrid g = box_grid(Vec3(1, 1, 1), 1.0 / 24);
   const Vec3 axis_base(0.5, 0.1, 0.5);
   const double inner = 0.3, wall = 0.08;
-  const auto cup = [&](const Vec3& x) {  // solid: the wall ring and the base, negative inside
-    const double r = std::hypot(x[0] - axis_base[0], x[2] - axis_base[2]);
-    const double ring = std::max(r - (inner + wall), inner - r);
-    const double base = std::max(r - (inner + wall), std::abs(x[1] - (axis_base[1] - wall / 2)) - wall / 2);
-    return std::min(std::max(ring, x[1] - 0.8), base);
-  };
+  const auto cup = cup_sdf(axis_base, inner, wall);
   const auto mat = [&](const Vec3& x) {
     const double r = std::hypot(x[0] - axis_base[0], x[2] - axis_base[2]);
     return r < inner && x[1] > axis_base[1] && x[1] < 0.6 ? kFirstLiquid : kAir;
@@ -146,12 +152,7 @@ TEST(FluidSolver, WaterRestsInACupWithAGapAtTheWall) {
   const CellGrid g = box_grid(Vec3(1, 1, 1), dx);
   const Vec3 axis_base(0.5, 0.1, 0.5);
   const double inner = 0.3, wall = 0.1, gap = 0.6 * dx, top = 0.57;
-  const auto cup = [&](const Vec3& x) {
-    const double r = std::hypot(x[0] - axis_base[0], x[2] - axis_base[2]);
-    const double ring = std::max(r - (inner + wall), inner - r);
-    const double base = std::max(r - (inner + wall), std::abs(x[1] - (axis_base[1] - wall / 2)) - wall / 2);
-    return std::min(std::max(ring, x[1] - 0.8), base);
-  };
+  const auto cup = cup_sdf(axis_base, inner, wall);
   const auto mat = [&](const Vec3& x) {
     const double r = std::hypot(x[0] - axis_base[0], x[2] - axis_base[2]);
     return r < inner - gap && x[1] > axis_base[1] && x[1] < top ? kFirstLiquid : kAir;
