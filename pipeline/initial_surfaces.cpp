@@ -87,112 +87,108 @@ std::vector<std::array<double, 2>> bulb_silhouette(const BodyDesc& d, double gro
   return side;
 }
 
-}  // namespace
+constexpr double kPi = 3.14159265358979;
 
-InitialSurfaces build_initial_surfaces(const SceneDesc& scene) {
-  Diagnostics diag(scene.source.empty() ? scene.name : scene.source.string());
-  InitialSurfaces out;
-  std::vector<Body> bodies;
-  std::vector<std::pair<MaterialId, std::function<double(const Vec3&)>>> rls_bodies;
-  std::vector<std::pair<MaterialId, tracker::MaterialMesh>> rls_meshes;
-  const Aabb& dom = scene.domain;
-  for (const BodyDesc& d : scene.bodies) {
-    const MaterialDesc& mat = scene.materials.at(d.material);
-    const double edge = d.edge_length > 0 ? d.edge_length : scene.h();
-    if (d.representation == Representation::rls) {
-      if (d.shape == BodyShape::mesh) {
-        if (auto mesh = load_body_mesh(d, mat, dom, diag)) rls_meshes.emplace_back(mat.id, mesh->material_mesh(mat.id));
-      } else {
-        rls_bodies.emplace_back(mat.id, body_sdf(d, dom));
-      }
-      continue;
+// A box, or a layer across the domain up to its height, with its top optionally waved.
+void box_body(Body& b, const BodyDesc& d, const Aabb& dom, double edge) {
+  const Vec3 lo = d.shape == BodyShape::box ? d.min : dom.min;
+  const Vec3 hi = d.shape == BodyShape::box ? d.max : Vec3(dom.max.x(), d.height, dom.max.z());
+  b.mesh = tracker::make_box(lo, hi, edge, b.material->id);
+  if (d.perturb_amplitude != 0) {
+    const double k = 2 * kPi / d.perturb_wavelength, tol = 1e-9 * dom.size().maxCoeff();
+    for (Vec3& x : b.mesh.mutable_positions()) {
+      if (std::abs(x.y() - d.perturb_height) > tol) continue;
+      x.y() += d.perturb_amplitude * std::cos(k * (x.x() - dom.min.x())) * std::cos(k * (x.z() - dom.min.z()));
     }
-    Body b{&d, &mat, {}, {}, {}, {}, true};
-    switch (d.shape) {
-      case BodyShape::slotted_sphere: {
-        // No direct construction: contour the shape at the body's edge length.
-        const auto sdf = body_sdf(d, dom);
-        tracker::RegionalLevelSet shape(dom, edge);
-        shape.initialize({{shape.add_region(mat.id), sdf}});
-        b.mesh.append(tracker::contour_regions(shape).at(0).mesh);
-        b.inside = [sdf](const Vec3& p) { return sdf(p) < 0; };
-        break;
-      }
-      case BodyShape::sphere: {
-        b.mesh = tracker::make_icosphere(d.center, d.radius, edge, mat.id);
-        const Vec3 c = d.center;
-        const double r2 = d.radius * d.radius;
-        b.inside = [c, r2](const Vec3& p) { return (p - c).squaredNorm() < r2; };
-        break;
-      }
-      case BodyShape::box:
-      case BodyShape::layer: {
-        const Vec3 lo = d.shape == BodyShape::box ? d.min : dom.min;
-        const Vec3 hi = d.shape == BodyShape::box ? d.max : Vec3(dom.max.x(), d.height, dom.max.z());
-        b.mesh = tracker::make_box(lo, hi, edge, mat.id);
-        if (d.perturb_amplitude != 0) {
-          const double k = 2 * 3.14159265358979 / d.perturb_wavelength, tol = 1e-9 * dom.size().maxCoeff();
-          for (Vec3& x : b.mesh.mutable_positions()) {
-            if (std::abs(x.y() - d.perturb_height) > tol) continue;
-            x.y() += d.perturb_amplitude * std::cos(k * (x.x() - dom.min.x())) * std::cos(k * (x.z() - dom.min.z()));
-          }
-        }
-        b.inside = [lo, hi](const Vec3& p) {
-          return (p.array() > lo.array()).all() && (p.array() < hi.array()).all();
-        };
-        break;
-      }
-      case BodyShape::cylinder:
-      case BodyShape::glass: {
-        const double r = d.radius, h = d.height, w = d.wall, bt = d.base;
-        const int segments = std::clamp(static_cast<int>(std::ceil(2 * 3.14159265358979 * r / edge)), 12, 1024);
-        const std::vector<std::array<double, 2>> profile =
-            d.shape == BodyShape::cylinder
-                ? std::vector<std::array<double, 2>>{{0, 0}, {r, 0}, {r, h}, {0, h}}
-                : std::vector<std::array<double, 2>>{{0, 0}, {r, 0}, {r, h}, {r - w, h}, {r - w, bt}, {0, bt}};
-        b.mesh = tracker::make_lathe(d.center, profile, segments, mat.id);
-        if (d.shape == BodyShape::cylinder) {
-          b.inside = [sdf = body_sdf(d, dom)](const Vec3& p) { return sdf(p) < 0; };
-        } else {
-          b.inside = [](const Vec3&) { return false; };  // a glass is a solid: it never carves
-        }
-        break;
-      }
-      case BodyShape::double_bulb: {
-        // Outer silhouette up from the bottom pole, inner silhouette back down: the lathe makes
-        // the shell's two closed surfaces (its segments along the axis make none).
-        const double reach = d.radius + d.wall;
-        const int steps = std::max(16, static_cast<int>(std::ceil((d.height + 2 * reach) / (0.5 * edge))));
-        std::vector<std::array<double, 2>> profile = bulb_silhouette(d, d.wall, steps);
-        std::vector<std::array<double, 2>> inner = bulb_silhouette(d, 0.0, steps);
-        profile.insert(profile.end(), inner.rbegin(), inner.rend());
-        const int segments = std::clamp(static_cast<int>(std::ceil(2 * 3.14159265358979 * reach / edge)), 12, 1024);
-        b.mesh = tracker::make_lathe(d.center, profile, segments, mat.id);
-        b.inside = [](const Vec3&) { return false; };  // a container: it never carves
-        break;
-      }
-      case BodyShape::dumbbell: {
-        const int steps = std::max(16, static_cast<int>(std::ceil((d.height + 2 * d.radius) / (0.5 * edge))));
-        const int segments = std::clamp(static_cast<int>(std::ceil(2 * 3.14159265358979 * d.radius / edge)), 12, 1024);
-        b.mesh = tracker::make_lathe(d.center, bulb_silhouette(d, 0.0, steps), segments, mat.id);
-        b.inside = [sdf = body_sdf(d, dom)](const Vec3& p) { return sdf(p) < 0; };
-        break;
-      }
-      case BodyShape::mesh: {
-        auto mesh = load_body_mesh(d, mat, dom, diag);
-        if (!mesh) continue;
-        b.mesh = std::move(*mesh);
-        const tracker::MaterialMesh mm = b.mesh.material_mesh(mat.id);
-        b.inside = [mm](const Vec3& p) { return tracker::winding_number(mm.positions, mm.triangles, p) > 0.5; };
-        break;
-      }
-    }
-    b.bounds = b.mesh.bounds();
-    bodies.push_back(std::move(b));
   }
-  diag.throw_if_any();
+  b.inside = [lo, hi](const Vec3& p) { return (p.array() > lo.array()).all() && (p.array() < hi.array()).all(); };
+}
 
-  // Later bodies carve earlier ones; solids stand apart as static containers.
+// Bodies of revolution: cylinder, glass, double bulb and dumbbell, as lathed profiles.
+void lathe_body(Body& b, const BodyDesc& d, const Aabb& dom, double edge) {
+  const auto segments_for = [edge](double r) {
+    return std::clamp(static_cast<int>(std::ceil(2 * kPi * r / edge)), 12, 1024);
+  };
+  const auto steps_for = [edge, &d](double reach) {
+    return std::max(16, static_cast<int>(std::ceil((d.height + 2 * reach) / (0.5 * edge))));
+  };
+  const MaterialId id = b.material->id;
+  const double r = d.radius, h = d.height, w = d.wall, bt = d.base;
+  switch (d.shape) {
+    case BodyShape::cylinder:
+      b.mesh = tracker::make_lathe(d.center, {{0, 0}, {r, 0}, {r, h}, {0, h}}, segments_for(r), id);
+      b.inside = [sdf = body_sdf(d, dom)](const Vec3& p) { return sdf(p) < 0; };
+      break;
+    case BodyShape::glass:
+      b.mesh = tracker::make_lathe(d.center, {{0, 0}, {r, 0}, {r, h}, {r - w, h}, {r - w, bt}, {0, bt}},
+                                   segments_for(r), id);
+      b.inside = [](const Vec3&) { return false; };  // a glass is a solid: it never carves
+      break;
+    case BodyShape::double_bulb: {
+      // Outer silhouette up from the bottom pole, inner silhouette back down: the lathe makes
+      // the shell's two closed surfaces (its segments along the axis make none).
+      const int steps = steps_for(r + w);
+      std::vector<std::array<double, 2>> profile = bulb_silhouette(d, w, steps);
+      const std::vector<std::array<double, 2>> inner = bulb_silhouette(d, 0.0, steps);
+      profile.insert(profile.end(), inner.rbegin(), inner.rend());
+      b.mesh = tracker::make_lathe(d.center, profile, segments_for(r + w), id);
+      b.inside = [](const Vec3&) { return false; };  // a container: it never carves
+      break;
+    }
+    default:  // dumbbell
+      b.mesh = tracker::make_lathe(d.center, bulb_silhouette(d, 0.0, steps_for(r)), segments_for(r), id);
+      b.inside = [sdf = body_sdf(d, dom)](const Vec3& p) { return sdf(p) < 0; };
+      break;
+  }
+}
+
+// The explicit body of a scene entry: its outward mesh and inside test (nullopt after an error).
+std::optional<Body> make_body(const BodyDesc& d, const MaterialDesc& mat, const Aabb& dom, double edge,
+                              Diagnostics& diag) {
+  Body b{&d, &mat, {}, {}, {}, {}, true};
+  switch (d.shape) {
+    case BodyShape::slotted_sphere: {
+      // No direct construction: contour the shape at the body's edge length.
+      const auto sdf = body_sdf(d, dom);
+      tracker::RegionalLevelSet shape(dom, edge);
+      shape.initialize({{shape.add_region(mat.id), sdf}});
+      b.mesh.append(tracker::contour_regions(shape).at(0).mesh);
+      b.inside = [sdf](const Vec3& p) { return sdf(p) < 0; };
+      break;
+    }
+    case BodyShape::sphere: {
+      b.mesh = tracker::make_icosphere(d.center, d.radius, edge, mat.id);
+      const Vec3 c = d.center;
+      const double r2 = d.radius * d.radius;
+      b.inside = [c, r2](const Vec3& p) { return (p - c).squaredNorm() < r2; };
+      break;
+    }
+    case BodyShape::box:
+    case BodyShape::layer:
+      box_body(b, d, dom, edge);
+      break;
+    case BodyShape::cylinder:
+    case BodyShape::glass:
+    case BodyShape::double_bulb:
+    case BodyShape::dumbbell:
+      lathe_body(b, d, dom, edge);
+      break;
+    case BodyShape::mesh: {
+      auto mesh = load_body_mesh(d, mat, dom, diag);
+      if (!mesh) return std::nullopt;
+      b.mesh = std::move(*mesh);
+      const tracker::MaterialMesh mm = b.mesh.material_mesh(mat.id);
+      b.inside = [mm](const Vec3& p) { return tracker::winding_number(mm.positions, mm.triangles, p) > 0.5; };
+      break;
+    }
+  }
+  b.bounds = b.mesh.bounds();
+  return b;
+}
+
+// Later bodies carve earlier ones; solids stand apart as static containers. A body inside one
+// of another material becomes its shell; inside one of its own material, it goes.
+void carve_nested(std::vector<Body>& bodies, std::vector<std::string>& warnings) {
   for (size_t i = 0; i < bodies.size(); ++i) {
     Body& n = bodies[i];
     if (n.material->kind == MaterialKind::solid) continue;
@@ -217,20 +213,15 @@ InitialSurfaces build_initial_surfaces(const SceneDesc& scene) {
         e.shells.push_back(static_cast<int>(i));
       }
     } else if (owner <= -2) {
-      out.warnings.push_back(n.desc->pointer + " overlaps " + bodies[-2 - owner].desc->pointer +
-                             " partly; the overlap is kept as it is until the topology pass resolves it");
+      warnings.push_back(n.desc->pointer + " overlaps " + bodies[-2 - owner].desc->pointer +
+                         " partly; the overlap is kept as it is until the topology pass resolves it");
     }
   }
+}
 
-  if (!rls_bodies.empty() || !rls_meshes.empty()) {
-    out.rls.emplace(dom, scene.h(), scene.tracker.rls_band);
-    std::vector<tracker::ImplicitRegion> shapes;
-    std::vector<tracker::MeshRegion> meshes;
-    for (const auto& [material, sdf] : rls_bodies) shapes.push_back({out.rls->add_region(material), sdf});
-    for (auto& [material, mesh] : rls_meshes) meshes.push_back({out.rls->add_region(material), std::move(mesh)});
-    out.rls->initialize(shapes, meshes);
-  }
-
+// S from the bodies left after carving: each liquid's mesh with its shells turned inward;
+// solids apart.
+void assemble(const std::vector<Body>& bodies, InitialSurfaces& out) {
   for (const Body& b : bodies) {
     if (!b.alive) continue;
     if (b.material->kind == MaterialKind::solid) {
@@ -243,6 +234,42 @@ InitialSurfaces build_initial_surfaces(const SceneDesc& scene) {
       if (bodies[s].alive) out.liquids.append(bodies[s].mesh, true, b.material->id);
     }
   }
+}
+
+}  // namespace
+
+InitialSurfaces build_initial_surfaces(const SceneDesc& scene) {
+  Diagnostics diag(scene.source.empty() ? scene.name : scene.source.string());
+  InitialSurfaces out;
+  std::vector<Body> bodies;
+  std::vector<std::pair<MaterialId, std::function<double(const Vec3&)>>> rls_bodies;
+  std::vector<std::pair<MaterialId, tracker::MaterialMesh>> rls_meshes;
+  const Aabb& dom = scene.domain;
+  for (const BodyDesc& d : scene.bodies) {
+    const MaterialDesc& mat = scene.materials.at(d.material);
+    if (d.representation == Representation::rls) {
+      if (d.shape != BodyShape::mesh) {
+        rls_bodies.emplace_back(mat.id, body_sdf(d, dom));
+      } else if (auto mesh = load_body_mesh(d, mat, dom, diag)) {
+        rls_meshes.emplace_back(mat.id, mesh->material_mesh(mat.id));
+      }
+      continue;
+    }
+    if (auto b = make_body(d, mat, dom, d.edge_length > 0 ? d.edge_length : scene.h(), diag)) {
+      bodies.push_back(std::move(*b));
+    }
+  }
+  diag.throw_if_any();
+  carve_nested(bodies, out.warnings);
+  if (!rls_bodies.empty() || !rls_meshes.empty()) {
+    out.rls.emplace(dom, scene.h(), scene.tracker.rls_band);
+    std::vector<tracker::ImplicitRegion> shapes;
+    std::vector<tracker::MeshRegion> meshes;
+    for (const auto& [material, sdf] : rls_bodies) shapes.push_back({out.rls->add_region(material), sdf});
+    for (auto& [material, mesh] : rls_meshes) meshes.push_back({out.rls->add_region(material), std::move(mesh)});
+    out.rls->initialize(shapes, meshes);
+  }
+  assemble(bodies, out);
   return out;
 }
 

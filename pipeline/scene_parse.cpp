@@ -97,6 +97,122 @@ void check_inside_domain(ObjectReader& r, const std::string& key, const Aabb& bo
   }
 }
 
+// The body's material and representation; returns the material (null if unknown).
+const MaterialDesc* parse_body_material(ObjectReader& r, const SceneDesc& scene, const std::optional<std::string>& shape,
+                                        BodyDesc& b) {
+  const MaterialDesc* body_material = nullptr;
+  if (auto name = r.required_string("material")) {
+    body_material = scene.find_material(*name);
+    if (!body_material) {
+      const std::string guess = suggest(*name, material_names(scene));
+      r.error("material", "unknown material " + echo_value(*name) +
+                              (guess.empty() ? "" : "; did you mean \"" + guess + "\"?"));
+    } else {
+      b.material = static_cast<int>(body_material - scene.materials.data());
+    }
+  }
+  if (r.choice("representation", {"mesh", "rls"}, "mesh") == "rls") {
+    b.representation = Representation::rls;
+    if (shape == "layer") {
+      r.error("representation", "\"rls\" is for bodies inside the domain (sphere, box, slotted_sphere, "
+                                "mesh); a layer body needs \"mesh\"");
+    } else if (body_material && body_material->kind != MaterialKind::liquid) {
+      r.error("representation", "\"rls\" regions are liquids; material " + echo_value(body_material->name) + " is not");
+    }
+  }
+  return body_material;
+}
+
+Aabb parse_round_body(ObjectReader& r, const std::string& shape, BodyDesc& b) {
+  b.shape = shape == "sphere" ? BodyShape::sphere : BodyShape::slotted_sphere;
+  b.center = r.required_vec3("center").value_or(Vec3::Zero());
+  b.radius = r.required_number("radius", positive()).value_or(0.0);
+  if (b.shape == BodyShape::slotted_sphere) {
+    b.slot_width = r.required_number("slot_width", positive()).value_or(0.0);
+    b.slot_depth = r.required_number("slot_depth", positive()).value_or(0.0);
+    if (b.radius > 0 && (b.slot_width >= 2 * b.radius || b.slot_depth >= 2 * b.radius)) {
+      r.error("slot_depth", "expected slot_width and slot_depth below the diameter");
+    }
+  }
+  Aabb bounds;
+  if (b.radius > 0) {
+    bounds.extend(b.center - Vec3::Constant(b.radius));
+    bounds.extend(b.center + Vec3::Constant(b.radius));
+  }
+  return bounds;
+}
+
+Aabb parse_box_body(ObjectReader& r, const std::string& shape, const Aabb& domain, BodyDesc& b) {
+  Aabb bounds;
+  if (shape == "box") {
+    b.shape = BodyShape::box;
+    auto lo = r.required_vec3("min"), hi = r.required_vec3("max");
+    if (lo && hi) {
+      if (((*hi - *lo).array() <= 0).any()) {
+        r.error("max", "expected max > min on every axis");
+      } else {
+        b.min = *lo, b.max = *hi;
+        bounds.extend(b.min), bounds.extend(b.max);
+      }
+    }
+  } else {
+    b.shape = BodyShape::layer;
+    if (auto y = r.required_number("height")) {
+      if (!domain.empty() && !(*y > domain.min.y() && *y <= domain.max.y())) {
+        r.error("height", "expected a height inside the domain, in (" + std::to_string(domain.min.y()) + ", " +
+                              std::to_string(domain.max.y()) + "]");
+      }
+      b.height = *y;
+    }
+  }
+  ObjectReader p = r.object("perturb");
+  if (p.valid()) {
+    b.perturb_height = p.required_number("height").value_or(0.0);
+    b.perturb_amplitude = p.required_number("amplitude").value_or(0.0);
+    b.perturb_wavelength = p.required_number("wavelength", positive()).value_or(1.0);
+    p.finish();
+  }
+  return bounds;
+}
+
+Aabb parse_lathe_body(ObjectReader& r, const std::string& shape, BodyDesc& b) {
+  b.shape = shape == "cylinder" ? BodyShape::cylinder : BodyShape::glass;
+  b.center = r.required_vec3("center").value_or(Vec3::Zero());
+  b.radius = r.required_number("radius", positive()).value_or(0.0);
+  b.height = r.required_number("height", positive()).value_or(0.0);
+  if (b.shape == BodyShape::glass) {
+    b.wall = r.required_number("wall", positive()).value_or(0.0);
+    b.base = r.required_number("base", positive()).value_or(0.0);
+    if (b.radius > 0 && (b.wall >= b.radius || b.base >= b.height)) r.error("wall", "expected wall < radius and base < height");
+  }
+  Aabb bounds;
+  if (b.radius > 0 && b.height > 0) {
+    bounds.extend(b.center - Vec3(b.radius, 0, b.radius));
+    bounds.extend(b.center + Vec3(b.radius, b.height, b.radius));
+  }
+  return bounds;
+}
+
+// Two spheres joined by a neck; the double bulb is the container around such a cavity.
+Aabb parse_bulb_body(ObjectReader& r, const std::string& shape, const MaterialDesc* material, BodyDesc& b) {
+  const bool container = shape == "double_bulb";
+  b.shape = container ? BodyShape::double_bulb : BodyShape::dumbbell;
+  b.center = r.required_vec3("center").value_or(Vec3::Zero());
+  b.radius = r.required_number("radius", positive()).value_or(0.0);
+  b.height = r.required_number("height", positive()).value_or(0.0);
+  b.neck = r.required_number("neck", positive()).value_or(0.0);
+  if (container) b.wall = r.required_number("wall", positive()).value_or(0.0);
+  if (b.radius > 0 && b.neck > b.radius) r.error("neck", "expected neck <= radius");
+  if (container && material && material->kind != MaterialKind::solid) {
+    r.error("shape", "a double_bulb is a container; expected a solid material, not " + echo_value(material->name));
+  }
+  const double reach = b.radius + b.wall;
+  Aabb bounds;
+  bounds.extend(b.center - Vec3(reach, 0.5 * b.height + reach, reach));
+  bounds.extend(b.center + Vec3(reach, 0.5 * b.height + reach, reach));
+  return bounds;
+}
+
 void parse_bodies(ObjectReader& top, SceneDesc& scene, Diagnostics& diag, const std::filesystem::path& base) {
   const Json* arr = top.array("bodies");
   if (!arr) {
@@ -112,107 +228,17 @@ void parse_bodies(ObjectReader& top, SceneDesc& scene, Diagnostics& diag, const 
     const auto shape =
         r.required_choice("shape", {"sphere", "box", "layer", "mesh", "slotted_sphere", "cylinder", "glass", "double_bulb",
                                    "dumbbell"});
-    const MaterialDesc* body_material = nullptr;
-    if (auto name = r.required_string("material")) {
-      const MaterialDesc* m = scene.find_material(*name);
-      body_material = m;
-      if (!m) {
-        const std::string guess = suggest(*name, material_names(scene));
-        r.error("material", "unknown material " + echo_value(*name) +
-                                (guess.empty() ? "" : "; did you mean \"" + guess + "\"?"));
-      } else {
-        b.material = static_cast<int>(m - scene.materials.data());
-      }
-    }
-    if (r.choice("representation", {"mesh", "rls"}, "mesh") == "rls") {
-      b.representation = Representation::rls;
-      if (shape == "layer") {
-        r.error("representation", "\"rls\" is for bodies inside the domain (sphere, box, slotted_sphere, "
-                                  "mesh); a layer body needs \"mesh\"");
-      } else if (body_material && body_material->kind != MaterialKind::liquid) {
-        r.error("representation", "\"rls\" regions are liquids; material " + echo_value(body_material->name) + " is not");
-      }
-    }
+    const MaterialDesc* material = parse_body_material(r, scene, shape, b);
     b.edge_length = r.number("edge_length", 0.0, non_negative());
     Aabb bounds;
     if (shape == "sphere" || shape == "slotted_sphere") {
-      b.shape = shape == "sphere" ? BodyShape::sphere : BodyShape::slotted_sphere;
-      b.center = r.required_vec3("center").value_or(Vec3::Zero());
-      b.radius = r.required_number("radius", positive()).value_or(0.0);
-      if (b.shape == BodyShape::slotted_sphere) {
-        b.slot_width = r.required_number("slot_width", positive()).value_or(0.0);
-        b.slot_depth = r.required_number("slot_depth", positive()).value_or(0.0);
-        if (b.radius > 0 && (b.slot_width >= 2 * b.radius || b.slot_depth >= 2 * b.radius)) {
-          r.error("slot_depth", "expected slot_width and slot_depth below the diameter");
-        }
-      }
-      if (b.radius > 0) {
-        bounds.extend(b.center - Vec3::Constant(b.radius));
-        bounds.extend(b.center + Vec3::Constant(b.radius));
-      }
-    } else if (shape == "box") {
-      b.shape = BodyShape::box;
-      auto lo = r.required_vec3("min"), hi = r.required_vec3("max");
-      if (lo && hi) {
-        if (((*hi - *lo).array() <= 0).any()) {
-          r.error("max", "expected max > min on every axis");
-        } else {
-          b.min = *lo, b.max = *hi;
-          bounds.extend(b.min), bounds.extend(b.max);
-        }
-      }
-    } else if (shape == "layer") {
-      b.shape = BodyShape::layer;
-      if (auto y = r.required_number("height")) {
-        if (!scene.domain.empty() && !(*y > scene.domain.min.y() && *y <= scene.domain.max.y())) {
-          r.error("height", "expected a height inside the domain, in (" +
-                                std::to_string(scene.domain.min.y()) + ", " +
-                                std::to_string(scene.domain.max.y()) + "]");
-        }
-        b.height = *y;
-      }
-    }
-    if (shape == "box" || shape == "layer") {
-      ObjectReader p = r.object("perturb");
-      if (p.valid()) {
-        b.perturb_height = p.required_number("height").value_or(0.0);
-        b.perturb_amplitude = p.required_number("amplitude").value_or(0.0);
-        b.perturb_wavelength = p.required_number("wavelength", positive()).value_or(1.0);
-        p.finish();
-      }
-    }
-    if (shape == "cylinder" || shape == "glass") {
-      b.shape = shape == "cylinder" ? BodyShape::cylinder : BodyShape::glass;
-      b.center = r.required_vec3("center").value_or(Vec3::Zero());
-      b.radius = r.required_number("radius", positive()).value_or(0.0);
-      b.height = r.required_number("height", positive()).value_or(0.0);
-      if (b.shape == BodyShape::glass) {
-        b.wall = r.required_number("wall", positive()).value_or(0.0);
-        b.base = r.required_number("base", positive()).value_or(0.0);
-        if (b.radius > 0 && (b.wall >= b.radius || b.base >= b.height)) {
-          r.error("wall", "expected wall < radius and base < height");
-        }
-      }
-      if (b.radius > 0 && b.height > 0) {
-        bounds.extend(b.center - Vec3(b.radius, 0, b.radius));
-        bounds.extend(b.center + Vec3(b.radius, b.height, b.radius));
-      }
+      bounds = parse_round_body(r, *shape, b);
+    } else if (shape == "box" || shape == "layer") {
+      bounds = parse_box_body(r, *shape, scene.domain, b);
+    } else if (shape == "cylinder" || shape == "glass") {
+      bounds = parse_lathe_body(r, *shape, b);
     } else if (shape == "double_bulb" || shape == "dumbbell") {
-      // Two spheres joined by a neck; the double bulb is the container around such a cavity.
-      const bool container = shape == "double_bulb";
-      b.shape = container ? BodyShape::double_bulb : BodyShape::dumbbell;
-      b.center = r.required_vec3("center").value_or(Vec3::Zero());
-      b.radius = r.required_number("radius", positive()).value_or(0.0);
-      b.height = r.required_number("height", positive()).value_or(0.0);
-      b.neck = r.required_number("neck", positive()).value_or(0.0);
-      if (container) b.wall = r.required_number("wall", positive()).value_or(0.0);
-      if (b.radius > 0 && b.neck > b.radius) r.error("neck", "expected neck <= radius");
-      if (container && body_material && body_material->kind != MaterialKind::solid) {
-        r.error("shape", "a double_bulb is a container; expected a solid material, not " + echo_value(body_material->name));
-      }
-      const double reach = b.radius + b.wall;
-      bounds.extend(b.center - Vec3(reach, 0.5 * b.height + reach, reach));
-      bounds.extend(b.center + Vec3(reach, 0.5 * b.height + reach, reach));
+      bounds = parse_bulb_body(r, *shape, material, b);
     } else if (shape == "mesh") {
       b.shape = BodyShape::mesh;
       if (auto f = r.required_string("file")) b.file = (base / *f).lexically_normal();

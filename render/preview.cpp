@@ -140,6 +140,73 @@ std::vector<Vec3f> vertex_normals(const RenderMesh& m) {
   return n;
 }
 
+// Near and far planes from the scene's bounding sphere, so depth precision follows the scene.
+std::pair<float, float> depth_range(const RenderScene& scene, const Camera& camera) {
+  Vec3f lo = Vec3f::Constant(1e30f), hi = Vec3f::Constant(-1e30f);
+  for (const auto& m : scene.meshes) {
+    for (const auto& p : m.positions) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
+  }
+  if (lo.x() > hi.x()) return {0.01f, 100.0f};
+  const float radius = 0.5f * (hi - lo).norm() + 1e-4f;
+  const float dist = (0.5f * (lo + hi) - camera.position).norm();
+  const float far_plane = dist + radius;
+  return {std::max(far_plane * 1e-4f, dist - radius), far_plane};
+}
+
+// Uploads one mesh with its vertex normals and draws it with `program` (bound), filled and,
+// with `wireframe`, its edges on top.
+void draw_mesh(GLuint program, GLuint vbo, GLuint ibo, const RenderMesh& m, const RenderMaterial& mat, bool wireframe) {
+  const auto normals = vertex_normals(m);
+  std::vector<float> data;
+  data.reserve(m.positions.size() * 6);
+  for (size_t i = 0; i < m.positions.size(); ++i) {
+    data.insert(data.end(), m.positions[i].data(), m.positions[i].data() + 3);
+    data.insert(data.end(), normals[i].data(), normals[i].data() + 3);
+  }
+  glBindBuffer(GL_ARRAY_BUFFER, vbo);
+  glBufferData(GL_ARRAY_BUFFER, data.size() * sizeof(float), data.data(), GL_STREAM_DRAW);
+  glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, ibo);
+  glBufferData(GL_ELEMENT_ARRAY_BUFFER, m.triangles.size() * 3 * sizeof(std::uint32_t), m.triangles.data(),
+               GL_STREAM_DRAW);
+  glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 6 * sizeof(float), nullptr);
+  glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, 6 * sizeof(float), reinterpret_cast<void*>(3 * sizeof(float)));
+  glEnableVertexAttribArray(0);
+  glEnableVertexAttribArray(1);
+  glUniform3f(glGetUniformLocation(program, "base_color"), mat.color.x(), mat.color.y(), mat.color.z());
+  glUniform1f(glGetUniformLocation(program, "opacity"), mat.opacity);
+  glUniform1i(glGetUniformLocation(program, "wire"), 0);
+  const GLsizei count = static_cast<GLsizei>(m.triangles.size() * 3);
+  glPolygonMode(GL_FRONT_AND_BACK, GL_FILL);
+  glDrawElements(GL_TRIANGLES, count, GL_UNSIGNED_INT, nullptr);
+  if (wireframe) {
+    glUniform1i(glGetUniformLocation(program, "wire"), 1);
+    glEnable(GL_POLYGON_OFFSET_LINE);
+    glPolygonOffset(-1.0f, -1.0f);
+    glPolygonMode(GL_FRONT_AND_BACK, GL_LINE);
+    glDrawElements(GL_TRIANGLES, count, GL_UNSIGNED_INT, nullptr);
+    glPolygonMode(GL_FRONT_AND_BACK, GL_FILL);
+  }
+}
+
+// The bound read framebuffer as an image, top row first (GL is bottom-up).
+Image read_image(int w, int h) {
+  std::vector<unsigned char> rgba(static_cast<size_t>(w) * h * 4);
+  glPixelStorei(GL_PACK_ALIGNMENT, 1);
+  glReadPixels(0, 0, w, h, GL_RGBA, GL_UNSIGNED_BYTE, rgba.data());
+  glFinish();
+  if (GLenum err = glGetError(); err != GL_NO_ERROR) {
+    throw std::runtime_error("preview: GL error " + std::to_string(err));
+  }
+  Image img(w, h);
+  for (int y = 0; y < h; ++y) {
+    const unsigned char* src = &rgba[static_cast<size_t>(h - 1 - y) * w * 4];
+    for (int x = 0; x < w; ++x) {
+      for (int c = 0; c < 3; ++c) img.rgb[(static_cast<size_t>(y) * w + x) * 3 + c] = src[x * 4 + c];
+    }
+  }
+  return img;
+}
+
 }  // namespace
 
 struct Preview::Gl {
@@ -233,20 +300,8 @@ Image Preview::render(const RenderScene& scene, const Camera& camera) {
   if (!OSMesaMakeCurrent(gl_->context, gl_->buffer.data(), GL_UNSIGNED_BYTE, w, h)) {
     throw std::runtime_error("OSMesaMakeCurrent failed");
   }
-  // Near and far planes from the scene's bounding sphere, so depth precision follows the scene.
-  Vec3f lo = Vec3f::Constant(1e30f), hi = Vec3f::Constant(-1e30f);
-  for (const auto& m : scene.meshes) {
-    for (const auto& p : m.positions) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
-  }
-  float far_plane = 100.0f, near_plane = 0.01f;
-  if (lo.x() <= hi.x()) {
-    const float radius = 0.5f * (hi - lo).norm() + 1e-4f;
-    const float dist = (0.5f * (lo + hi) - camera.position).norm();
-    far_plane = dist + radius;
-    near_plane = std::max(far_plane * 1e-4f, dist - radius);
-  }
+  const auto [near_plane, far_plane] = depth_range(scene, camera);
   const Mat4f vp = projection_matrix(camera, float(w) / float(h), near_plane, far_plane) * view_matrix(camera);
-
   const Vec3f l = scene.environment.light_direction.normalized();
   auto set_common = [&](GLuint program) {
     glUseProgram(program);
@@ -255,37 +310,7 @@ Image Preview::render(const RenderScene& scene, const Camera& camera) {
     glUniform3f(glGetUniformLocation(program, "eye"), camera.position.x(), camera.position.y(), camera.position.z());
   };
   auto draw = [&](GLuint program, const RenderMesh& m) {
-    const auto normals = vertex_normals(m);
-    std::vector<float> data;
-    data.reserve(m.positions.size() * 6);
-    for (size_t i = 0; i < m.positions.size(); ++i) {
-      data.insert(data.end(), m.positions[i].data(), m.positions[i].data() + 3);
-      data.insert(data.end(), normals[i].data(), normals[i].data() + 3);
-    }
-    glBindBuffer(GL_ARRAY_BUFFER, gl_->vbo);
-    glBufferData(GL_ARRAY_BUFFER, data.size() * sizeof(float), data.data(), GL_STREAM_DRAW);
-    glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, gl_->ibo);
-    glBufferData(GL_ELEMENT_ARRAY_BUFFER, m.triangles.size() * 3 * sizeof(std::uint32_t), m.triangles.data(),
-                 GL_STREAM_DRAW);
-    glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 6 * sizeof(float), nullptr);
-    glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, 6 * sizeof(float), reinterpret_cast<void*>(3 * sizeof(float)));
-    glEnableVertexAttribArray(0);
-    glEnableVertexAttribArray(1);
-    const RenderMaterial& mat = scene.materials.at(m.material);
-    glUniform3f(glGetUniformLocation(program, "base_color"), mat.color.x(), mat.color.y(), mat.color.z());
-    glUniform1f(glGetUniformLocation(program, "opacity"), mat.opacity);
-    glUniform1i(glGetUniformLocation(program, "wire"), 0);
-    const GLsizei count = static_cast<GLsizei>(m.triangles.size() * 3);
-    glPolygonMode(GL_FRONT_AND_BACK, GL_FILL);
-    glDrawElements(GL_TRIANGLES, count, GL_UNSIGNED_INT, nullptr);
-    if (options_.wireframe) {
-      glUniform1i(glGetUniformLocation(program, "wire"), 1);
-      glEnable(GL_POLYGON_OFFSET_LINE);
-      glPolygonOffset(-1.0f, -1.0f);
-      glPolygonMode(GL_FRONT_AND_BACK, GL_LINE);
-      glDrawElements(GL_TRIANGLES, count, GL_UNSIGNED_INT, nullptr);
-      glPolygonMode(GL_FRONT_AND_BACK, GL_FILL);
-    }
+    draw_mesh(program, gl_->vbo, gl_->ibo, m, scene.materials.at(m.material), options_.wireframe);
   };
   auto transparent = [&](const RenderMesh& m) { return scene.materials.at(m.material).opacity < 1.0f; };
 
@@ -358,21 +383,7 @@ Image Preview::render(const RenderScene& scene, const Camera& camera) {
   }
   glDisable(GL_POLYGON_OFFSET_FILL);
   glBindFramebuffer(GL_READ_FRAMEBUFFER, gl_->fbo);
-  std::vector<unsigned char> rgba(static_cast<size_t>(w) * h * 4);
-  glPixelStorei(GL_PACK_ALIGNMENT, 1);
-  glReadPixels(0, 0, w, h, GL_RGBA, GL_UNSIGNED_BYTE, rgba.data());
-  glFinish();
-  if (GLenum err = glGetError(); err != GL_NO_ERROR) {
-    throw std::runtime_error("preview: GL error " + std::to_string(err));
-  }
-  Image img(w, h);
-  for (int y = 0; y < h; ++y) {
-    const unsigned char* src = &rgba[static_cast<size_t>(h - 1 - y) * w * 4];  // GL is bottom-up
-    for (int x = 0; x < w; ++x) {
-      for (int c = 0; c < 3; ++c) img.rgb[(static_cast<size_t>(y) * w + x) * 3 + c] = src[x * 4 + c];
-    }
-  }
-  return img;
+  return read_image(w, h);
 }
 
 }  // namespace meniscus::render

@@ -11,14 +11,15 @@ Vec3 rk3_step(const VelocityField& u, const Vec3& x, double t, double dt) {
   return x / 3.0 + (2.0 / 3.0) * (x2 + dt * u.at(x2, t + 0.5 * dt));
 }
 
-void advect_mesh(SurfaceMesh& mesh, const VelocityField& u, double t, double dt) {
-  auto pos = mesh.mutable_positions();
+void advect_mesh(SurfaceMesh& mesh, const VelocityField& u, double t, double dt, std::vector<Vec3>* old) {
+  const auto from = mesh.mutable_positions();
+  if (old) old->resize(from.size());
+  const std::span<Vec3> to = old ? std::span<Vec3>(*old) : from;
   const auto& mat = mesh.vertex_materials();
-  tbb::parallel_for(tbb::blocked_range<size_t>(0, pos.size(), 1024), [&](const auto& r) {
-    for (size_t i = r.begin(); i != r.end(); ++i) {
-      if (mat[i] != kSolid) pos[i] = rk3_step(u, pos[i], t, dt);
-    }
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, from.size(), 1024), [&](const auto& r) {
+    for (size_t i = r.begin(); i != r.end(); ++i) to[i] = mat[i] != kSolid ? rk3_step(u, from[i], t, dt) : from[i];
   });
+  if (old) mesh.swap_positions(*old);
 }
 
 }  // namespace meniscus::tracker

@@ -2,6 +2,8 @@
 // vertices move, connectivity does not change.
 #pragma once
 
+#include <vector>
+
 #include "tracker/surface_mesh.hpp"
 #include "tracker/velocity_field.hpp"
 
@@ -13,6 +15,8 @@ Vec3 rk3_step(const VelocityField& u, const Vec3& x, double t, double dt);
 
 /// Moves every vertex of S that is not solid by one RK3 step, in parallel (each vertex is
 /// independent, so the result does not depend on the thread count).
-void advect_mesh(SurfaceMesh& mesh, const VelocityField& u, double t, double dt);
+/// With `old`, the new positions are written into *old and swapped in, so that *old holds the
+/// positions before the step (kept for the next topology pass without a copy).
+void advect_mesh(SurfaceMesh& mesh, const VelocityField& u, double t, double dt, std::vector<Vec3>* old = nullptr);
 
 }  // namespace meniscus::tracker

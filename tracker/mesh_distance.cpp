@@ -34,22 +34,22 @@ std::vector<std::uint8_t> mesh_band_levels(const SurfaceMesh& mesh, const Srg& g
 
 namespace {
 
-// Triangle bins per material and over all materials, for d_S queries.
+// Triangle bins per material and over all materials, for d_S queries. They index S's own
+// positions: only the triangles' vertex triples are regrouped by material.
 struct DistanceBins {
-  std::map<MaterialId, MaterialMesh> meshes;
+  std::map<MaterialId, std::vector<std::array<int, 3>>> triangles;
   std::map<MaterialId, TriangleGrid> bins;
-  MaterialMesh all;
+  std::vector<std::array<int, 3>> all;
   std::optional<TriangleGrid> any;
 
-  DistanceBins(const SurfaceMesh& mesh, double cell) {
-    for (MaterialId m : mesh.materials()) meshes[m] = mesh.material_mesh(m);
-    for (const auto& [m, mm] : meshes) bins.emplace(m, TriangleGrid(mm.positions, mm.triangles, cell));
-    for (const auto& [m, mm] : meshes) {
-      const int base = static_cast<int>(all.positions.size());
-      all.positions.insert(all.positions.end(), mm.positions.begin(), mm.positions.end());
-      for (const auto& t : mm.triangles) all.triangles.push_back({t[0] + base, t[1] + base, t[2] + base});
+  DistanceBins(const SurfaceView& mesh, double cell) {
+    all.reserve(mesh.triangles.size());
+    for (const Triangle& t : mesh.triangles) {
+      triangles[t.material].push_back(t.v);
+      all.push_back(t.v);
     }
-    any.emplace(all.positions, all.triangles, cell);
+    for (const auto& [m, tris] : triangles) bins.emplace(m, TriangleGrid(mesh.positions, tris, cell));
+    any.emplace(mesh.positions, all, cell);
   }
   // d_S for a node of state s at p: to its own material's mesh, or to the nearest mesh.
   double distance(const NodeState& s, const Vec3& p, double radius) const {
@@ -63,7 +63,7 @@ struct DistanceBins {
 MaterialField material_field(const SurfaceMesh& mesh, const Srg& grid, const Voxelization& vox, double radius,
                              bool distances) {
   std::optional<DistanceBins> bins;
-  if (distances) bins.emplace(mesh, 2 * grid.h());
+  if (distances) bins.emplace(mesh.view(), 2 * grid.h());
   MaterialField out;
   for (int l = 0; l < Srg::kLevels; ++l) {
     out[l].resize(grid.node_count(l));
@@ -82,9 +82,9 @@ MaterialField material_field(const SurfaceMesh& mesh, const Srg& grid, const Vox
   return out;
 }
 
-void fill_distances(MaterialField& field, const SurfaceMesh& mesh, const Srg& grid, const std::vector<int>& nodes,
+void fill_distances(MaterialField& field, const SurfaceView& mesh, const Srg& grid, const std::vector<int>& nodes,
                     double radius) {
-  if (nodes.empty() || mesh.triangle_count() == 0) return;
+  if (nodes.empty() || mesh.triangles.empty()) return;
   const DistanceBins bins(mesh, 2 * grid.h());
   constexpr int L = 1;
   tbb::parallel_for(size_t(0), nodes.size(), [&](size_t k) {

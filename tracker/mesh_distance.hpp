@@ -32,7 +32,7 @@ MaterialField material_field(const SurfaceMesh& mesh, const Srg& grid, const Vox
 /// node's material in `field` (the nearest mesh for air, undecided nodes and materials `mesh`
 /// no longer has): for the nodes where a topology pass needs it, since computing d_S
 /// everywhere would cost more than the rest of the pass.
-void fill_distances(MaterialField& field, const SurfaceMesh& mesh, const Srg& grid, const std::vector<int>& nodes,
+void fill_distances(MaterialField& field, const SurfaceView& mesh, const Srg& grid, const std::vector<int>& nodes,
                     double radius);
 
 }  // namespace meniscus::tracker

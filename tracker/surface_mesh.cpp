@@ -35,6 +35,16 @@ void SurfaceMesh::append(const SurfaceMesh& other, bool reversed, MaterialId as_
   }
 }
 
+void SurfaceMesh::swap_positions(std::vector<Vec3>& p) {
+  MENISCUS_CHECK(p.size() == positions_.size(), "swap_positions needs one position per vertex");
+  positions_.swap(p);
+}
+
+std::pair<std::vector<Vec3>, std::vector<Triangle>> SurfaceMesh::release() && {
+  vertex_materials_.clear();
+  return {std::move(positions_), std::move(triangles_)};
+}
+
 void SurfaceMesh::append(const MaterialMesh& m) {
   const int base = vertex_count();
   for (const Vec3& p : m.positions) add_vertex(p, m.material);

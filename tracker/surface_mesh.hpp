@@ -31,6 +31,12 @@ struct MaterialMesh {
   std::vector<std::array<int, 3>> triangles;
 };
 
+/// Positions and triangles of a surface owned elsewhere (S as a topology pass left it).
+struct SurfaceView {
+  std::span<const Vec3> positions;
+  std::span<const Triangle> triangles;
+};
+
 class SurfaceMesh {
  public:
   int add_vertex(const Vec3& p, MaterialId m);
@@ -63,6 +69,12 @@ class SurfaceMesh {
   std::span<Vec3> mutable_positions() { return positions_; }
   const std::vector<MaterialId>& vertex_materials() const { return vertex_materials_; }
   const std::vector<Triangle>& triangles() const { return triangles_; }
+  SurfaceView view() const { return {positions_, triangles_}; }
+  /// Exchanges the positions with `p`, which must have one per vertex: advection writes the new
+  /// positions into a buffer and swaps, so that the old ones can be kept without a copy.
+  void swap_positions(std::vector<Vec3>& p);
+  /// Gives up the positions and triangles (the mesh is left empty).
+  std::pair<std::vector<Vec3>, std::vector<Triangle>> release() &&;
 
   /// Materials that own at least one triangle, ascending.
   std::vector<MaterialId> materials() const;

@@ -17,13 +17,14 @@ namespace meniscus::tracker {
 SurfaceTracker::SurfaceTracker(SurfaceMesh initial, std::optional<RegionalLevelSet> rls, TrackerOptions options)
     : mesh_(std::move(initial)), rls_(std::move(rls)), options_(options) {
   options_.quality.h = options_.h;
-  // Per-frame passes hand S to the quality pass, which builds a new mesh: the tracker keeps
-  // the old one as the pass's memory then, instead of the pass copying S.
-  memory_.caller_keeps_mesh = options_.topology_every_substeps == 0 && options_.mesh_quality;
 }
 
 void SurfaceTracker::advance(const VelocityField& u, double t, double dt) {
-  advect_mesh(mesh_, u, t, dt);
+  // The first step after a pass keeps the pass's positions for the next pass's estimation.
+  KeptSurface& kept = memory_.surface;
+  const bool keep = options_.topology && !kept.has_positions;
+  advect_mesh(mesh_, u, t, dt, keep ? &kept.positions : nullptr);
+  kept.has_positions = kept.has_positions || keep;
   if (rls_ && rls_->region_count() > 1) advect_rls(*rls_, u, t, dt, options_.rls_advection);
   period_ += dt;
   if (options_.topology && options_.topology_every_substeps > 0 && ++substeps_ % options_.topology_every_substeps == 0) {
@@ -38,7 +39,6 @@ void SurfaceTracker::topology_pass(const VelocityField* u, double t) {
   const TopologyStats s = tracker::resolve_topology(mesh_, options_.h, options_.topology_options,
                                                     back_trace, memory_);
   pending_ += s;
-  pass_since_quality_ = true;
   period_ = 0.0;
   ++passes_;
   if (options_.check) {
@@ -57,9 +57,8 @@ TopologyStats SurfaceTracker::resolve_topology(const VelocityField* u, double t)
 void SurfaceTracker::improve_and_convert() {
   if (options_.mesh_quality && mesh_.triangle_count() > 0) {
     SurfaceMesh improved = improved_mesh_quality(mesh_, options_.quality, last_quality_);
-    if (memory_.caller_keeps_mesh && pass_since_quality_) memory_.mesh = std::move(mesh_);
+    if (options_.topology) memory_.surface.keep(std::move(mesh_));
     mesh_ = std::move(improved);
-    pass_since_quality_ = false;
     last_quality_.pinches += pinch_singular_vertices(mesh_);
     last_quality_.debris += remove_debris(mesh_, 0.5 * options_.quality.h);
   }

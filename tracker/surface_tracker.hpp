@@ -73,7 +73,6 @@ class SurfaceTracker {
   TopologyStats pending_;  // summed over the passes since resolve_topology() last returned
   double period_ = 0.0;    // time since the last pass
   int substeps_ = 0, passes_ = 0;
-  bool pass_since_quality_ = false;  // S is still as the last topology pass left it
 };
 
 }  // namespace meniscus::tracker

@@ -24,7 +24,7 @@ std::vector<int> flagged(const std::vector<char>& flags) {
 
 // Eq. 11 for the invalid nodes: the previous pass's (m, d_S) around each back-traced position,
 // with d_S there computed now, from the previous S, for just those stencils.
-void estimate_invalid_nodes(MaterialField& field, const Srg& grid, const Voxelization& vox, double radius,
+void estimate_invalid_nodes(MaterialField& field, const SurfaceMesh& mesh, const Srg& grid, const Voxelization& vox, double radius,
                             const std::function<Vec3(const Vec3&)>& back_trace, TopologyMemory& memory) {
   const auto identity = [](const Vec3& x) { return x; };
   const std::function<Vec3(const Vec3&)>& trace = back_trace ? back_trace : identity;
@@ -38,7 +38,7 @@ void estimate_invalid_nodes(MaterialField& field, const Srg& grid, const Voxeliz
         for (int n : st.nodes) wanted[n] = 1;
       }
     }
-    fill_distances(memory.field, memory.mesh, *memory.grid, flagged(wanted), radius);
+    fill_distances(memory.field, memory.surface.view(mesh), *memory.grid, flagged(wanted), radius);
   }
   const PreviousMaterials previous{memory.grid.get(), memory.grid ? &memory.field : nullptr};
   estimate_materials(field, grid, vox, trace, previous, nullptr);
@@ -58,7 +58,7 @@ void distances_near(MaterialField& field, const SurfaceMesh& mesh, const Srg& gr
       }
     }
   }
-  fill_distances(field, mesh, grid, flagged(wanted), radius);
+  fill_distances(field, mesh.view(), grid, flagged(wanted), radius);
 }
 
 // Necks one by one, each with a limit on its size: a neck's region stays small (its thin cells
@@ -94,6 +94,24 @@ void remesh_necks(SurfaceMesh& mesh, const Srg& grid, const Voxelization& vox, c
 
 }  // namespace
 
+
+SurfaceView KeptSurface::view(const SurfaceMesh& now) const {
+  return {has_positions ? std::span<const Vec3>(positions) : std::span<const Vec3>(now.positions()),
+          has_triangles ? std::span<const Triangle>(triangles) : std::span<const Triangle>(now.triangles())};
+}
+
+void KeptSurface::keep(SurfaceMesh&& replaced) {
+  if (has_positions && has_triangles) return;
+  auto [p, t] = std::move(replaced).release();
+  if (!has_positions) positions = std::move(p);
+  if (!has_triangles) triangles = std::move(t);
+  has_positions = has_triangles = true;
+}
+
+void KeptSurface::forget() {
+  has_positions = has_triangles = false;
+  std::vector<Triangle>().swap(triangles);
+}
 
 TopologyStats& TopologyStats::operator+=(const TopologyStats& o) {
   voxelize_seconds += o.voxelize_seconds;
@@ -145,7 +163,7 @@ TopologyStats resolve_topology(SurfaceMesh& mesh, double h, const TopologyOption
   stats.distance_seconds = clock.lap();
 
   for (const RlsValue& v : field[Srg::kMeshLevel]) stats.invalid_nodes += v.code < 0;
-  if (stats.invalid_nodes > 0) estimate_invalid_nodes(field, *grid, vox, radius, back_trace, memory);
+  if (stats.invalid_nodes > 0) estimate_invalid_nodes(field, mesh, *grid, vox, radius, back_trace, memory);
   stats.estimate_seconds = clock.lap();
 
   const CellTestResult test = cell_test(*grid, vox);
@@ -187,7 +205,7 @@ TopologyStats resolve_topology(SurfaceMesh& mesh, double h, const TopologyOption
   stats.bookkeeping_seconds += clock.lap();
   memory.grid = std::move(grid);
   memory.field = std::move(field);
-  if (!memory.caller_keeps_mesh) memory.mesh = mesh;
+  memory.surface.forget();
   return stats;
 }
 

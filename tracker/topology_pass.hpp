@@ -43,15 +43,27 @@ struct TopologyStats {
   std::vector<std::pair<std::string, double>> fields() const;
 };
 
+/// S as the last pass left it, kept without a copy of S: until S changes it is S itself, and
+/// whatever changes S first keeps what it replaces (SurfaceTracker does: advection keeps the
+/// old positions, the quality pass the old triangles).
+struct KeptSurface {
+  std::vector<Vec3> positions;      ///< the pass's positions, if has_positions
+  std::vector<Triangle> triangles;  ///< the pass's triangles, if has_triangles
+  bool has_positions = false, has_triangles = false;
+  /// The pass's S: what was kept, the rest from `now`.
+  SurfaceView view(const SurfaceMesh& now) const;
+  /// Keeps what is not kept yet of a mesh that S is about to replace.
+  void keep(SurfaceMesh&& replaced);
+  /// After a pass: S itself again (the position buffer stays for advection to reuse).
+  void forget();
+};
+
 /// What a pass keeps for the next one's material estimation: G_old, its field, and S as the
 /// pass left it (d_S of the old field is exact only where a later estimation asked for it).
 struct TopologyMemory {
   std::unique_ptr<Srg> grid;
   MaterialField field;
-  SurfaceMesh mesh;
-  /// The pass leaves `mesh` alone: the caller puts S there before S changes (the tracker moves
-  /// S into it when the quality pass replaces S, so no pass copies S).
-  bool caller_keeps_mesh = false;
+  KeptSurface surface;
 };
 
 /// Runs one pass on S with finest spacing h (the mesh level is 2h). `back_trace` maps a node

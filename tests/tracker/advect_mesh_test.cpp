@@ -69,5 +69,22 @@ TEST(AdvectMesh, MovesLiquidVerticesAndKeepsSolidOnes) {
   EXPECT_EQ(s.triangles().size(), before.triangles().size());
 }
 
+TEST(AdvectMesh, HandsBackTheOldPositionsWithoutChangingTheStep) {
+  SurfaceMesh a = make_icosphere({0.7, 0.5, 0.5}, 0.1, 0.05, kFirstLiquid);
+  a.append(make_box({0.1, 0.1, 0.1}, {0.2, 0.2, 0.2}, 0.1, kSolid));
+  SurfaceMesh b = a;
+  const Spin u;
+  advect_mesh(a, u, 0.0, 0.01);
+  std::vector<Vec3> old = {Vec3::Ones()};  // a buffer of the wrong size is resized
+  advect_mesh(b, u, 0.0, 0.01, &old);
+  EXPECT_EQ(a.positions(), b.positions());
+  const SurfaceMesh start = [] {
+    SurfaceMesh s = make_icosphere({0.7, 0.5, 0.5}, 0.1, 0.05, kFirstLiquid);
+    s.append(make_box({0.1, 0.1, 0.1}, {0.2, 0.2, 0.2}, 0.1, kSolid));
+    return s;
+  }();
+  EXPECT_EQ(old, start.positions());
+}
+
 }  // namespace
 }  // namespace meniscus::tracker

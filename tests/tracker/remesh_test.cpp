@@ -2,10 +2,12 @@
 // inside-out folds and triple junctions, with the invariants checked after every pass.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <set>
 
+#include "tracker/advect_mesh.hpp"
 #include "tracker/clip_mesh.hpp"
 #include "tracker/mesh_validate.hpp"
 #include "tracker/primitive_meshes.hpp"
@@ -116,6 +118,35 @@ TEST(Stitch, HoleFillingClosesOpenMeshes) {
   ASSERT_GT(validate(s).materials[0].boundary_edges, 0);
   EXPECT_EQ(fill_mesh_holes(s), 2);
   expect_valid(s, "after filling");
+}
+
+// The pass's S for the next estimation: S itself until S changes, then what advection and the
+// quality pass handed over, never a mix of two states.
+TEST(KeptSurface, GivesThePassSurfaceAfterAdvectionAndReplacement) {
+  SurfaceMesh s = make_icosphere({0.5, 0.5, 0.5}, 0.2, kH, kFirstLiquid);
+  const SurfaceMesh pass = s;
+  KeptSurface kept;
+  EXPECT_EQ(kept.view(s).positions.data(), s.positions().data()) << "S itself right after a pass";
+  class Drift final : public VelocityField {
+   public:
+    Vec3 at(const Vec3&, double) const override { return {1, 0, 0}; }
+  } u;
+  advect_mesh(s, u, 0, 0.01, &kept.positions);
+  kept.has_positions = true;
+  advect_mesh(s, u, 0.01, 0.01);
+  SurfaceView v = kept.view(s);
+  ASSERT_EQ(v.positions.size(), pass.positions().size());
+  EXPECT_TRUE(std::equal(v.positions.begin(), v.positions.end(), pass.positions().begin()));
+  EXPECT_EQ(v.triangles.data(), s.triangles().data()) << "triangles are shared until S is replaced";
+  SurfaceMesh replacement = make_icosphere({0.5, 0.5, 0.5}, 0.2, 2 * kH, kFirstLiquid);
+  kept.keep(std::move(s));
+  s = std::move(replacement);
+  v = kept.view(s);
+  EXPECT_TRUE(std::equal(v.positions.begin(), v.positions.end(), pass.positions().begin()));
+  ASSERT_EQ(v.triangles.size(), pass.triangles().size());
+  for (size_t i = 0; i < v.triangles.size(); ++i) ASSERT_EQ(v.triangles[i].v, pass.triangles()[i].v);
+  kept.forget();
+  EXPECT_EQ(kept.view(s).triangles.data(), s.triangles().data());
 }
 
 TEST(Remesh, OverlappingSpheresOfOneMaterialMerge) {

@@ -63,6 +63,133 @@ struct Context {
   }
 };
 
+// The solved cells numbered in (z, y, x) order, grouped in lines along x for the
+// preconditioner's wavefronts.
+struct Unknowns {
+  std::vector<int> index;     // per stored cell: its unknown, or -1
+  std::vector<long> cell_of;  // per unknown: its stored cell
+  std::vector<int> line_start;
+  std::vector<std::array<int, 2>> line_jk;
+  int count() const { return static_cast<int>(cell_of.size()); }
+  int at(const Context& cx, const Ijk& c) const {
+    const long o = cx.inside(c[0], c[1], c[2]) ? cx.vel.layout.offset(c[0], c[1], c[2]) : -1;
+    return o >= 0 ? index[o] : -1;
+  }
+};
+
+Unknowns number_unknowns(const Context& cx) {
+  const BlockLayout& L = cx.vel.layout;
+  Unknowns u;
+  u.index.assign(L.value_count(), -1);
+  for (int k = 0; k < cx.g.n[2]; ++k) {
+    for (int j = 0; j < cx.g.n[1]; ++j) {
+      const size_t first = u.cell_of.size();
+      for (int i = 0; i < cx.g.n[0]; ++i) {
+        if (!cx.solved(i, j, k)) continue;
+        const long o = L.offset(i, j, k);
+        MENISCUS_CHECK(o >= 0, "core cell without storage");
+        u.index[o] = u.count();
+        u.cell_of.push_back(o);
+      }
+      if (u.cell_of.size() > first) u.line_start.push_back(static_cast<int>(first)), u.line_jk.push_back({j, k});
+    }
+  }
+  u.line_start.push_back(u.count());
+  return u;
+}
+
+// Row r of the 7-point system: face weights A_f / rho_f, neighbours that are unknowns coupled,
+// the others (air, outside the core) as Dirichlet values of still air's pressure.
+void assemble_row(const Context& cx, const Unknowns& u, int r, double scale, PoissonSystem& A, std::vector<double>& b,
+                  std::vector<std::uint8_t>& dirichlet) {
+  const Ijk c = cx.vel.layout.point(u.cell_of[r]);
+  b[r] = -cx.flux_divergence(c[0], c[1], c[2]) * scale;
+  for (int a = 0; a < 3; ++a) {
+    for (int side = 0; side < 2; ++side) {
+      Ijk face = c, nb = c;
+      if (side == 0) {
+        --nb[a];
+      } else {
+        ++face[a];
+        ++nb[a];
+      }
+      const double A_f = cx.open(a, face[0], face[1], face[2]);
+      if (A_f <= 0) continue;
+      const double w = A_f / cx.face_density(a, face[0], face[1], face[2]);
+      A.diag[r] += w;
+      const int q = u.at(cx, nb);
+      if (q >= 0) {
+        (side == 0 ? A.lo : A.hi)[a][r] = q;
+        (side == 0 ? A.w_lo : A.w_hi)[a][r] = w;
+      } else {
+        b[r] += w * cx.air_pressure(cx.g.center(nb[0], nb[1], nb[2]));
+        dirichlet[r] = 1;
+      }
+    }
+  }
+}
+
+// A region of incompressible phases closed on all sides (the inside of a sealed container,
+// a closed domain) has p defined up to a constant, and its compatibility condition
+// sum(b) = 0 holds only to round-off: remove the mean of b over each such region. Regions
+// are the connected components of the couplings, numbered in index order.
+void remove_closed_region_means(const PoissonSystem& A, const std::vector<std::uint8_t>& dirichlet,
+                                std::vector<double>& b) {
+  const int n = static_cast<int>(b.size());
+  UnionFind sets(n);
+  for (int r = 0; r < n; ++r) {
+    for (int a = 0; a < 3; ++a) {
+      if (A.lo[a][r] >= 0) sets.unite(r, A.lo[a][r]);
+    }
+  }
+  std::vector<double> sum(n, 0.0);
+  std::vector<int> count(n, 0);
+  std::vector<std::uint8_t> open_region(n, 0);
+  for (int r = 0; r < n; ++r) {
+    const int c = sets.find(r);
+    sum[c] += b[r];
+    ++count[c];
+    if (dirichlet[r]) open_region[c] = 1;
+  }
+  for (int r = 0; r < n; ++r) {
+    const int c = sets.find(r);
+    if (!open_region[c]) b[r] -= sum[c] / count[c];
+  }
+}
+
+// Gradient update of every stored face next to a solved cell; closed faces get zero.
+void apply_pressure_gradient(const Context& cx, const Unknowns& u, const std::vector<double>& x, double dt,
+                             MacVelocity& vel, std::array<std::vector<std::uint8_t>, 3>* valid) {
+  const BlockLayout& L = vel.layout;
+  if (valid) {
+    for (int a = 0; a < 3; ++a) valid->at(a).assign(L.value_count(), 0);
+  }
+  tbb::parallel_for(0, L.stored_count(), [&](int s) {
+    for (long o = long(s) * BlockLayout::kCells; o < long(s + 1) * BlockLayout::kCells; ++o) {
+      const Ijk p = L.point(o);
+      for (int a = 0; a < 3; ++a) {
+        const double A_f = cx.open(a, p[0], p[1], p[2]);
+        if (A_f <= 0) {
+          vel.u[a][o] = 0.0;
+          continue;
+        }
+        Ijk down = p;
+        --down[a];
+        auto value = [&](const Ijk& c, bool& solved) {
+          const int q = u.at(cx, c);
+          solved = q >= 0;
+          return solved ? x[q] : cx.air_pressure(cx.g.center(c[0], c[1], c[2]));
+        };
+        bool s_up, s_down;
+        const double pu = value(p, s_up), pd = value(down, s_down);
+        if (!s_up && !s_down) continue;
+        vel.u[a][o] -= dt / (cx.face_density(a, p[0], p[1], p[2]) * cx.g.dx) * (pu - pd);
+        if (valid) (*valid)[a][o] = 1;
+      }
+    }
+  });
+}
+
 }  // namespace
 
 double max_divergence(const MacVelocity& vel, const ProjectionInput& in) {
@@ -83,131 +210,32 @@ ProjectionStats project(MacVelocity& vel, std::vector<double>& pressure, const P
                         const PcgOptions& options, std::array<std::vector<std::uint8_t>, 3>* valid) {
   MENISCUS_CHECK(in.materials && in.density && in.solids && in.core, "projection input incomplete");
   const BlockLayout& L = vel.layout;
-  const CellGrid& g = L.grid();
-  const Context cx{vel, in, g};
+  const Context cx{vel, in, L.grid()};
   ProjectionStats st;
   Stopwatch watch;
   st.divergence_before = max_divergence(vel, in);
 
-  // Number the solved cells in (z, y, x) order, grouped in lines along x for the
-  // preconditioner's wavefronts.
-  std::vector<int> unknown(L.value_count(), -1);
-  std::vector<long> cell_of;
-  std::vector<int> line_start;
-  std::vector<std::array<int, 2>> line_jk;
-  PoissonSystem A;
-  for (int k = 0; k < g.n[2]; ++k) {
-    for (int j = 0; j < g.n[1]; ++j) {
-      const size_t first = cell_of.size();
-      for (int i = 0; i < g.n[0]; ++i) {
-        if (!cx.solved(i, j, k)) continue;
-        const long o = L.offset(i, j, k);
-        MENISCUS_CHECK(o >= 0, "core cell without storage");
-        unknown[o] = static_cast<int>(cell_of.size());
-        cell_of.push_back(o);
-      }
-      if (cell_of.size() > first) line_start.push_back(static_cast<int>(first)), line_jk.push_back({j, k});
-    }
-  }
-  line_start.push_back(static_cast<int>(cell_of.size()));
-  const int n = static_cast<int>(cell_of.size());
+  const Unknowns u = number_unknowns(cx);
+  const int n = u.count();
   st.unknowns = n;
+  PoissonSystem A;
   A.resize(n);
-  A.set_lines(line_start, line_jk);
+  A.set_lines(u.line_start, u.line_jk);
   std::vector<double> b(n, 0.0), x(n, 0.0);
   std::vector<std::uint8_t> dirichlet(n, 0);
-  const double scale = g.dx / dt;
+  const double scale = cx.g.dx / dt;
   tbb::parallel_for(0, n, [&](int r) {
-    const Ijk c = L.point(cell_of[r]);
-    x[r] = pressure.empty() ? 0.0 : pressure[cell_of[r]];
-    b[r] = -cx.flux_divergence(c[0], c[1], c[2]) * scale;
-    for (int a = 0; a < 3; ++a) {
-      for (int side = 0; side < 2; ++side) {
-        Ijk face = c, nb = c;
-        if (side == 0) {
-          --nb[a];
-        } else {
-          ++face[a];
-          ++nb[a];
-        }
-        const double A_f = cx.open(a, face[0], face[1], face[2]);
-        if (A_f <= 0) continue;
-        const double w = A_f / cx.face_density(a, face[0], face[1], face[2]);
-        A.diag[r] += w;
-        const long on = cx.inside(nb[0], nb[1], nb[2]) ? L.offset(nb[0], nb[1], nb[2]) : -1;
-        const int q = on >= 0 ? unknown[on] : -1;
-        if (q >= 0) {
-          (side == 0 ? A.lo : A.hi)[a][r] = q;
-          (side == 0 ? A.w_lo : A.w_hi)[a][r] = w;
-        } else {
-          b[r] += w * cx.air_pressure(g.center(nb[0], nb[1], nb[2]));
-          dirichlet[r] = 1;
-        }
-      }
-    }
+    x[r] = pressure.empty() ? 0.0 : pressure[u.cell_of[r]];
+    assemble_row(cx, u, r, scale, A, b, dirichlet);
   });
-  // A region of incompressible phases closed on all sides (the inside of a sealed container,
-  // a closed domain) has p defined up to a constant, and its compatibility condition
-  // sum(b) = 0 holds only to round-off: remove the mean of b over each such region. Regions
-  // are the connected components of the couplings, numbered in index order.
-  {
-    UnionFind sets(n);
-    const auto find = [&](int r) { return sets.find(r); };
-    for (int r = 0; r < n; ++r) {
-      for (int a = 0; a < 3; ++a) {
-        if (A.lo[a][r] >= 0) sets.unite(r, A.lo[a][r]);
-      }
-    }
-    std::vector<double> sum(n, 0.0);
-    std::vector<int> count(n, 0);
-    std::vector<std::uint8_t> open_region(n, 0);
-    for (int r = 0; r < n; ++r) {
-      const int c = find(r);
-      sum[c] += b[r];
-      ++count[c];
-      if (dirichlet[r]) open_region[c] = 1;
-    }
-    for (int r = 0; r < n; ++r) {
-      const int c = find(r);
-      if (!open_region[c]) b[r] -= sum[c] / count[c];
-    }
-  }
+  remove_closed_region_means(A, dirichlet, b);
   st.seconds_build = watch.lap();
   st.solve = solve_pcg(A, b, x, options);
   st.seconds_solve = watch.lap();
 
   if (pressure.size() != L.value_count()) pressure.assign(L.value_count(), 0.0);
-  for (int r = 0; r < n; ++r) pressure[cell_of[r]] = x[r];
-
-  // Gradient update of every stored face next to a solved cell.
-  if (valid) {
-    for (int a = 0; a < 3; ++a) valid->at(a).assign(L.value_count(), 0);
-  }
-  tbb::parallel_for(0, L.stored_count(), [&](int s) {
-    for (long o = long(s) * BlockLayout::kCells; o < long(s + 1) * BlockLayout::kCells; ++o) {
-      const Ijk p = L.point(o);
-      for (int a = 0; a < 3; ++a) {
-        const double A_f = cx.open(a, p[0], p[1], p[2]);
-        if (A_f <= 0) {
-          vel.u[a][o] = 0.0;
-          continue;
-        }
-        Ijk down = p;
-        --down[a];
-        auto value = [&](const Ijk& c, bool& solved) {
-          const long oc = cx.inside(c[0], c[1], c[2]) ? L.offset(c[0], c[1], c[2]) : -1;
-          const int q = oc >= 0 ? unknown[oc] : -1;
-          solved = q >= 0;
-          return solved ? x[q] : cx.air_pressure(g.center(c[0], c[1], c[2]));
-        };
-        bool s_up, s_down;
-        const double pu = value(p, s_up), pd = value(down, s_down);
-        if (!s_up && !s_down) continue;
-        vel.u[a][o] -= dt / (cx.face_density(a, p[0], p[1], p[2]) * g.dx) * (pu - pd);
-        if (valid) (*valid)[a][o] = 1;
-      }
-    }
-  });
+  for (int r = 0; r < n; ++r) pressure[u.cell_of[r]] = x[r];
+  apply_pressure_gradient(cx, u, x, dt, vel, valid);
   st.divergence_after = max_divergence(vel, in);
   st.seconds_update = watch.lap();
   return st;
