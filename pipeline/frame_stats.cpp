@@ -23,7 +23,10 @@ std::string FrameStats::to_json_line() const {
   j["time"] = time;
   j["substeps"] = substeps;
   nlohmann::ordered_json mats = nlohmann::ordered_json::object();
-  for (const auto& m : materials) mats[m.name] = {{"triangles", m.triangles}, {"volume", m.volume}, {"area", m.area}};
+  for (const auto& m : materials) {
+    mats[m.name] = {{"triangles", m.triangles}, {"volume", m.volume}, {"area", m.area}};
+    if (m.volume_change) mats[m.name]["volume_change"] = object_of(m.volume_change->fields());
+  }
   j["materials"] = mats;
   j["seconds"] = object_of(seconds);
   if (quality) j["quality"] = object_of(quality->fields());

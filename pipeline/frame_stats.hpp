@@ -14,6 +14,7 @@
 #include "pipeline/frame_advance.hpp"
 #include "tracker/mesh_quality.hpp"
 #include "tracker/topology_pass.hpp"
+#include "tracker/volume_ledger.hpp"
 
 namespace meniscus::pipeline {
 
@@ -22,6 +23,8 @@ struct MaterialStats {
   int triangles = 0;
   double volume = 0.0;
   double area = 0.0;  ///< area of the material's closed mesh
+  /// The mesh volume's change over the step that led here, by stage (not for frame 0).
+  std::optional<tracker::StageVolumes> volume_change;
 };
 
 struct FrameStats {

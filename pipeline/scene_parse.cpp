@@ -366,6 +366,7 @@ void parse_tracker(ObjectReader& top, SceneDesc& scene) {
                                                           : tracker::RlsScheme::bfecc;
   t.rls_band.band = r.number("rls_band", t.rls_band.band, {1.0, 16.0, false});
   t.options.rls_redistance = r.boolean("rls_redistance", t.options.rls_redistance);
+  t.options.sample_flux = r.boolean("sample_flux", t.options.sample_flux);
   t.options.h = scene.h();
   auto& q = t.options.quality;
   ObjectReader qr = r.object("quality");

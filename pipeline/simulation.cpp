@@ -47,6 +47,7 @@ void Simulation::step() {
   }
   tracker_.improve_and_convert();
   advance_.seconds.emplace_back("improve", watch.lap());
+  volume_changes_ = tracker_.take_volume_changes();
   if (check_) check_mesh(tracker_.mesh(), "advection to frame " + std::to_string(frame_));
 }
 
@@ -72,7 +73,11 @@ FrameStats Simulation::stats_of(const tracker::FrameSurfaces& surfaces) const {
       area += 0.5 * (m.positions[t[1]] - m.positions[t[0]]).cross(m.positions[t[2]] - m.positions[t[0]]).norm();
     }
     st.materials.push_back({scene_.materials[scene_material_of(scene_, m.material)].name,
-                            static_cast<int>(m.triangles.size()), tracker::enclosed_volume(m.positions, m.triangles), area});
+                            static_cast<int>(m.triangles.size()), tracker::enclosed_volume(m.positions, m.triangles), area, {}});
+    if (frame_ > 0) {
+      const auto it = volume_changes_.find(m.material);
+      st.materials.back().volume_change = it != volume_changes_.end() ? it->second : tracker::StageVolumes{};
+    }
   }
   st.seconds = advance_.seconds;
   st.fluid = advance_.fluid;

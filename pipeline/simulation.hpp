@@ -3,6 +3,7 @@
 // §5-6.1, quality pass §7); frame() is what the sinks are handed.
 #pragma once
 
+#include <map>
 #include <memory>
 #include <optional>
 #include <vector>
@@ -57,6 +58,7 @@ class Simulation {
   double time_ = 0.0;  // frame_ * (1 / fps), from frame_ so that no rounding error accumulates
   FrameAdvance advance_;                            // what the last step's substeps did
   std::optional<tracker::TopologyStats> topology_;  // the last step's topology pass
+  std::map<tracker::MaterialId, tracker::StageVolumes> volume_changes_;  // the last step's, per stage
 };
 
 }  // namespace meniscus::pipeline

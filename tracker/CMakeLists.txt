@@ -1,5 +1,6 @@
 add_library(meniscus_tracker STATIC
   surface_mesh.cpp
+  volume_ledger.cpp
   mesh_connectivity.cpp
   mesh_validate.cpp
   primitive_meshes.cpp

@@ -17,14 +17,17 @@ namespace meniscus::tracker {
 SurfaceTracker::SurfaceTracker(SurfaceMesh initial, std::optional<RegionalLevelSet> rls, TrackerOptions options)
     : mesh_(std::move(initial)), rls_(std::move(rls)), options_(options) {
   options_.quality.h = options_.h;
+  ledger_.reset(mesh_);
 }
 
 void SurfaceTracker::advance(const VelocityField& u, double t, double dt) {
+  if (options_.sample_flux) ledger_.record_flux(mesh_, u, t + 0.5 * dt, dt);
   // The first step after a pass keeps the pass's positions for the next pass's estimation.
   KeptSurface& kept = memory_.surface;
   const bool keep = options_.topology && !kept.has_positions;
   advect_mesh(mesh_, u, t, dt, keep ? &kept.positions : nullptr);
   kept.has_positions = kept.has_positions || keep;
+  ledger_.record(VolumeStage::advection, mesh_);
   if (rls_ && rls_->region_count() > 1) advect_rls(*rls_, u, t, dt, options_.rls_advection);
   period_ += dt;
   if (options_.topology && options_.topology_every_substeps > 0 && ++substeps_ % options_.topology_every_substeps == 0) {
@@ -39,6 +42,7 @@ void SurfaceTracker::topology_pass(const VelocityField* u, double t) {
   const TopologyStats s = tracker::resolve_topology(mesh_, options_.h, options_.topology_options,
                                                     back_trace, memory_);
   pending_ += s;
+  ledger_.record(VolumeStage::topology, mesh_);
   period_ = 0.0;
   ++passes_;
   if (options_.check) {
@@ -59,8 +63,10 @@ void SurfaceTracker::improve_and_convert() {
     SurfaceMesh improved = improved_mesh_quality(mesh_, options_.quality, last_quality_);
     if (options_.topology) memory_.surface.keep(std::move(mesh_));
     mesh_ = std::move(improved);
+    ledger_.record(VolumeStage::quality, mesh_);
     last_quality_.pinches += pinch_singular_vertices(mesh_);
     last_quality_.debris += remove_debris(mesh_, 0.5 * options_.quality.h);
+    ledger_.record(VolumeStage::cleanup, mesh_);
   }
   if (!rls_ || rls_->region_count() <= 1) return;
   if (options_.rls_redistance) redistance_rls(*rls_);

@@ -4,6 +4,7 @@
 // far: mesh quality operations and RLS region rearrangement.
 #pragma once
 
+#include <map>
 #include <optional>
 #include <vector>
 
@@ -13,6 +14,7 @@
 #include "tracker/surface_mesh.hpp"
 #include "tracker/topology_pass.hpp"
 #include "tracker/velocity_field.hpp"
+#include "tracker/volume_ledger.hpp"
 
 namespace meniscus::tracker {
 
@@ -36,6 +38,10 @@ struct TrackerOptions {
   int topology_every_substeps = 0;
   TopologyOptions topology_options;
   bool check = false;          ///< validate S after every topology pass; stop at the first defect
+  /// Book the flux of the sampled velocity through each material's mesh per substep (a
+  /// diagnostic of the velocity's divergence as the vertices see it; costs about half an
+  /// advection).
+  bool sample_flux = false;
 };
 
 class SurfaceTracker {
@@ -62,6 +68,9 @@ class SurfaceTracker {
   /// What the last quality pass did.
   const MeshQualityStats& last_quality() const { return last_quality_; }
   int topology_passes() const { return passes_; }
+  /// Each material's mesh volume change since the last call, by stage (S only: RLS regions
+  /// are not in it).
+  std::map<MaterialId, StageVolumes> take_volume_changes() { return ledger_.take(); }
 
  private:
   SurfaceMesh mesh_;
@@ -70,6 +79,7 @@ class SurfaceTracker {
   MeshQualityStats last_quality_;
   void topology_pass(const VelocityField* u, double t);
   TopologyMemory memory_;
+  VolumeLedger ledger_;
   TopologyStats pending_;  // summed over the passes since resolve_topology() last returned
   double period_ = 0.0;    // time since the last pass
   int substeps_ = 0, passes_ = 0;

@@ -125,6 +125,8 @@ TopologyStats& TopologyStats::operator+=(const TopologyStats& o) {
   thin_necks += o.thin_necks;
   regions += o.regions;
   invalid_nodes += o.invalid_nodes;
+  overlap_nodes += o.overlap_nodes;
+  self_intersecting_nodes += o.self_intersecting_nodes;
   ridging_edges += o.ridging_edges;
   ditching_edges += o.ditching_edges;
   remesh += o.remesh;
@@ -140,7 +142,8 @@ std::vector<std::pair<std::string, double>> TopologyStats::fields() const {
           {"distance_seconds", distance_seconds}, {"skipped_regions", remesh.skipped},
           {"cells_remeshed", remesh.cells}, {"fraction_remeshed", fraction_remeshed()},
           {"growth_rounds", remesh.growth_rounds}, {"holes_filled", remesh.holes_filled},
-          {"reverted", remesh.reverted ? 1.0 : 0.0}, {"bookkeeping_seconds", bookkeeping_seconds}};
+          {"reverted", remesh.reverted ? 1.0 : 0.0}, {"bookkeeping_seconds", bookkeeping_seconds},
+          {"overlap_nodes", overlap_nodes}, {"self_intersecting_nodes", self_intersecting_nodes}};
 }
 
 TopologyStats resolve_topology(SurfaceMesh& mesh, double h, const TopologyOptions& options,
@@ -163,6 +166,10 @@ TopologyStats resolve_topology(SurfaceMesh& mesh, double h, const TopologyOption
   stats.distance_seconds = clock.lap();
 
   for (const RlsValue& v : field[Srg::kMeshLevel]) stats.invalid_nodes += v.code < 0;
+  for (const NodeState& n : vox.states[Srg::kMeshLevel]) {
+    stats.overlap_nodes += n.kind == NodeState::Kind::intra_intersecting;
+    stats.self_intersecting_nodes += n.kind == NodeState::Kind::self_intersecting;
+  }
   if (stats.invalid_nodes > 0) estimate_invalid_nodes(field, mesh, *grid, vox, radius, back_trace, memory);
   stats.estimate_seconds = clock.lap();
 

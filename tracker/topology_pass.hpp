@@ -34,6 +34,9 @@ struct TopologyStats {
   int thin_necks = 0;      ///< thin cells of the sub-cell necks remeshed
   int regions = 0;
   int invalid_nodes = 0;   ///< self- or intra-intersecting nodes (material estimated)
+  /// The invalid nodes of the 2h mesh level by kind: inside two or more materials (overlap),
+  /// inside one material twice or inside-out (self-intersection).
+  int overlap_nodes = 0, self_intersecting_nodes = 0;
   int ridging_edges = 0, ditching_edges = 0;
   RemeshStats remesh;
   double fraction_remeshed() const { return cells_tested ? double(remesh.cells) / cells_tested : 0.0; }

@@ -83,8 +83,14 @@ TEST(Simulation, StatsLineKeepsItsKeysInOrder) {
             (std::vector<std::string>{"voxelize_seconds", "estimate_seconds", "cell_test_seconds", "remesh_seconds",
                                       "cells_tested", "complex_cells", "regions", "invalid_nodes", "thin_necks",
                                       "distance_seconds", "skipped_regions", "cells_remeshed", "fraction_remeshed",
-                                      "growth_rounds", "holes_filled", "reverted", "bookkeeping_seconds"}));
+                                      "growth_rounds", "holes_filled", "reverted", "bookkeeping_seconds",
+                                      "overlap_nodes", "self_intersecting_nodes"}));
   EXPECT_GT(line["topology"]["cells_tested"].get<double>(), 0.0);
+  for (const auto& [name, m] : line["materials"].items()) {
+    EXPECT_EQ(keys_of(m), (std::vector<std::string>{"triangles", "volume", "area", "volume_change"})) << name;
+    EXPECT_EQ(keys_of(m["volume_change"]),
+              (std::vector<std::string>{"advection", "topology", "quality", "cleanup", "sampled_flux"}));
+  }
 }
 
 struct Received {

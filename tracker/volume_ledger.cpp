@@ -1,0 +1,62 @@
+// Per-material volumes in one sweep over S's triangles, and their changes booked per stage.
+#include "tracker/volume_ledger.hpp"
+
+#include <tbb/parallel_for.h>
+
+namespace meniscus::tracker {
+
+std::map<MaterialId, double> material_volumes(const SurfaceMesh& mesh) {
+  // Eq. 1 as enclosed_volume sums it, relative to each material's first vertex (small
+  // products for bodies far from the origin), in triangle order.
+  std::map<MaterialId, std::pair<Vec3, double>> sums;
+  const auto& p = mesh.positions();
+  for (const Triangle& t : mesh.triangles()) {
+    auto [it, fresh] = sums.try_emplace(t.material, p[t.v[0]], 0.0);
+    const Vec3& o = it->second.first;
+    it->second.second += (p[t.v[0]] - o).cross(p[t.v[1]] - o).dot(p[t.v[2]] - o);
+  }
+  std::map<MaterialId, double> out;
+  for (const auto& [m, s] : sums) out[m] = s.second / 6.0;
+  return out;
+}
+
+std::vector<std::pair<std::string, double>> StageVolumes::fields() const {
+  return {{"advection", advection}, {"topology", topology}, {"quality", quality}, {"cleanup", cleanup},
+          {"sampled_flux", sampled_flux}};
+}
+
+void VolumeLedger::record(VolumeStage stage, const SurfaceMesh& now) {
+  std::map<MaterialId, double> volumes = material_volumes(now);
+  auto book = [&](MaterialId m, double change) {
+    StageVolumes& s = booked_[m];
+    switch (stage) {
+      case VolumeStage::advection: s.advection += change; break;
+      case VolumeStage::topology: s.topology += change; break;
+      case VolumeStage::quality: s.quality += change; break;
+      case VolumeStage::cleanup: s.cleanup += change; break;
+    }
+  };
+  for (const auto& [m, v] : volumes) {
+    const auto it = last_.find(m);
+    book(m, v - (it == last_.end() ? 0.0 : it->second));
+  }
+  for (const auto& [m, v] : last_) {
+    if (!volumes.count(m)) book(m, -v);  // the material's mesh is gone
+  }
+  last_ = std::move(volumes);
+}
+
+void VolumeLedger::record_flux(const SurfaceMesh& mesh, const VelocityField& u, double t, double dt) {
+  // Midpoint rule per triangle; n A is half the cross product (outward for CCW triangles).
+  const auto& p = mesh.positions();
+  const auto& tris = mesh.triangles();
+  std::vector<double> flux(tris.size());
+  tbb::parallel_for(size_t(0), tris.size(), [&](size_t i) {
+    const Triangle& tr = tris[i];
+    const Vec3 a = p[tr.v[0]], b = p[tr.v[1]], c = p[tr.v[2]];
+    flux[i] = 0.5 * (b - a).cross(c - a).dot(u.at((a + b + c) / 3.0, t));
+  });
+  for (size_t i = 0; i < tris.size(); ++i) booked_[tris[i].material].sampled_flux += dt * flux[i];
+}
+
+}  // namespace meniscus::tracker

@@ -1,0 +1,48 @@
+// Where each material's volume goes: the change of every material's enclosed mesh volume
+// (paper Eq. 1), booked to the stage that made it (advection, topology pass, quality pass,
+// pinching and debris removal), so that a gain or a loss is seen where it happens.
+#pragma once
+
+#include <map>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "tracker/surface_mesh.hpp"
+#include "tracker/velocity_field.hpp"
+
+namespace meniscus::tracker {
+
+/// Enclosed volume of every material's part of S (materials with triangles), in one sweep.
+std::map<MaterialId, double> material_volumes(const SurfaceMesh& mesh);
+
+enum class VolumeStage { advection, topology, quality, cleanup };
+
+/// Volume changes by stage, in the units of the volumes.
+struct StageVolumes {
+  double advection = 0, topology = 0, quality = 0, cleanup = 0;
+  /// What advection would have changed had it moved S exactly with the velocity it samples:
+  /// the flux dt * sum(u . n A) through the material's triangles (the divergence of the
+  /// sampled field inside), only when the tracker's sample_flux is on. Not part of total().
+  double sampled_flux = 0;
+  double total() const { return advection + topology + quality + cleanup; }
+  std::vector<std::pair<std::string, double>> fields() const;
+};
+
+class VolumeLedger {
+ public:
+  /// Starts from the volumes of S now.
+  void reset(const SurfaceMesh& mesh) { last_ = material_volumes(mesh); }
+  /// Books the change since the last record (or reset) to `stage`.
+  void record(VolumeStage stage, const SurfaceMesh& now);
+  /// Books dt times the flux of u at time t through every material's mesh (sampled_flux).
+  void record_flux(const SurfaceMesh& mesh, const VelocityField& u, double t, double dt);
+  /// What was booked since the last take, per material, and starts anew.
+  std::map<MaterialId, StageVolumes> take() { return std::exchange(booked_, {}); }
+
+ private:
+  std::map<MaterialId, double> last_;
+  std::map<MaterialId, StageVolumes> booked_;
+};
+
+}  // namespace meniscus::tracker
