@@ -82,6 +82,8 @@ struct VelocityDesc {
   // "fluid": the multi-phase solver; densities come from the materials.
   int fluid_resolution = 0;  ///< cells along the domain's longest axis; 0: half the scene's resolution
   bool open_top = true;      ///< the domain's +y side is open to the air (else a wall)
+  /// Volume control's time constant in s (fluid/volume_control.hpp); 0 off.
+  double volume_control = 0.015;
   fluid::FluidOptions fluid;
 };
 

@@ -320,6 +320,7 @@ void parse_velocity(ObjectReader& top, SceneDesc& scene, Diagnostics& diag) {
     }
     o.gravity = r.vec3("gravity", o.gravity);
     v.open_top = r.boolean("open_top", v.open_top);
+    v.volume_control = r.number("volume_control", v.volume_control, non_negative());
     o.cfl = r.number("cfl", o.cfl, {0.0, 10.0, true});
     o.band_blocks = r.integer("band_blocks", o.band_blocks, 1, 8);
     o.advection.bfecc = r.choice("advection", {"bfecc", "semi_lagrangian"}, "bfecc") == "bfecc";
@@ -389,6 +390,7 @@ void parse_tracker(ObjectReader& top, SceneDesc& scene) {
     to.band = tr.number("band", to.band, {2.0, 32.0, false});
     to.remesh.max_growth = tr.integer("max_growth", to.remesh.max_growth, 0, 1000);
     to.remesh.fill_holes = tr.boolean("fill_holes", to.remesh.fill_holes);
+    to.remesh.max_volume_change = tr.number("max_volume_change", to.remesh.max_volume_change, {0.0, 1.0, false});
     tr.finish();
   }
   r.finish();

@@ -97,6 +97,7 @@ VelocitySource::VelocitySource(const SceneDesc& scene, const std::vector<SolidMe
   sampler_.emplace(g);
   solver_.emplace(g, phase_densities(scene), fluid::SolidFractions(g, solid_sdf(scene, solids, g), scene.velocity.open_top),
                   scene.velocity.fluid);
+  if (scene.velocity.volume_control > 0) volume_control_.emplace(scene.velocity.volume_control);
 }
 
 VelocitySource::~VelocitySource() = default;
@@ -135,7 +136,12 @@ FrameAdvance VelocitySource::advance_frame(tracker::SurfaceTracker& tracker, dou
     Stopwatch watch;
     const tracker::CellMaterials cm = sampler_->sample(tracker.mesh(), tracker.rls());
     s_materials += watch.lap();
-    solver_->step(cm, now, dt);
+    std::vector<double> targets;
+    if (volume_control_) {
+      targets = volume_control_->targets(tracker::material_volumes(tracker.mesh()),
+                                         static_cast<int>(solver_->density().size()), dt);
+    }
+    solver_->step(cm, now, dt, targets);
     const fluid::FluidStepStats& st = solver_->last_step();
     s_advect += st.seconds_advect;
     s_forces += st.seconds_forces;

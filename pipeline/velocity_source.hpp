@@ -13,6 +13,7 @@
 #include "pipeline/initial_surfaces.hpp"
 #include "pipeline/scene_desc.hpp"
 #include "tracker/cell_materials.hpp"
+#include "tracker/fluid/volume_control.hpp"
 #include "tracker/surface_tracker.hpp"
 #include "tracker/velocity_field.hpp"
 
@@ -36,6 +37,7 @@ class VelocitySource {
   std::unique_ptr<tracker::VelocityField> field_;
   std::optional<tracker::CellMaterialSampler> sampler_;
   std::optional<fluid::FluidSolver> solver_;
+  std::optional<fluid::VolumeControl> volume_control_;
 };
 
 /// The fluid grid of a scene: `fluid_resolution` cells (default half the scene's) along the

@@ -24,7 +24,7 @@ meniscus_tests(tracker_tests
           tracker/remesh_test.cpp tracker/topology_property_test.cpp tracker/volume_ledger_test.cpp
   LIBS meniscus_fluid)
 meniscus_tests(fluid_tests
-  SOURCES fluid/analytic_fields_test.cpp fluid/fluid_solver_test.cpp
+  SOURCES fluid/analytic_fields_test.cpp fluid/fluid_solver_test.cpp fluid/volume_control_test.cpp
   LIBS meniscus_fluid)
 meniscus_tests(render_tests
   SOURCES render/preview_test.cpp render/image_test.cpp render/path_tracer_test.cpp

@@ -280,6 +280,7 @@ RemeshStats& RemeshStats::operator+=(const RemeshStats& o) {
   triangles_removed += o.triangles_removed;
   triangles_added += o.triangles_added;
   skipped += o.skipped;
+  refused += o.refused;
   if (o.reverted) {
     reverted = true;
     failure = o.failure;
@@ -289,6 +290,30 @@ RemeshStats& RemeshStats::operator+=(const RemeshStats& o) {
   region = std::move(both);
   return *this;
 }
+
+namespace {
+
+// Whether splicing `after` in place of `before` takes more of some material's volume than
+// options allow (a gain is a repair: an inside-out fold counts negative until it is undone). The two patches share their rim, so the difference of their (open) volume
+// sums is the exact change, whatever the origin.
+bool changes_too_much_volume(const SurfaceMesh& before, const SurfaceMesh& after, double cell,
+                             const RemeshOptions& options) {
+  if (!options.volumes || options.max_volume_change <= 0) return false;
+  std::map<MaterialId, double> change;
+  for (const auto* m : {&before, &after}) {
+    const double sign = m == &after ? 1.0 : -1.0;
+    const auto& p = m->positions();
+    for (const Triangle& t : m->triangles()) change[t.material] += sign * p[t.v[0]].dot(p[t.v[1]].cross(p[t.v[2]])) / 6.0;
+  }
+  for (const auto& [material, dv] : change) {
+    const auto it = options.volumes->find(material);
+    const double v = it == options.volumes->end() ? 0.0 : it->second;
+    if (-dv > 8 * cell * cell * cell && -dv > options.max_volume_change * v) return true;
+  }
+  return false;
+}
+
+}  // namespace
 
 RemeshStats remesh_cells(SurfaceMesh& mesh, const Srg& grid, const Voxelization& vox, const MaterialField& field,
                          const std::vector<Ijk>& marked, const RemeshOptions& options, TriangleBins* bins) {
@@ -347,6 +372,10 @@ RemeshStats remesh_cells(SurfaceMesh& mesh, const Srg& grid, const Voxelization&
   if (const std::string defect = local_defect(at.mesh, flag); !defect.empty()) {
     stats.reverted = true;
     stats.failure = "remeshing left " + defect;
+    return stats;
+  }
+  if (changes_too_much_volume(patch.mesh, at.mesh, grid.spacing(kMeshLevel), options)) {
+    stats.refused = 1;
     return stats;
   }
   splice(mesh, *bins, patch, at.mesh);  // unused vertices stay until the caller drops them

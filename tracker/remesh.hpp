@@ -5,6 +5,7 @@
 // are stitched along the region boundary; a region whose stitch does not close grows.
 #pragma once
 
+#include <map>
 #include <string>
 #include <vector>
 
@@ -26,6 +27,12 @@ struct RemeshOptions {
   /// 0: no limit. Otherwise a region that would grow beyond this many cells is left as it is
   /// (the caller's guess that it is small was wrong).
   int max_cells = 0;
+  /// A region whose remeshing would take more than this fraction of a material's volume in `volumes` (and by more than eight 2h cells) is refused: S is left
+  /// as it is there. Such regions are sheets thinner than a 2h cell pressed together, which
+  /// contouring on the 2h cells would erase. 0: no limit.
+  double max_volume_change = 0.1;
+  /// Each material's volume of S before the pass (null: no volume limit).
+  const std::map<MaterialId, double>* volumes = nullptr;
 };
 
 struct RemeshStats {
@@ -37,6 +44,7 @@ struct RemeshStats {
   bool reverted = false;    ///< the result was not closed and manifold: S was left as it was
   std::string failure;      ///< why, when reverted
   int skipped = 0;          ///< regions left alone because they outgrew max_cells
+  int refused = 0;          ///< regions left alone because of max_volume_change
   std::vector<Ijk> region;  ///< the cells remeshed (sorted), after growth
 
   /// Sums the counts of another call (region: the union).

@@ -3,12 +3,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <optional>
 #include <set>
 
 #include "tracker/material_estimate.hpp"
 #include "base/stopwatch.hpp"
 #include "tracker/triangle_bins.hpp"
+#include "tracker/volume_ledger.hpp"
 #include "tracker/voxelize.hpp"
 
 namespace meniscus::tracker {
@@ -143,7 +145,8 @@ std::vector<std::pair<std::string, double>> TopologyStats::fields() const {
           {"cells_remeshed", remesh.cells}, {"fraction_remeshed", fraction_remeshed()},
           {"growth_rounds", remesh.growth_rounds}, {"holes_filled", remesh.holes_filled},
           {"reverted", remesh.reverted ? 1.0 : 0.0}, {"bookkeeping_seconds", bookkeeping_seconds},
-          {"overlap_nodes", overlap_nodes}, {"self_intersecting_nodes", self_intersecting_nodes}};
+          {"overlap_nodes", overlap_nodes}, {"self_intersecting_nodes", self_intersecting_nodes},
+          {"refused_regions", remesh.refused}};
 }
 
 TopologyStats resolve_topology(SurfaceMesh& mesh, double h, const TopologyOptions& options,
@@ -198,14 +201,18 @@ TopologyStats resolve_topology(SurfaceMesh& mesh, double h, const TopologyOption
   distances_near(field, mesh, *grid, radius, to_remesh);
   stats.distance_seconds += clock.lap();
   std::optional<TriangleBins> bins;
+  std::map<MaterialId, double> volumes;  // before remeshing, for the volume limit
   if (!marked.empty() || !necks.empty()) {
     // Room for what the splices add, so that no splice copies S to grow it.
     mesh.reserve(mesh.vertex_count() + mesh.vertex_count() / 8 + 1024,
                  mesh.triangle_count() + mesh.triangle_count() / 8 + 1024);
     bins.emplace(mesh, MarkedCells(grid->origin(), grid->spacing(Srg::kMeshLevel)));
+    volumes = material_volumes(mesh);
     stats.bookkeeping_seconds += clock.lap();
-    if (!marked.empty()) stats.remesh = remesh_cells(mesh, *grid, vox, field, marked, options.remesh, &*bins);
-    remesh_necks(mesh, *grid, vox, field, necks, options, *bins, stats);
+    TopologyOptions limited = options;
+    limited.remesh.volumes = &volumes;
+    if (!marked.empty()) stats.remesh = remesh_cells(mesh, *grid, vox, field, marked, limited.remesh, &*bins);
+    remesh_necks(mesh, *grid, vox, field, necks, limited, *bins, stats);
   }
   stats.remesh_seconds = clock.lap();
   if (stats.remesh.cells > 0) mesh.remove_unused_vertices();

@@ -4,6 +4,9 @@ add_library(meniscus_fluid STATIC
   mac_velocity.cpp
   advect_velocity.cpp
   solid_fractions.cpp
+  wall_slip.cpp
+  extrapolate_faces.cpp
+  volume_control.cpp
   fluid_materials.cpp
   mic_pcg.cpp
   pressure_projection.cpp

@@ -2,12 +2,15 @@
 // extrapolate into the stored ring.
 #include "tracker/fluid/fluid_solver.hpp"
 
+
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
 #include <cmath>
 
 #include "base/check.hpp"
+#include "tracker/fluid/extrapolate_faces.hpp"
+#include "tracker/fluid/wall_slip.hpp"
 #include "base/stopwatch.hpp"
 
 namespace meniscus::fluid {
@@ -117,47 +120,22 @@ void FluidSolver::apply_forces(double t, double dt) {
 }
 
 void FluidSolver::extrapolate(const std::array<std::vector<std::uint8_t>, 3>& valid_in) {
-  const BlockLayout& L = vel_.layout;
+  std::array<std::vector<std::uint8_t>, 3> valid = valid_in;
+  extrapolate_faces(vel_, valid, options_.extrapolation_layers, [&](int a, const Ijk& p) {
+    // Closed faces inside the containers' walls take values too when the walls slip
+    // (constrain_to_walls keeps their tangential part); the domain's own walls stay 0.
+    const bool wall_face = options_.slip_walls && p[a] > 0 && p[a] < grid_.n[a];
+    return solids_.open(a, p[0], p[1], p[2]) > 0 || wall_face;
+  });
   for (int a = 0; a < 3; ++a) {
-    std::vector<std::uint8_t> valid = valid_in[a];
-    std::vector<double>& u = vel_.u[a];
-    for (int layer = 0; layer < options_.extrapolation_layers; ++layer) {
-      std::vector<double> next_u = u;
-      std::vector<std::uint8_t> next_valid = valid;
-      std::vector<std::uint8_t> grew(L.stored_count(), 0);
-      tbb::parallel_for(0, L.stored_count(), [&](int s) {
-        for (long o = long(s) * BlockLayout::kCells; o < long(s + 1) * BlockLayout::kCells; ++o) {
-          if (valid[o]) continue;
-          const Ijk p = L.point(o);
-          if (solids_.open(a, p[0], p[1], p[2]) <= 0) continue;
-          double sum = 0;
-          int count = 0;
-          for (int d = 0; d < 3; ++d) {
-            for (int sgn = -1; sgn <= 1; sgn += 2) {
-              Ijk q = p;
-              q[d] += sgn;
-              const long oq = L.offset(q[0], q[1], q[2]);
-              if (oq >= 0 && valid[oq]) sum += u[oq], ++count;
-            }
-          }
-          if (count) {
-            next_u[o] = sum / count;
-            next_valid[o] = 1;
-            grew[s] = 1;
-          }
-        }
-      });
-      u.swap(next_u);
-      valid.swap(next_valid);
-      if (std::none_of(grew.begin(), grew.end(), [](std::uint8_t g) { return g; })) break;
-    }
-    for (size_t o = 0; o < u.size(); ++o) {
-      if (!valid[o]) u[o] = 0.0;
+    for (size_t o = 0; o < vel_.u[a].size(); ++o) {
+      if (!valid[a][o]) vel_.u[a][o] = 0.0;
     }
   }
 }
 
-void FluidSolver::step(const tracker::CellMaterials& materials_in, double t, double dt) {
+void FluidSolver::step(const tracker::CellMaterials& materials_in, double t, double dt,
+                       const std::vector<double>& target_divergence) {
   MENISCUS_CHECK(dt > 0 && std::isfinite(dt), "fluid step needs a positive dt");
   const FluidMaterials phases = fluid_materials(materials_in, solids_, options_.materials);
   const tracker::CellMaterials& materials = phases.cells;
@@ -175,10 +153,12 @@ void FluidSolver::step(const tracker::CellMaterials& materials_in, double t, dou
   in.solids = &solids_;
   in.core = &core_;
   in.gravity = t >= options_.gravity_start ? options_.gravity : Vec3::Zero();
+  if (!target_divergence.empty()) in.target_divergence = &target_divergence;
   std::array<std::vector<std::uint8_t>, 3> valid;
   stats_.projection = project(vel_, pressure_, in, dt, options_.pressure, &valid);
   if (options_.extrapolate_slivers) invalidate_sliver_faces(valid);
   extrapolate(valid);
+  if (options_.slip_walls) stats_.wall_faces = constrain_to_walls(vel_, solids_, valid);
   stats_.seconds_project = watch.lap();
 }
 

@@ -39,6 +39,9 @@ struct FluidOptions {
   std::vector<ForceField> forces;
   int extrapolation_layers = BlockLayout::kSize + 2;
   bool extrapolate_slivers = true;  ///< faces of cells centred in solids take their open neighbours' velocity
+  /// Faces inside the containers' walls hold the tangential part of the extrapolated velocity
+  /// (slip walls, see wall_slip.hpp); off, they hold 0 (closed) or the extrapolation (slivers).
+  bool slip_walls = true;
 };
 
 /// What the last step did, for the frame statistics and the benchmarks.
@@ -48,6 +51,7 @@ struct FluidStepStats {
   long clamped = 0;       ///< BFECC values sent back to first order
   int stored_blocks = 0, core_blocks = 0;
   int gap_cells = 0, sliver_cells = 0;  ///< see fluid_materials
+  long wall_faces = 0;                  ///< faces set by the slip constraint
 };
 
 class FluidSolver {
@@ -56,8 +60,10 @@ class FluidSolver {
   /// are not phases). `solids` gives the containers' open face fractions.
   FluidSolver(const CellGrid& grid, std::vector<double> density, SolidFractions solids, FluidOptions options);
 
-  /// Advances the velocity from t to t + dt with the materials the tracker reports now.
-  void step(const tracker::CellMaterials& materials, double t, double dt);
+  /// Advances the velocity from t to t + dt with the materials the tracker reports now;
+  /// `target_divergence` per material id (1/s, volume control), empty for none.
+  void step(const tracker::CellMaterials& materials, double t, double dt,
+            const std::vector<double>& target_divergence = {});
   /// The velocity the tracker samples over the next substep.
   const MacVelocity& velocity() const { return vel_; }
   MacVelocity& mutable_velocity() { return vel_; }

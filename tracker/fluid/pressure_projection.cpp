@@ -103,7 +103,12 @@ Unknowns number_unknowns(const Context& cx) {
 void assemble_row(const Context& cx, const Unknowns& u, int r, double scale, PoissonSystem& A, std::vector<double>& b,
                   std::vector<std::uint8_t>& dirichlet) {
   const Ijk c = cx.vel.layout.point(u.cell_of[r]);
-  b[r] = -cx.flux_divergence(c[0], c[1], c[2]) * scale;
+  double target = 0;  // the flux the cell should keep: its target divergence times dx
+  if (cx.in.target_divergence) {
+    const int m = cx.in.materials->material[cx.g.index(c[0], c[1], c[2])];
+    if (m >= 0 && m < static_cast<int>(cx.in.target_divergence->size())) target = (*cx.in.target_divergence)[m] * cx.g.dx;
+  }
+  b[r] = -(cx.flux_divergence(c[0], c[1], c[2]) - target) * scale;
   for (int a = 0; a < 3; ++a) {
     for (int side = 0; side < 2; ++side) {
       Ijk face = c, nb = c;

@@ -20,6 +20,9 @@ struct ProjectionInput {
   const SolidFractions* solids = nullptr;
   const std::vector<std::uint8_t>* core = nullptr;  ///< per block: cells solved for
   Vec3 gravity = Vec3::Zero();  ///< for the hydrostatic pressure of the far air
+  /// Per material id, the divergence (1/s) the projection leaves in that material's cells
+  /// (volume control); none: zero everywhere.
+  const std::vector<double>* target_divergence = nullptr;
 };
 
 struct ProjectionStats {

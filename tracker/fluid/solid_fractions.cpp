@@ -5,11 +5,12 @@
 #include <tbb/parallel_for.h>
 
 #include <cmath>
+#include <limits>
 
 namespace meniscus::fluid {
 
 SolidFractions::SolidFractions(const CellGrid& grid, const SolidSdf& sdf, bool open_top, int samples_per_axis)
-    : grid_(grid), open_top_(open_top) {
+    : grid_(grid), sdf_(sdf), open_top_(open_top) {
   if (!sdf) return;
   const int s = std::max(1, samples_per_axis);
   const size_t count = size_t(grid.n[0] + 1) * (grid.n[1] + 1) * (grid.n[2] + 1);
@@ -50,6 +51,24 @@ SolidFractions::SolidFractions(const CellGrid& grid, const SolidSdf& sdf, bool o
       }
     });
   }
+}
+
+double SolidFractions::distance(const Vec3& x) const {
+  return sdf_ ? sdf_(x) : std::numeric_limits<double>::infinity();
+}
+
+Vec3 SolidFractions::normal(const Vec3& x) const {
+  if (!sdf_) return Vec3::Zero();
+  const double e = 0.25 * grid_.dx;
+  Vec3 g;
+  for (int a = 0; a < 3; ++a) {
+    Vec3 lo = x, hi = x;
+    lo[a] -= e;
+    hi[a] += e;
+    g[a] = sdf_(hi) - sdf_(lo);
+  }
+  const double n = g.norm();
+  return n > 0 ? Vec3(g / n) : Vec3::Zero();
 }
 
 }  // namespace meniscus::fluid

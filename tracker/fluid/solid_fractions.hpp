@@ -44,11 +44,16 @@ class SolidFractions {
     return center_solid_[(size_t(k) * grid_.n[1] + j) * grid_.n[0] + i];
   }
   bool has_solids() const { return !fraction_[0].empty(); }
+  /// Signed distance to the solids at x (negative inside; +infinity without solids).
+  double distance(const Vec3& x) const;
+  /// Unit outward normal of the solids at x (the SDF's gradient; zero where it has none).
+  Vec3 normal(const Vec3& x) const;
   size_t memory_bytes() const { return 3 * fraction_[0].size() * sizeof(float) + center_solid_.size(); }
 
  private:
   size_t index(int i, int j, int k) const { return (size_t(k) * (grid_.n[1] + 1) + j) * (grid_.n[0] + 1) + i; }
   CellGrid grid_;
+  SolidSdf sdf_;
   bool open_top_ = false;
   std::array<std::vector<float>, 3> fraction_;  // per face lattice point, (n + 1)^3
   std::vector<std::uint8_t> center_solid_;      // per cell

@@ -1,0 +1,37 @@
+// The slip constraint of Batty et al. 2007 (their "constrain velocity" step), on the faces
+// inside the solids after extrapolation; every face reads the extrapolated field, so the
+// result does not depend on the order the faces are visited in.
+#include "tracker/fluid/wall_slip.hpp"
+
+#include <tbb/parallel_for.h>
+
+#include <atomic>
+
+namespace meniscus::fluid {
+
+long constrain_to_walls(MacVelocity& vel, const SolidFractions& solids,
+                        const std::array<std::vector<std::uint8_t>, 3>& projected) {
+  if (!solids.has_solids()) return 0;
+  const BlockLayout& L = vel.layout;
+  std::array<std::vector<double>, 3> out = vel.u;
+  std::atomic<long> set{0};
+  for (int a = 0; a < 3; ++a) {
+    tbb::parallel_for(0, L.stored_count(), [&](int s) {
+      long mine = 0;
+      for (long o = long(s) * BlockLayout::kCells; o < long(s + 1) * BlockLayout::kCells; ++o) {
+        if (projected[a][o]) continue;
+        const Vec3 x = vel.face_position(a, L.point(o));
+        if (!(solids.distance(x) < 0)) continue;
+        const Vec3 n = solids.normal(x);
+        const Vec3 v = vel.sample(x);
+        out[a][o] = (v - v.dot(n) * n)[a];
+        ++mine;
+      }
+      set += mine;
+    });
+  }
+  vel.u = std::move(out);
+  return set;
+}
+
+}  // namespace meniscus::fluid

@@ -1,0 +1,23 @@
+// Slip walls for the velocity the tracker and the self-advection sample: the faces inside a
+// container's wall hold the extrapolated fluid velocity less its component along the wall's
+// normal. Zero there (or the unchanged extrapolation) would make the trilinear field near a
+// curved wall a one-cell shear layer with a divergence of order |u| / dx, which the liquid
+// touching the wall takes as a gain or loss of volume.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include "tracker/fluid/mac_velocity.hpp"
+#include "tracker/fluid/solid_fractions.hpp"
+
+namespace meniscus::fluid {
+
+/// Replaces every face that the projection did not set (`projected` is 0) and whose position
+/// lies inside a solid with the a-component of v - (v . n) n, v the sampled velocity there
+/// and n the wall's normal. Returns the number of faces set.
+long constrain_to_walls(MacVelocity& vel, const SolidFractions& solids,
+                        const std::array<std::vector<std::uint8_t>, 3>& projected);
+
+}  // namespace meniscus::fluid
