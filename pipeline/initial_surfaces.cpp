@@ -5,8 +5,7 @@
 
 #include "pipeline/body_shapes.hpp"
 #include "pipeline/input_error.hpp"
-#include "pipeline/mesh_io.hpp"
-#include "tracker/mesh_validate.hpp"
+#include "pipeline/mesh_body.hpp"
 #include "tracker/primitive_meshes.hpp"
 #include "tracker/rls_contour.hpp"
 #include "tracker/winding_number.hpp"
@@ -40,39 +39,6 @@ Relation relate(const Body& n, const Body& e) {
   if (e_in == ne && n_in == 0) return Relation::contains;
   if (n_in == 0 && e_in == 0) return Relation::disjoint;
   return Relation::partial;
-}
-
-// A mesh-file body: loaded, placed, turned outward, checked closed and inside the domain.
-std::optional<SurfaceMesh> load_body_mesh(const BodyDesc& d, const MaterialDesc& mat, const Aabb& domain,
-                                          Diagnostics& diag) {
-  SurfaceMesh mesh;
-  try {
-    mesh = load_mesh_file(d.file, mat.id);
-  } catch (const InputError& e) {
-    diag.error(d.pointer + "/file", e.messages().front());
-    return std::nullopt;
-  }
-  for (Vec3& p : mesh.mutable_positions()) p = d.scale * p + d.translate;
-  const Aabb bounds = mesh.bounds();
-  const double tol = 1e-9 * d.scale;
-  if ((bounds.min.array() < domain.min.array() - tol).any() || (bounds.max.array() > domain.max.array() + tol).any()) {
-    diag.error(d.pointer, "the transformed mesh extends outside the domain; adjust scale or translate");
-    return std::nullopt;
-  }
-  const auto report = tracker::validate(mesh);
-  const auto* r = report.find(mat.id);
-  if (r && r->volume < 0) {  // inward-facing file: turn it outward
-    SurfaceMesh flipped;
-    flipped.append(mesh, true);
-    mesh = std::move(flipped);
-  }
-  // Orientation is fixed above, so only the topology decides.
-  const std::string defect = report.first_defect();
-  if (!defect.empty() && !defect.ends_with("is not positive")) {
-    diag.error(d.pointer + "/file", d.file.string() + ": expected a closed manifold mesh, found " + defect);
-    return std::nullopt;
-  }
-  return mesh;
 }
 
 // The silhouette of two spheres joined by a neck (a double bulb's cavity grown by `grow`, or a
