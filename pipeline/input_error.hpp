@@ -28,19 +28,30 @@ class InputError : public std::runtime_error {
 class Diagnostics {
  public:
   explicit Diagnostics(std::string source) : source_(std::move(source)) {}
+  /// Past kMaxErrors lines, errors are only counted: a file with a thousand bad entries gets
+  /// the first few and one line saying how many more (the last line of the InputError).
   void error(const std::string& where, const std::string& what) {
-    errors_.push_back(source_ + ": " + where + ": " + what);
+    if (errors_.size() < kMaxErrors) {
+      errors_.push_back(source_ + ": " + where + ": " + what);
+    } else {
+      ++more_;
+    }
   }
   bool empty() const { return errors_.empty(); }
   /// Throws InputError with everything collected so far, if anything was.
   void throw_if_any() const {
-    if (!errors_.empty()) throw InputError(errors_);
+    if (errors_.empty()) return;
+    std::vector<std::string> lines = errors_;
+    if (more_) lines.push_back(source_ + ": " + std::to_string(more_) + " more errors not shown");
+    throw InputError(lines);
   }
   const std::string& source() const { return source_; }
 
  private:
+  static constexpr size_t kMaxErrors = 12;
   std::string source_;
   std::vector<std::string> errors_;
+  size_t more_ = 0;
 };
 
 }  // namespace meniscus::pipeline

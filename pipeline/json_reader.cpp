@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <sstream>
 
 namespace meniscus::pipeline {
@@ -46,14 +47,56 @@ std::string describe(const Range& r) {
   return "a finite number";
 }
 
+// Control characters as \u00XX, so that a key or value echoed in an error stays on its line.
+std::string printable(const std::string& text) {
+  std::string out;
+  for (char c : text) {
+    const auto u = static_cast<unsigned char>(c);
+    if (u >= 0x20 && u != 0x7F) {
+      out += c;
+      continue;
+    }
+    char code[8];
+    std::snprintf(code, sizeof code, "\\u%04X", u);
+    out += code;
+  }
+  return out;
+}
+
 std::string escape_token(const std::string& key) {
   std::string out;
-  for (char c : key) {
+  for (char c : printable(key)) {
     if (c == '~') out += "~0";
     else if (c == '/') out += "~1";
     else out += c;
   }
   return out;
+}
+
+// nlohmann's message without its "syntax error while parsing value - " preamble, its quoted
+// runs ('last read: ...', an overflowing number's digits) cut like echoed values and the rest
+// capped, so that a JSON error stays one line under 200 characters with its file:line:column.
+std::string shorten_json_error(std::string what) {
+  constexpr size_t kMaxQuoted = 24, kMaxDetail = 110;
+  if (what.starts_with("syntax error")) {
+    const size_t dash = what.find(" - ");
+    if (dash != std::string::npos) what.erase(0, dash + 3);
+  }
+  std::string out;
+  for (size_t i = 0; i < what.size();) {
+    const size_t open = what.find('\'', i);
+    const size_t close = open == std::string::npos ? open : what.find('\'', open + 1);
+    if (close == std::string::npos) {
+      out.append(what, i, std::string::npos);
+      break;
+    }
+    out.append(what, i, open + 1 - i);
+    const std::string quoted = what.substr(open + 1, close - open - 1);
+    out += quoted.size() <= kMaxQuoted ? quoted : quoted.substr(0, kMaxQuoted) + "...";
+    out += '\'';
+    i = close + 1;
+  }
+  return out.size() <= kMaxDetail ? out : out.substr(0, kMaxDetail) + "...";
 }
 
 
@@ -75,11 +118,12 @@ std::string quoted_list(const std::vector<std::string>& v) {
 
 std::string echo_value(const std::string& value) {
   constexpr size_t kMax = 24;
+  const std::string shown = printable(value);
   std::string out = "\"";
-  if (value.size() <= kMax) return out.append(value).append("\"");
+  if (shown.size() <= kMax) return out.append(shown).append("\"");
   size_t cut = kMax;
-  while (cut > 0 && (static_cast<unsigned char>(value[cut]) & 0xC0) == 0x80) --cut;  // not inside a UTF-8 character
-  return out.append(value, 0, cut).append("...\" (").append(std::to_string(value.size())).append(" characters)");
+  while (cut > 0 && (static_cast<unsigned char>(shown[cut]) & 0xC0) == 0x80) --cut;  // not inside a UTF-8 character
+  return out.append(shown, 0, cut).append("...\" (").append(std::to_string(value.size())).append(" characters)");
 }
 
 std::string suggest(const std::string& word, const std::vector<std::string>& candidates) {
@@ -301,7 +345,7 @@ Json parse_json_text(const std::string& text, const std::string& source) {
   } catch (const Json::out_of_range& e) {
     // nlohmann reports numbers beyond double range without a position.
     std::string what = e.what();
-    throw InputError(source + ": invalid JSON: " + what.substr(what.find(']') + 2));
+    throw InputError(source + ": invalid JSON: " + shorten_json_error(what.substr(what.find(']') + 2)));
   } catch (const Json::parse_error& e) {
     // Translate the byte offset into line:column for a human.
     size_t line = 1, col = 1;
@@ -313,7 +357,7 @@ Json parse_json_text(const std::string& text, const std::string& source) {
     const auto pos = what.find("syntax error");
     if (pos != std::string::npos) what = what.substr(pos);
     throw InputError(source + ":" + std::to_string(line) + ":" + std::to_string(col) +
-                     ": invalid JSON: " + what);
+                     ": invalid JSON: " + shorten_json_error(what));
   }
 }
 

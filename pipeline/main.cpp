@@ -6,7 +6,7 @@
 #include <cstdio>
 #include <iostream>
 #include <memory>
-#include <regex>
+#include <charconv>
 
 #include "pipeline/initial_surfaces.hpp"
 #include "pipeline/input_error.hpp"
@@ -41,14 +41,24 @@ void print_summary(const SceneDesc& s, const InitialSurfaces& init) {
   for (const auto& w : init.warnings) std::printf("  warning: %s\n", w.c_str());
 }
 
+// "A-B" or "A". By hand rather than std::regex (whose matcher recurses once per character) and
+// std::stoi (which throws past INT_MAX), so that any argument gets the usual one-line error.
 bool parse_frame_range(const std::string& text, RunOptions& opt) {
-  std::smatch m;
-  if (std::regex_match(text, m, std::regex(R"((\d+)(?:-(\d+))?)"))) {
-    opt.first_frame = std::stoi(m[1]);
-    opt.last_frame = m[2].matched ? std::stoi(m[2]) : opt.first_frame;
-    return true;
+  const char* end = text.data() + text.size();
+  int first = 0, last = 0;
+  auto [p, ec] = std::from_chars(text.data(), end, first);
+  if (ec != std::errc() || p == text.data() || first < 0) return false;
+  last = first;
+  if (p != end && *p == '-') {
+    const char* start = p + 1;
+    const auto second = std::from_chars(start, end, last);
+    if (second.ec != std::errc() || second.ptr == start || last < 0) return false;
+    p = second.ptr;
   }
-  return false;
+  if (p != end) return false;
+  opt.first_frame = first;
+  opt.last_frame = last;
+  return true;
 }
 
 }  // namespace
@@ -92,7 +102,8 @@ int main(int argc, char** argv) {
     }
     if (run_opt.quiet && run_opt.verbose) throw InputError("-q and -v: expected at most one of them");
     if (!frames.empty() && !parse_frame_range(frames, run_opt)) {
-      throw InputError("--frames " + frames + ": expected A-B or A, with frame numbers from 0");
+      const std::string shown = frames.size() <= 24 ? frames : frames.substr(0, 24) + "...";
+      throw InputError("--frames " + shown + ": expected A-B or A, with frame numbers from 0");
     }
     std::unique_ptr<tbb::global_control> limit;
     if (threads > 0) {

@@ -2,9 +2,10 @@
 // structs it carries; scenes/SCHEMA.md documents each with its type, default and range.
 #include "pipeline/scene_parse.hpp"
 
+#include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <fstream>
-#include <regex>
 #include <sstream>
 
 #include "pipeline/json_reader.hpp"
@@ -17,6 +18,14 @@ constexpr int kMinResolution = 8;
 constexpr int kMaxResolution = 8192;
 
 Range unit_interval() { return {0.0, 1.0, false}; }
+
+// Letters, digits, '_', '-' and '.', not "." or "..": a name that can name a file or folder of
+// the output. A loop, not std::regex, whose matcher recurses once per character (a long name
+// overflowed the stack: tests/regressions/long_scene_name.bad.json).
+bool is_file_name(const std::string& name) {
+  const auto allowed = [](char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.'; };
+  return !name.empty() && name != "." && name != ".." && std::all_of(name.begin(), name.end(), allowed);
+}
 
 std::string gib(std::uint64_t bytes) {
   std::ostringstream s;
@@ -44,6 +53,9 @@ void parse_materials(ObjectReader& top, SceneDesc& scene, Diagnostics& diag) {
     if (!r.valid()) continue;
     MaterialDesc m;
     m.name = r.required_string("name").value_or("");
+    if (!m.name.empty() && !is_file_name(m.name)) {
+      r.error("name", echo_value(m.name) + ": expected letters, digits, '_', '-' or '.', since it names mesh files");
+    }
     const std::string kind = r.choice("kind", {"liquid", "air", "solid"}, "liquid");
     m.kind = kind == "air" ? MaterialKind::air : kind == "solid" ? MaterialKind::solid : MaterialKind::liquid;
     m.density = r.number("density", default_density(m.kind), positive());
@@ -106,7 +118,7 @@ const MaterialDesc* parse_body_material(ObjectReader& r, const SceneDesc& scene,
     if (!body_material) {
       const std::string guess = suggest(*name, material_names(scene));
       r.error("material", "unknown material " + echo_value(*name) +
-                              (guess.empty() ? "" : "; did you mean \"" + guess + "\"?"));
+                              (guess.empty() ? "" : "; did you mean " + echo_value(guess) + "?"));
     } else {
       b.material = static_cast<int>(body_material - scene.materials.data());
     }
@@ -514,7 +526,7 @@ SceneDesc parse_scene(const std::string& text, const std::string& source,
 
   top.integer("version", 1, 1, 1);
   if (auto name = top.required_string("name")) {
-    if (!std::regex_match(*name, std::regex("[A-Za-z0-9_.-]+")) || *name == "." || *name == "..") {
+    if (!is_file_name(*name)) {
       top.error("name", "expected letters, digits, '_', '-' or '.', since it names the output folder");
     } else {
       scene.name = *name;

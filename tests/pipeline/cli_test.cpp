@@ -111,6 +111,19 @@ TEST(Cli, FramesRangeAndBadArguments) {
   EXPECT_NE(unwritable.output.find("cannot create output folder"), std::string::npos) << unwritable.output;
 }
 
+TEST(Cli, FramesOfAnyLengthGetOneShortError) {
+  testing::TempDir dir;
+  const auto scene = dir.write("s.json", testing::small_scene().dump());
+  const std::string out = " -o " + (dir.path() / "o").string();
+  // Past INT_MAX std::stoi threw (exit 1); 100000 digits overflowed std::regex's stack.
+  const Result big = run("run " + scene.string() + " --frames 99999999999999999999" + out);
+  EXPECT_EQ(big.code, 2) << big.output;
+  EXPECT_NE(big.output.find("--frames 99999999999999999999: expected A-B or A"), std::string::npos) << big.output;
+  const Result huge = run("run " + scene.string() + " --frames " + std::string(100000, '1') + out);
+  EXPECT_EQ(huge.code, 2);
+  EXPECT_LT(huge.output.size(), 200u) << huge.output.substr(0, 300);
+}
+
 TEST(Cli, RlsBodiesAppearInTheMeshOutput) {
   testing::TempDir dir;
   auto j = testing::small_scene();
