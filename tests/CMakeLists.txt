@@ -35,3 +35,8 @@ meniscus_tests(pipeline_tests
           pipeline/simulation_test.cpp
   LIBS meniscus_pipeline)
 add_dependencies(pipeline_tests meniscus)
+# The regression corpus (tests/regressions/README.md): one test per case, found when built.
+meniscus_tests(regression_tests
+  SOURCES regressions/replay_test.cpp
+  LIBS meniscus_pipeline)
+add_dependencies(regression_tests meniscus)
