@@ -27,10 +27,13 @@ void write_atomic(const fs::path& path, const void* data, size_t size) {
   std::FILE* f = std::fopen(tmp.c_str(), "wb");
   if (!f) throw std::runtime_error(path.string() + ": cannot write: " + std::strerror(errno));
   const bool ok = std::fwrite(data, 1, size, f) == size;
-  const int err = errno;
+  const int write_errno = errno;
+  // A full disk may show only at fclose, when the buffer is flushed; either way the temp file
+  // goes and the line says what: "<path>: cannot write: No space left on device".
   if (std::fclose(f) != 0 || !ok) {
+    const int e = ok ? errno : write_errno;
     std::remove(tmp.c_str());
-    throw std::runtime_error(path.string() + ": write failed: " + std::strerror(ok ? errno : err));
+    throw std::runtime_error(path.string() + ": cannot write: " + std::strerror(e));
   }
   if (std::rename(tmp.c_str(), path.c_str()) != 0) {
     const int e = errno;
