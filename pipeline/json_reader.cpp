@@ -103,7 +103,7 @@ std::string shorten_json_error(std::string what) {
 // The choices as "a", "b", ...; a long list ends in "..." with its size, so that an error line
 // stays under 200 characters.
 std::string quoted_list(const std::vector<std::string>& v) {
-  constexpr size_t kMax = 90;
+  constexpr size_t kMax = 60;
   std::string s;
   for (size_t i = 0; i < v.size(); ++i) {
     std::string item = i ? ", \"" : "\"";

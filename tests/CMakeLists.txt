@@ -1,8 +1,10 @@
 include(GoogleTest)
 
 # One test executable per module; each test is discovered and run by ctest on its own.
+# PRE_TEST lists the tests when ctest runs rather than when the executable is built: for a
+# test per data file, so that a new file is a new test without a rebuild.
 function(meniscus_tests name)
-  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
+  cmake_parse_arguments(ARG "PRE_TEST" "" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE
@@ -12,7 +14,11 @@ function(meniscus_tests name)
   if(MENISCUS_SANITIZE)
     set(env "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp:print_suppressions=0")
   endif()
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 ENVIRONMENT "${env}")
+  set(mode POST_BUILD)
+  if(ARG_PRE_TEST)
+    set(mode PRE_TEST)
+  endif()
+  gtest_discover_tests(${name} DISCOVERY_MODE ${mode} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 ENVIRONMENT "${env}")
 endfunction()
 
 meniscus_tests(tracker_tests
@@ -35,8 +41,8 @@ meniscus_tests(pipeline_tests
           pipeline/simulation_test.cpp pipeline/output_safety_test.cpp
   LIBS meniscus_pipeline)
 add_dependencies(pipeline_tests meniscus)
-# The regression corpus (tests/regressions/README.md): one test per case, found when built.
-meniscus_tests(regression_tests
+# The regression corpus (tests/regressions/README.md): one test per case.
+meniscus_tests(regression_tests PRE_TEST
   SOURCES regressions/replay_test.cpp
   LIBS meniscus_pipeline)
 add_dependencies(regression_tests meniscus)
