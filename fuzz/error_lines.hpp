@@ -1,5 +1,5 @@
 // The rule both fuzz targets enforce on a rejected input (issue 18): a few error lines, each a
-// single line under 200 characters. A broken rule aborts, so libFuzzer keeps it as a finding.
+// single line under 200 characters as the CLI prints it. A broken rule aborts, so libFuzzer keeps it as a finding.
 #pragma once
 
 #include <cstdio>
@@ -10,7 +10,8 @@
 namespace meniscus::fuzz {
 
 constexpr size_t kMaxLines = 20;
-constexpr size_t kMaxLineLength = 199;
+// The CLI prints each message after "error: ", and the whole line must stay under 200.
+constexpr size_t kMaxLineLength = 199 - 7;
 
 inline void check_error_lines(const std::vector<std::string>& lines) {
   const auto fail = [](const char* what, const std::string& line) {

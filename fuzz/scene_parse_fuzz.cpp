@@ -18,7 +18,7 @@ extern "C" int LLVMFuzzerInitialize(int*, char***) {
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string text(reinterpret_cast<const char*>(data), size);
   try {
-    meniscus::pipeline::parse_scene(text, "scene.json", "fuzz-scene-dir");
+    meniscus::pipeline::parse_scene(text, "scenes/fuzz_input.json", "scenes");  // a typical name
   } catch (const meniscus::pipeline::InputError& e) {
     meniscus::fuzz::check_error_lines(e.messages());
   }
