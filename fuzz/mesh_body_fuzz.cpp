@@ -53,6 +53,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   pipeline::BodyDesc body;
   body.pointer = "/bodies/0";
   body.file = g_dir / ("body" + extension_of(bytes));
+  // One file at a time: an OBJ's mtllib must not find the previous input (runs would depend on
+  // each other and findings would not replay).
+  for (const char* ext : {".obj", ".ply", ".stl"}) fs::remove(g_dir / ("body" + std::string(ext)));
   if (std::FILE* f = std::fopen(body.file.c_str(), "wb")) {
     std::fwrite(bytes.data(), 1, bytes.size(), f);
     std::fclose(f);
