@@ -19,3 +19,6 @@ target_link_libraries(mesh_scenarios PRIVATE meniscus_fluid meniscus_render)
 
 add_executable(remesh_locality remesh_locality.cpp)
 target_link_libraries(remesh_locality PRIVATE meniscus_tracker)
+
+add_executable(stress stress.cpp)
+target_link_libraries(stress PRIVATE meniscus_fluid)

@@ -3,6 +3,7 @@ add_library(meniscus_tracker STATIC
   volume_ledger.cpp
   mesh_connectivity.cpp
   mesh_validate.cpp
+  mesh_overlap.cpp
   primitive_meshes.cpp
   winding_number.cpp
   rls_value.cpp

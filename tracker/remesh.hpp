@@ -27,10 +27,11 @@ struct RemeshOptions {
   /// 0: no limit. Otherwise a region that would grow beyond this many cells is left as it is
   /// (the caller's guess that it is small was wrong).
   int max_cells = 0;
-  /// A region whose remeshing would take more than this fraction of a material's volume in `volumes` (and by more than eight 2h cells) is refused: S is left
-  /// as it is there. Such regions are sheets thinner than a 2h cell pressed together, which
-  /// contouring on the 2h cells would erase. 0: no limit.
-  double max_volume_change = 0.1;
+  /// A region whose remeshing would take more than this fraction of a material's volume in
+  /// `volumes` (and more than eight 2h cells) is refused: S is left as it is there. Such regions are sheets thinner than a 2h cell pressed together, which
+  /// contouring on the 2h cells would erase. 0: no limit (the default: a refused region keeps
+  /// its intersections, and later passes meet them grown; scenes/nine_liquids.json uses 0.1).
+  double max_volume_change = 0.0;
   /// Each material's volume of S before the pass (null: no volume limit).
   const std::map<MaterialId, double>* volumes = nullptr;
 };
