@@ -62,8 +62,10 @@ RunSpec make_run(std::uint64_t seed, double h) {
     Body b;
     const double pick = u(rng);
     b.shape = pick < 0.5 ? "sphere" : pick < 0.8 ? "box" : "dumbbell";
-    const double r = 0.05 + 0.06 * u(rng);
-    b.half = b.shape == "box" ? Vec3(r * (0.6 + 0.4 * u(rng)), r * (0.6 + 0.4 * u(rng)), r * (0.6 + 0.4 * u(rng)))
+    // Every body at least four cells across (2.5 h radius, boxes 2 h half-extents): thinner
+    // ones are below what the 2h topology cells resolve, which the RLS conversion is for.
+    const double r = h * (2.5 + 2.0 * u(rng));
+    b.half = b.shape == "box" ? Vec3(r * (0.8 + 0.2 * u(rng)), r * (0.8 + 0.2 * u(rng)), r * (0.8 + 0.2 * u(rng)))
                               : Vec3(r, r, r);
     const double reach = b.shape == "dumbbell" ? 1.6 * r : b.half.norm();
     b.center = Vec3(0.2 + 0.6 * u(rng), 0.2 + 0.6 * u(rng), 0.2 + 0.6 * u(rng));
@@ -202,7 +204,9 @@ int main(int argc, char** argv) {
   int completed = 0, failed_runs = 0;
   int open = 0, nonmanifold = 0, inside_out = 0, overlaps = 0, nans = 0, reverted = 0;
   int worst_overlap_nodes = 0;
-  double worst_gain = 0, worst_loss = 0;
+  // Per flow: curl noise and Enright are divergence-free; the zones meet along a plane where
+  // the flow converges, so bodies across it lose volume by construction.
+  double worst_gain[3] = {0, 0, 0}, worst_loss[3] = {0, 0, 0};
   bool written = false;
   for (int run = 0; run < runs; ++run) {
     const RunSpec spec = make_run(seed * 1000003ull + run, h);
@@ -242,8 +246,12 @@ int main(int argc, char** argv) {
     for (const auto& [m, v] : v0) {
       const auto it = v1.find(m);
       const double change = ((it == v1.end() ? 0.0 : it->second) - v) / v;
-      worst_gain = std::max(worst_gain, change);
-      worst_loss = std::min(worst_loss, change);
+      if (change < -0.05 && spec.flow != 2) {
+        std::printf("run %d (seed %llu, flow %d): liquid_%d changed by %+.1f%%\n", run,
+                    static_cast<unsigned long long>(spec.seed), spec.flow, m - kFirstLiquid + 1, 100 * change);
+      }
+      worst_gain[spec.flow] = std::max(worst_gain[spec.flow], change);
+      worst_loss[spec.flow] = std::min(worst_loss[spec.flow], change);
     }
     ++completed;
     if (failed) {
@@ -262,7 +270,10 @@ int main(int argc, char** argv) {
   std::printf("runs completed %d/%d, passes %ld, failed runs %d\n", completed, runs, total_passes, failed_runs);
   std::printf("defects: open %d, non-manifold %d, inside-out %d, overlap deeper than h/10 %d, NaN %d "
               "(reverted remeshes %d)\n", open, nonmanifold, inside_out, overlaps, nans, reverted);
-  std::printf("worst deep-overlap nodes %d; per-material volume change from %+.3f%% to %+.3f%%\n", worst_overlap_nodes,
-              100 * worst_loss, 100 * worst_gain);
+  std::printf("worst deep-overlap nodes %d\n", worst_overlap_nodes);
+  const char* names[3] = {"curl noise", "Enright", "zones (converging by construction)"};
+  for (int f = 0; f < 3; ++f) {
+    std::printf("per-material volume change, %s: %+.3f%% to %+.3f%%\n", names[f], 100 * worst_loss[f], 100 * worst_gain[f]);
+  }
   return failed_runs ? 1 : 0;
 }

@@ -32,13 +32,20 @@ MeshQualityStats improve_mesh_quality(SurfaceMesh& mesh, const MeshQualityOption
 int remove_debris(SurfaceMesh& mesh, double size) {
   const std::vector<int> component = vertex_components(mesh);
   std::vector<Aabb> box(mesh.vertex_count());
+  std::vector<double> volume(mesh.vertex_count(), 0.0);  // Eq. 1 per component, about its root
+  const auto& p = mesh.positions();
   for (const Triangle& t : mesh.triangles()) {
-    for (int v : t.v) box[component[v]].extend(mesh.positions()[v]);
+    const int c = component[t.v[0]];
+    for (int v : t.v) box[c].extend(p[v]);
+    const Vec3& o = p[c];
+    volume[c] += (p[t.v[0]] - o).cross(p[t.v[1]] - o).dot(p[t.v[2]] - o) / 6.0;
   }
   std::vector<char> debris(mesh.vertex_count(), 0);
   int removed = 0;
   for (int c = 0; c < mesh.vertex_count(); ++c) {
-    if (box[c].empty() || !(box[c].size().array() < size).all()) continue;
+    if (box[c].empty()) continue;
+    const bool small = (box[c].size().array() < size).all();
+    if (!small && !(std::abs(volume[c]) < size * size * size)) continue;
     debris[c] = 1;
     ++removed;
   }
