@@ -27,6 +27,8 @@ using namespace meniscus::tracker;
 
 namespace {
 
+constexpr double kLostFraction = 0.2;
+
 struct Body {
   std::string shape;  // "sphere", "box" or "dumbbell" (two overlapping spheres of one material)
   Vec3 center, half;  // box: half extents; sphere and dumbbell: half.x() is the radius
@@ -202,7 +204,7 @@ int main(int argc, char** argv) {
   const double h = 1.0 / res, dt = 0.6 * h;  // at most about h/2 of travel per substep at 0.3..0.8 speeds
   long total_passes = 0;
   int completed = 0, failed_runs = 0;
-  int open = 0, nonmanifold = 0, inside_out = 0, overlaps = 0, nans = 0, reverted = 0;
+  int open = 0, nonmanifold = 0, inside_out = 0, overlaps = 0, nans = 0, reverted = 0, losses = 0;
   int worst_overlap_nodes = 0;
   // Per flow: curl noise and Enright are divergence-free; the zones meet along a plane where
   // the flow converges, so bodies across it lose volume by construction.
@@ -240,7 +242,23 @@ int main(int argc, char** argv) {
       worst_overlap_nodes = std::max(worst_overlap_nodes, ov.deep);
       overlaps += ov.deep > 0;
       failed |= nan || ov.deep > 0 || r.mixed_triangles > 0;
-      if (failed) first = r.ok() ? (nan ? "a vertex is not finite" : "overlap deeper than h/10") : r.first_defect();
+      // In the divergence-free flows a valid mesh that has lost liquid is a failure too.
+      std::string lost;
+      if (spec.flow != 2) {
+        const auto now = material_volumes(tracker.mesh());
+        for (const auto& [m, v] : v0) {
+          const auto it = now.find(m);
+          if ((it == now.end() ? 0.0 : it->second) < (1 - kLostFraction) * v) lost = "liquid_" + std::to_string(m - kFirstLiquid + 1);
+        }
+      }
+      losses += !lost.empty();
+      failed |= !lost.empty();
+      if (failed) {
+        first = !r.ok() ? r.first_defect()
+                : nan   ? "a vertex is not finite"
+                : ov.deep > 0 ? "overlap deeper than h/10"
+                              : lost + " lost more than 20% of its volume";
+      }
     }
     const auto v1 = material_volumes(tracker.mesh());
     for (const auto& [m, v] : v0) {
@@ -268,8 +286,9 @@ int main(int argc, char** argv) {
     std::fflush(stdout);
   }
   std::printf("runs completed %d/%d, passes %ld, failed runs %d\n", completed, runs, total_passes, failed_runs);
-  std::printf("defects: open %d, non-manifold %d, inside-out %d, overlap deeper than h/10 %d, NaN %d "
-              "(reverted remeshes %d)\n", open, nonmanifold, inside_out, overlaps, nans, reverted);
+  std::printf("defects: open %d, non-manifold %d, inside-out %d, overlap deeper than h/10 %d, NaN %d, "
+              "liquid lost (over 20%%, curl noise and Enright) %d (reverted remeshes %d)\n", open, nonmanifold, inside_out,
+              overlaps, nans, losses, reverted);
   std::printf("worst deep-overlap nodes %d\n", worst_overlap_nodes);
   const char* names[3] = {"curl noise", "Enright", "zones (converging by construction)"};
   for (int f = 0; f < 3; ++f) {
