@@ -238,7 +238,7 @@ int main(int argc, char** argv) {
       bool nan = false;
       for (const Vec3& p : tracker.mesh().positions()) nan |= !p.allFinite();
       nans += nan;
-      const MeshOverlap ov = measure_overlap(tracker.mesh(), h, h / 10);
+      const MeshOverlap ov = measure_overlap(tracker.mesh(), unit_box(), h, h / 10);
       worst_overlap_nodes = std::max(worst_overlap_nodes, ov.deep);
       overlaps += ov.deep > 0;
       failed |= nan || ov.deep > 0 || r.mixed_triangles > 0;

@@ -11,13 +11,10 @@
 
 namespace meniscus::tracker {
 
-MeshOverlap measure_overlap(const SurfaceMesh& mesh, double h, double depth) {
+MeshOverlap measure_overlap(const SurfaceMesh& mesh, const Aabb& domain, double h, double depth) {
   MeshOverlap o;
   if (mesh.triangle_count() == 0) return o;
-  Aabb box = mesh.bounds();
-  box.min -= Vec3::Constant(4 * h);
-  box.max += Vec3::Constant(4 * h);
-  Srg g(box, h / 2);
+  Srg g(domain, h / 2);
   std::vector<std::uint8_t> levels = mesh_band_levels(mesh, g, 2.0, {});
   for (auto& l : levels) l = l ? Srg::kFinest : 0;  // sample at h/2 near S only
   g.refine(levels);

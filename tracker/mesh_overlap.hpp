@@ -14,6 +14,7 @@ struct MeshOverlap {
   double volume = 0;  ///< nodes times (h/2)^3
 };
 
-MeshOverlap measure_overlap(const SurfaceMesh& mesh, double h, double depth);
+/// The grid covers `domain` (S must lie inside it).
+MeshOverlap measure_overlap(const SurfaceMesh& mesh, const Aabb& domain, double h, double depth);
 
 }  // namespace meniscus::tracker

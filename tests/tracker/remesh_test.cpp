@@ -9,6 +9,7 @@
 
 #include "tracker/advect_mesh.hpp"
 #include "tracker/clip_mesh.hpp"
+#include "tracker/mesh_overlap.hpp"
 #include "tracker/mesh_validate.hpp"
 #include "tracker/primitive_meshes.hpp"
 #include "tracker/stitch.hpp"
@@ -36,30 +37,8 @@ void expect_valid(const SurfaceMesh& s, const std::string& when) {
   ASSERT_TRUE(r.ok()) << when << ": " << r.first_defect();
 }
 
-// Nodes of a grid of spacing h/2 over the unit cube that lie inside two or more materials, and
-// how many of them are deeper than `depth` inside (farther than that from every surface).
-struct Overlap {
-  int nodes = 0, deep = 0;
-  double volume = 0;
-};
-Overlap overlap(const SurfaceMesh& s, double h, double depth) {
-  Srg g(testing_unit_box(), h / 2);
-  std::vector<std::uint8_t> levels = mesh_band_levels(s, g, 2.0, {});
-  for (auto& l : levels) l = l ? Srg::kFinest : 0;  // sample at h/2 near S only
-  g.refine(levels);
-  const Voxelization vox = voxelize(s, g);
-  MaterialMesh all;
-  for (const Triangle& t : s.triangles()) all.triangles.push_back(t.v);
-  const TriangleGrid bins(s.positions(), all.triangles, h);
-  Overlap o;
-  for (int i = 0; i < g.node_count(Srg::kFinest); ++i) {
-    if (vox.states[Srg::kFinest][i].kind != NodeState::Kind::intra_intersecting) continue;
-    ++o.nodes;
-    if (bins.distance(g.node_position(Srg::kFinest, i), depth) >= depth) ++o.deep;
-  }
-  o.volume = o.nodes * std::pow(h / 2, 3);
-  return o;
-}
+// Overlap on a grid of spacing h/2 over the unit cube (tracker/mesh_overlap).
+MeshOverlap overlap(const SurfaceMesh& s, double h, double depth) { return measure_overlap(s, testing_unit_box(), h, depth); }
 
 int invalid_nodes(const SurfaceMesh& s, double h) {
   Srg g(testing_unit_box(), h);
@@ -174,7 +153,7 @@ TEST(Remesh, OverlappingSpheresOfTwoMaterialsShareAContactInterface) {
   const double r = 0.2;
   SurfaceMesh s = make_icosphere({0.5 - r + 0.02, 0.5, 0.5}, r, kH, kFirstLiquid);
   s.append(make_icosphere({0.5 + r - 0.02, 0.5, 0.5}, r, kH, kFirstLiquid + 1));
-  const Overlap before = overlap(s, kH, kH / 10);
+  const MeshOverlap before = overlap(s, kH, kH / 10);
   ASSERT_GT(before.deep, 0);
   TopologyMemory memory;
   const TopologyStats st = resolve_topology(s, kH, {}, {}, memory);
@@ -186,7 +165,7 @@ TEST(Remesh, OverlappingSpheresOfTwoMaterialsShareAContactInterface) {
     EXPECT_EQ(m.component_volumes.size(), 1u);
     EXPECT_NEAR(m.volume, sphere_volume(r), 0.03 * sphere_volume(r));
   }
-  const Overlap after = overlap(s, kH, kH / 10);
+  const MeshOverlap after = overlap(s, kH, kH / 10);
   EXPECT_LT(after.volume, 1e-3 * sphere_volume(r)) << after.nodes << " nodes inside both";
   EXPECT_EQ(after.deep, 0);
   EXPECT_GT(coincident_vertices(s, kFirstLiquid, kFirstLiquid + 1), 20) << "no shared contact interface";

@@ -8,6 +8,7 @@
 #include <random>
 
 #include "tracker/fluid/analytic_fields.hpp"
+#include "tracker/mesh_overlap.hpp"
 #include "tracker/mesh_validate.hpp"
 #include "tracker/primitive_meshes.hpp"
 #include "tracker/surface_tracker.hpp"
@@ -45,22 +46,7 @@ SurfaceMesh packing(std::uint64_t seed, int materials) {
 
 // Nodes at spacing h/2 near S that are inside two materials and farther than h/10 from
 // every surface.
-int deep_overlaps(const SurfaceMesh& s) {
-  Srg g(unit_box(), kH / 2);
-  std::vector<std::uint8_t> levels = mesh_band_levels(s, g, 2.0, {});
-  for (auto& l : levels) l = l ? Srg::kFinest : 0;
-  g.refine(levels);
-  const Voxelization vox = voxelize(s, g);
-  std::vector<std::array<int, 3>> tris;
-  for (const Triangle& t : s.triangles()) tris.push_back(t.v);
-  const TriangleGrid bins(s.positions(), tris, kH);
-  int deep = 0;
-  for (int i = 0; i < g.node_count(Srg::kFinest); ++i) {
-    if (vox.states[Srg::kFinest][i].kind != NodeState::Kind::intra_intersecting) continue;
-    deep += bins.distance(g.node_position(Srg::kFinest, i), kH / 10) >= kH / 10;
-  }
-  return deep;
-}
+int deep_overlaps(const SurfaceMesh& s) { return measure_overlap(s, unit_box(), kH, kH / 10).deep; }
 
 class TopologyProperty : public ::testing::TestWithParam<int> {};
 
