@@ -4,12 +4,18 @@
 // passes and a validation after every pass. Prints runs completed, passes, defects by kind,
 // the deepest overlap and the per-material volume change, and writes the first failing run as
 // a scene for tests/regressions/ (it replays with meniscus run --check).
+// A defect ends its run. A liquid that loses more than 20% in a divergence-free flow (curl
+// noise, Enright) fails the run too, but the run goes on, so defects are counted over every
+// pass; --losses-reported-only leaves losses out of the exit status (CI: defects only, while
+// the thin sheets that type-1 remeshing erases are not yet converted to RLS).
 //
-//   stress [--runs N] [--passes P] [--seed S] [--res R] [--write DIR]
+//   stress [--runs N] [--first K] [--passes P] [--seed S] [--res R] [--write DIR] [--losses-reported-only]
+// Run k has seed S * 1000003 + k; --first K starts at run K (to replay one run of a report).
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
+#include <map>
 #include <memory>
 #include <random>
 #include <string>
@@ -175,9 +181,10 @@ void write_scene(const std::string& path, const RunSpec& spec, int res, double d
 }  // namespace
 
 int main(int argc, char** argv) {
-  int runs = 100, passes = 100, res = 32;
+  int runs = 100, first_run = 0, passes = 100, res = 32;
   std::uint64_t seed = 1;
   std::string write_dir;
+  bool losses_fail = true;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto next = [&]() -> std::string {
@@ -188,43 +195,66 @@ int main(int argc, char** argv) {
       return argv[++i];
     };
     if (a == "--runs") runs = std::atoi(next().c_str());
+    else if (a == "--first") first_run = std::atoi(next().c_str());
     else if (a == "--passes") passes = std::atoi(next().c_str());
     else if (a == "--seed") seed = std::strtoull(next().c_str(), nullptr, 10);
     else if (a == "--res") res = std::atoi(next().c_str());
     else if (a == "--write") write_dir = next();
+    else if (a == "--losses-reported-only") losses_fail = false;
     else {
-      std::fprintf(stderr, "usage: stress [--runs N] [--passes P] [--seed S] [--res R] [--write DIR]\n");
+      std::fprintf(stderr, "usage: stress [--runs N] [--first K] [--passes P] [--seed S] [--res R] [--write DIR] "
+                   "[--losses-reported-only]\n");
       return 2;
     }
   }
-  if (runs < 1 || passes < 1 || res < 8) {
-    std::fprintf(stderr, "stress: expected --runs >= 1, --passes >= 1, --res >= 8\n");
+  if (runs < 1 || first_run < 0 || passes < 1 || res < 8) {
+    std::fprintf(stderr, "stress: expected --runs >= 1, --first >= 0, --passes >= 1, --res >= 8\n");
     return 2;
   }
   const double h = 1.0 / res, dt = 0.6 * h;  // at most about h/2 of travel per substep at 0.3..0.8 speeds
   long total_passes = 0;
-  int completed = 0, failed_runs = 0;
+  int completed = 0, failed_runs = 0, loss_runs = 0;
   int open = 0, nonmanifold = 0, inside_out = 0, overlaps = 0, nans = 0, reverted = 0, losses = 0;
   int worst_overlap_nodes = 0;
   // Per flow: curl noise and Enright are divergence-free; the zones meet along a plane where
   // the flow converges, so bodies across it lose volume by construction.
   double worst_gain[3] = {0, 0, 0}, worst_loss[3] = {0, 0, 0};
+  // Where the divergence-free flows' liquid went: each stage's change over all their runs, as a
+  // fraction of their initial volume.
+  StageVolumes by_stage;
+  double divergence_free_volume = 0;
   bool written = false;
-  for (int run = 0; run < runs; ++run) {
+  for (int run = first_run; run < first_run + runs; ++run) {
     const RunSpec spec = make_run(seed * 1000003ull + run, h);
     TrackerOptions opt;
     opt.h = h;
     SurfaceTracker tracker(surfaces_of(spec, h), std::nullopt, opt);
-    const auto v0 = material_volumes(tracker.mesh());
     const auto u = flow_of(spec);
     double t = 0;
     bool failed = false;
-    std::string first;
-    int pass = 0;
+    std::string first, lost_first;
+    int pass = 0, lost_pass = -1;
+    // Volumes from after the first pass on: it merges each dumbbell's two overlapping spheres,
+    // which the mesh volume counts twice before.
+    std::map<MaterialId, double> v0;
     for (; pass < passes && !failed; ++pass) {
       for (int s = 0; s < 2; ++s, t += dt) tracker.advance(*u, t, dt);
       const TopologyStats st = tracker.resolve_topology(u.get(), t);
       tracker.improve_and_convert();
+      const auto stages = tracker.take_volume_changes();
+      if (pass == 0) {
+        v0 = material_volumes(tracker.mesh());
+        if (spec.flow != 2) {
+          for (const auto& [m, v] : v0) divergence_free_volume += v;
+        }
+      } else if (spec.flow != 2) {
+        for (const auto& [m, sv] : stages) {
+          by_stage.advection += sv.advection;
+          by_stage.topology += sv.topology;
+          by_stage.quality += sv.quality;
+          by_stage.cleanup += sv.cleanup;
+        }
+      }
       ++total_passes;
       reverted += st.remesh.reverted;
       const MeshReport r = validate(tracker.mesh());
@@ -251,15 +281,15 @@ int main(int argc, char** argv) {
           if ((it == now.end() ? 0.0 : it->second) < (1 - kLostFraction) * v) lost = "liquid_" + std::to_string(m - kFirstLiquid + 1);
         }
       }
-      losses += !lost.empty();
-      failed |= !lost.empty();
+      if (!lost.empty() && lost_pass < 0) {
+        lost_pass = pass;
+        lost_first = lost + " lost more than 20% of its volume";
+      }
       if (failed) {
-        first = !r.ok() ? r.first_defect()
-                : nan   ? "a vertex is not finite"
-                : ov.deep > 0 ? "overlap deeper than h/10"
-                              : lost + " lost more than 20% of its volume";
+        first = !r.ok() ? r.first_defect() : nan ? "a vertex is not finite" : "overlap deeper than h/10";
       }
     }
+    losses += lost_pass >= 0;
     const auto v1 = material_volumes(tracker.mesh());
     for (const auto& [m, v] : v0) {
       const auto it = v1.find(m);
@@ -272,20 +302,26 @@ int main(int argc, char** argv) {
       worst_loss[spec.flow] = std::min(worst_loss[spec.flow], change);
     }
     ++completed;
+    if (lost_pass >= 0 && !failed) {
+      std::printf("run %d (seed %llu, %d liquids, flow %d) lost liquid at pass %d: %s\n", run,
+                  static_cast<unsigned long long>(spec.seed), spec.materials, spec.flow, lost_pass, lost_first.c_str());
+    }
     if (failed) {
-      ++failed_runs;
       std::printf("run %d (seed %llu, %d liquids, flow %d) failed at pass %d: %s\n", run,
                   static_cast<unsigned long long>(spec.seed), spec.materials, spec.flow, pass, first.c_str());
-      if (!written && !write_dir.empty()) {
-        const std::string path = write_dir + "/stress_" + std::to_string(spec.seed) + ".json";
-        write_scene(path, spec, res, dt, pass + 1);
-        std::printf("  written: %s\n", path.c_str());
-        written = true;
-      }
+    }
+    failed_runs += failed;
+    loss_runs += lost_pass >= 0 && !failed;
+    if ((failed || (losses_fail && lost_pass >= 0)) && !written && !write_dir.empty()) {
+      const std::string path = write_dir + "/stress_" + std::to_string(spec.seed) + ".json";
+      write_scene(path, spec, res, dt, failed ? pass : lost_pass + 1);
+      std::printf("  written: %s\n", path.c_str());
+      written = true;
     }
     std::fflush(stdout);
   }
-  std::printf("runs completed %d/%d, passes %ld, failed runs %d\n", completed, runs, total_passes, failed_runs);
+  std::printf("runs completed %d/%d, passes %ld, runs ended by a defect %d, runs that lost liquid %d\n", completed, runs,
+              total_passes, failed_runs, loss_runs);
   std::printf("defects: open %d, non-manifold %d, inside-out %d, overlap deeper than h/10 %d, NaN %d, "
               "liquid lost (over 20%%, curl noise and Enright) %d (reverted remeshes %d)\n", open, nonmanifold, inside_out,
               overlaps, nans, losses, reverted);
@@ -294,5 +330,12 @@ int main(int argc, char** argv) {
   for (int f = 0; f < 3; ++f) {
     std::printf("per-material volume change, %s: %+.3f%% to %+.3f%%\n", names[f], 100 * worst_loss[f], 100 * worst_gain[f]);
   }
-  return failed_runs ? 1 : 0;
+  if (divergence_free_volume > 0) {
+    const double v = divergence_free_volume;
+    std::printf("curl noise and Enright, volume change by stage after the first pass: advection %+.2f%%, topology "
+                "%+.2f%%, quality %+.2f%%, cleanup %+.2f%%\n",
+                100 * by_stage.advection / v, 100 * by_stage.topology / v, 100 * by_stage.quality / v,
+                100 * by_stage.cleanup / v);
+  }
+  return failed_runs > 0 || (losses_fail && loss_runs > 0) ? 1 : 0;
 }

@@ -3,6 +3,7 @@ add_library(meniscus_pipeline STATIC
   memory_estimate.cpp
   scene_parse.cpp
   mesh_io.cpp
+  ply_reader.cpp
   mesh_body.cpp
   body_shapes.cpp
   initial_surfaces.cpp

@@ -1,4 +1,4 @@
-// assimp import of body meshes and PLY export of material meshes.
+// Body meshes in (PLY by pipeline/ply_reader, the rest by assimp) and PLY export of material meshes.
 #include "pipeline/mesh_io.hpp"
 
 #include <assimp/Exporter.hpp>
@@ -7,6 +7,9 @@
 #include <assimp/scene.h>
 
 #include <array>
+#include <cctype>
+#include <iterator>
+#include <string_view>
 #include <cmath>
 #include <cstring>
 #include <fstream>
@@ -14,26 +17,11 @@
 #include <system_error>
 
 #include "pipeline/input_error.hpp"
+#include "pipeline/ply_reader.hpp"
 
 namespace meniscus::pipeline {
 
 namespace {
-
-// assimp 5.2's PLY reader never returns from a header without "end_header" (it loops and
-// allocates until memory runs out: tests/regressions/ply_without_end_header.bad.json), so
-// a file that says it is PLY must show the end of its header first.
-void check_ply_header(const std::filesystem::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  std::string line;
-  if (!std::getline(in, line) || !line.starts_with("ply")) return;  // not PLY: assimp decides
-  constexpr int kMaxHeaderLines = 10000;
-  for (int i = 0; i < kMaxHeaderLines && std::getline(in, line); ++i) {
-    // assimp ends the header only at the bare word: "end_header00" looped as well.
-    const auto end = line.find_last_not_of(" \t\r");
-    if (end != std::string::npos && line.compare(0, end + 1, "end_header") == 0) return;
-  }
-  throw InputError(file.string() + ": cannot load mesh: PLY header without \"end_header\"");
-}
 
 // assimp's reasons can quote the file; one short line of them is enough to say what is wrong.
 std::string short_reason(std::string reason) {
@@ -65,17 +53,41 @@ void check_faces(const aiScene& scene, const Fail& fail) {
   }
 }
 
-}  // namespace
-
-tracker::SurfaceMesh load_mesh_file(const std::filesystem::path& file, tracker::MaterialId m) {
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(file, ec)) {
-    throw InputError(file.string() + ": mesh file not found");
+// Every triangle as one mesh of material m, corners joined by exact position: formats keep
+// corners apart where normals or UVs differ, which would open a closed surface along its hard
+// edges. Corners that coincide leave a degenerate triangle out.
+template <class Fail>
+tracker::SurfaceMesh welded(const std::vector<Vec3>& positions, const std::vector<std::array<int, 3>>& triangles,
+                            tracker::MaterialId m, const Fail& fail) {
+  tracker::SurfaceMesh out;
+  std::map<std::array<double, 3>, int> index_of;
+  std::vector<int> index(positions.size());
+  for (size_t v = 0; v < positions.size(); ++v) {
+    const Vec3& p = positions[v];
+    if (!p.allFinite()) throw fail("vertex " + std::to_string(v) + " is not finite");  // the tracker would carry the NaN on
+    auto [it, inserted] = index_of.try_emplace({p.x(), p.y(), p.z()}, out.vertex_count());
+    if (inserted) out.add_vertex(p, m);
+    index[v] = it->second;
   }
-  check_ply_header(file);
-  const auto fail = [&](const std::string& reason) {
-    return InputError(file.string() + ": cannot load mesh: " + short_reason(reason));
-  };
+  for (const auto& t : triangles) {
+    const int a = index[t[0]], b = index[t[1]], c = index[t[2]];
+    if (a == b || b == c || a == c) continue;
+    out.add_triangle(a, b, c, m);
+  }
+  return out;
+}
+
+std::string file_bytes(const std::filesystem::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (!in && !in.eof()) throw InputError(file.string() + ": cannot read mesh file");
+  return bytes;
+}
+
+// Everything else assimp reads (OBJ, STL, glTF, ...), as positions and triangles.
+template <class Fail>
+void read_with_assimp(const std::filesystem::path& file, const Fail& fail, std::vector<Vec3>& positions,
+                      std::vector<std::array<int, 3>>& triangles) {
   // Read and validate first, screen what assimp's own steps assume, and only then run them.
   Assimp::Importer importer;
   const aiScene* scene = importer.ReadFile(file.string(), aiProcess_ValidateDataStructure);
@@ -85,31 +97,54 @@ tracker::SurfaceMesh load_mesh_file(const std::filesystem::path& file, tracker::
                                        aiProcess_PreTransformVertices | aiProcess_FindDegenerates |
                                        aiProcess_SortByPType);
   if (!scene) throw fail(importer.GetErrorString());
-  tracker::SurfaceMesh out;
-  // Weld by exact position: assimp keeps corners apart where normals or UVs differ, which
-  // would open a closed surface along its hard edges.
-  std::map<std::array<ai_real, 3>, int> welded;
   for (unsigned i = 0; i < scene->mNumMeshes; ++i) {
     const aiMesh* mesh = scene->mMeshes[i];
     if (!(mesh->mPrimitiveTypes & aiPrimitiveType_TRIANGLE)) continue;
-    std::vector<int> index(mesh->mNumVertices);
+    const int base = static_cast<int>(positions.size());
     for (unsigned v = 0; v < mesh->mNumVertices; ++v) {
       const aiVector3D& p = mesh->mVertices[v];
-      if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) {
-        throw fail("vertex " + std::to_string(v) + " is not finite");  // the tracker would carry the NaN on
-      }
-      auto [it, inserted] = welded.try_emplace({p.x, p.y, p.z}, out.vertex_count());
-      if (inserted) out.add_vertex({p.x, p.y, p.z}, m);
-      index[v] = it->second;
+      positions.emplace_back(p.x, p.y, p.z);
     }
     for (unsigned f = 0; f < mesh->mNumFaces; ++f) {
       const aiFace& face = mesh->mFaces[f];
       if (face.mNumIndices != 3) continue;
-      const int a = index[face.mIndices[0]], b = index[face.mIndices[1]], c = index[face.mIndices[2]];
-      if (a == b || b == c || a == c) continue;
-      out.add_triangle(a, b, c, m);
+      triangles.push_back({base + static_cast<int>(face.mIndices[0]), base + static_cast<int>(face.mIndices[1]),
+                           base + static_cast<int>(face.mIndices[2])});
     }
   }
+}
+
+}  // namespace
+
+tracker::SurfaceMesh load_mesh_file(const std::filesystem::path& file, tracker::MaterialId m) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(file, ec)) {
+    throw InputError(file.string() + ": mesh file not found");
+  }
+  const auto fail = [&](const std::string& reason) {
+    return InputError(file.string() + ": cannot load mesh: " + short_reason(reason));
+  };
+  std::vector<Vec3> positions;
+  std::vector<std::array<int, 3>> triangles;
+  // A file named .ply, or that begins as PLY whatever its name, goes to our own reader
+  // (pipeline/ply_reader): assimp would pick its PLY importer for either.
+  std::string ext = file.extension().string();
+  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  std::ifstream probe(file, std::ios::binary);
+  char magic[3] = {};
+  probe.read(magic, 3);
+  if (ext == ".ply" || (probe.gcount() == 3 && std::string_view(magic, 3) == "ply")) {
+    try {
+      PlyMesh ply = read_ply(file_bytes(file));
+      positions = std::move(ply.positions);
+      triangles = std::move(ply.triangles);
+    } catch (const PlyError& e) {
+      throw fail(e.what());
+    }
+  } else {
+    read_with_assimp(file, fail, positions, triangles);
+  }
+  tracker::SurfaceMesh out = welded(positions, triangles, m, fail);
   if (out.triangle_count() == 0) throw InputError(file.string() + ": mesh file has no triangles");
   return out;
 }

@@ -1,5 +1,6 @@
-// Mesh files in and out through assimp (its headers stay in mesh_io.cpp): loading bodies from
-// OBJ/PLY/STL/glTF/..., and encoding per-material meshes as binary PLY.
+// Mesh files in and out: loading bodies from PLY (our own reader, pipeline/ply_reader) and
+// OBJ/STL/glTF/... (assimp, whose headers stay in mesh_io.cpp), and encoding per-material
+// meshes as binary PLY.
 #pragma once
 
 #include <cstdint>

@@ -36,7 +36,7 @@ meniscus_tests(render_tests
   SOURCES render/preview_test.cpp render/image_test.cpp render/path_tracer_test.cpp
   LIBS meniscus_render)
 meniscus_tests(pipeline_tests
-  SOURCES pipeline/scene_parse_test.cpp pipeline/bad_scene_test.cpp pipeline/mesh_io_test.cpp
+  SOURCES pipeline/scene_parse_test.cpp pipeline/bad_scene_test.cpp pipeline/mesh_io_test.cpp pipeline/ply_reader_test.cpp
           pipeline/initial_surfaces_test.cpp pipeline/output_files_test.cpp pipeline/cli_test.cpp
           pipeline/simulation_test.cpp pipeline/output_safety_test.cpp
   LIBS meniscus_pipeline)

@@ -25,6 +25,27 @@ bool invalid(const NodeState& s) {
 
 MaterialId material_of(const NodeState& s) { return s.kind == NodeState::Kind::empty ? kAir : s.material; }
 
+// Whether walking the edge from a valid node takes some material's inside count outside {0, 1}:
+// a leave before an enter is an inside-out fold, two enters an overlap of one material. Both
+// can lie between two nodes (a body crushed thinner than 2h), where no node state shows them.
+template <class It>
+bool inconsistent_order(const NodeState& from, It begin, It end) {
+  std::array<std::pair<MaterialId, int>, 8> count{};
+  int n = 0;
+  if (from.kind == NodeState::Kind::inside) count[n++] = {from.material, 1};
+  for (It c = begin; c != end; ++c) {
+    int k = 0;
+    while (k < n && count[k].first != c->material) ++k;
+    if (k == n) {
+      if (n == static_cast<int>(count.size())) return true;  // eight materials on one edge
+      count[n++] = {c->material, 0};
+    }
+    count[k].second += c->sign;
+    if (count[k].second < 0 || count[k].second > 1) return true;
+  }
+  return false;
+}
+
 }  // namespace
 
 EdgeClass classify_edge(const Voxelization& vox, int node, int next, int axis) {
@@ -36,6 +57,10 @@ EdgeClass classify_edge(const Voxelization& vox, int node, int next, int axis) {
     for (int q = start[node]; q < k; ++q) e.multi_crossed |= cross[q].material == cross[k].material;
   }
   if (invalid(states[node]) || invalid(states[next])) {
+    e.ridging = true;
+    return e;
+  }
+  if (inconsistent_order(states[node], cross.begin() + start[node], cross.begin() + start[node + 1])) {
     e.ridging = true;
     return e;
   }
