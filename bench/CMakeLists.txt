@@ -22,3 +22,7 @@ target_link_libraries(remesh_locality PRIVATE meniscus_tracker)
 
 add_executable(stress stress.cpp)
 target_link_libraries(stress PRIVATE meniscus_fluid)
+# The stress lane's seeded subset (issue 18): every run's defects fail the suite; liquid lost to
+# thin-sheet erasure is printed, not failed, until sheets convert to RLS (bench/stress.cpp).
+add_test(NAME Stress.SeededSubsetHasNoDefects
+         COMMAND stress --runs 8 --passes 60 --seed 7 --losses-reported-only)

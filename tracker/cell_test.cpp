@@ -25,14 +25,19 @@ bool invalid(const NodeState& s) {
 
 MaterialId material_of(const NodeState& s) { return s.kind == NodeState::Kind::empty ? kAir : s.material; }
 
-// Whether walking the edge from a valid node takes some material's inside count outside {0, 1}:
-// a leave before an enter is an inside-out fold, two enters an overlap of one material. Both
-// can lie between two nodes (a body crushed thinner than 2h), where no node state shows them.
+// Whether walking the edge from a valid node takes some material's inside count outside {0, 1}
+// (a leave before an enter is an inside-out fold, two enters an overlap of one material), or
+// stays inside two materials at once for longer than a contact. All of these can lie between
+// two nodes (bodies crushed or pressed thinner than 2h), where no node state shows them.
 template <class It>
 bool inconsistent_order(const NodeState& from, It begin, It end) {
   std::array<std::pair<MaterialId, int>, 8> count{};
-  int n = 0;
-  if (from.kind == NodeState::Kind::inside) count[n++] = {from.material, 1};
+  int n = 0, inside = 0;
+  float overlap_from = 0;
+  if (from.kind == NodeState::Kind::inside) {
+    count[n++] = {from.material, 1};
+    inside = 1;
+  }
   for (It c = begin; c != end; ++c) {
     int k = 0;
     while (k < n && count[k].first != c->material) ++k;
@@ -42,6 +47,10 @@ bool inconsistent_order(const NodeState& from, It begin, It end) {
     }
     count[k].second += c->sign;
     if (count[k].second < 0 || count[k].second > 1) return true;
+    const int before = inside;
+    inside += c->sign;
+    if (before < 2 && inside >= 2) overlap_from = c->t;
+    if (before >= 2 && inside < 2 && c->t - overlap_from > kContactTolerance) return true;
   }
   return false;
 }

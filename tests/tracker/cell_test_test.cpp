@@ -84,6 +84,24 @@ TEST(CellTest, InsideOutSurfacesAreComplex) {
   EXPECT_FALSE(r.complex_cells.empty());
 }
 
+TEST(CellTest, DefectsBetweenTwoNodesAreComplex) {
+  // Slabs thinner than the 2h spacing (nodes at multiples of 1/16), so no node is inside them
+  // and only the order of the crossings along an edge can show what is wrong.
+  auto complex = [](const SurfaceMesh& s) {
+    const Srg g = band_grid(s);
+    return cell_test(g, voxelize(s, g)).complex_cells.size();
+  };
+  SurfaceMesh inside_out;  // crushed until its faces passed each other (bench/stress seed 1000009)
+  inside_out.append(make_box({0.51, 0.3, 0.3}, {0.55, 0.7, 0.7}, 0.02, kFirstLiquid), true);
+  EXPECT_GT(complex(inside_out), 0u);
+  SurfaceMesh overlap = make_box({0.505, 0.3, 0.3}, {0.545, 0.7, 0.7}, 0.02, kFirstLiquid);
+  overlap.append(make_box({0.515, 0.3, 0.3}, {0.555, 0.7, 0.7}, 0.02, kFirstLiquid + 1));
+  EXPECT_GT(complex(overlap), 0u);  // two liquids pressed into each other (seeds 1000086, 1000088)
+  SurfaceMesh contact = make_box({0.505, 0.3, 0.3}, {0.53, 0.7, 0.7}, 0.02, kFirstLiquid);
+  contact.append(make_box({0.5295, 0.3, 0.3}, {0.555, 0.7, 0.7}, 0.02, kFirstLiquid + 1));
+  EXPECT_EQ(complex(contact), 0u);  // a contact within the tolerance is not an event
+}
+
 TEST(CellTest, FloodFillEndsOnSimpleFaces) {
   const SurfaceMesh s = two_spheres(-0.08, kFirstLiquid, kFirstLiquid + 1);
   const Srg g = band_grid(s);
