@@ -13,6 +13,7 @@ add_library(meniscus_tracker STATIC
   advect_rls.cpp
   rls_contour.cpp
   region_rearrange.cpp
+  region_coupling.cpp
   point_triangle.cpp
   triangle_grid.cpp
   redistance_rls.cpp

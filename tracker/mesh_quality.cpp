@@ -2,10 +2,13 @@
 // file, on the shared state of tracker/quality_mesh), and debris removal.
 #include "tracker/mesh_quality.hpp"
 
+#include "tracker/winding_number.hpp"
+
 #include <cmath>
 
 #include "tracker/mesh_connectivity.hpp"
 #include "tracker/quality_mesh.hpp"
+#include "tracker/winding_number.hpp"
 
 namespace meniscus::tracker {
 
@@ -29,23 +32,52 @@ MeshQualityStats improve_mesh_quality(SurfaceMesh& mesh, const MeshQualityOption
   return stats;
 }
 
+namespace {
+
+// Whether a component of negative volume lies inside a positive component of its material (a
+// cavity: a bubble in water) rather than alone (a body turned inside out, as bodies crushed
+// thinner than a cell end). Enclosure needs the enclosing box first; then the winding number of
+// one of its vertices against the components whose boxes contain it.
+bool is_cavity(const SurfaceMesh& mesh, const std::vector<int>& component, const std::vector<Aabb>& box,
+               const std::vector<double>& volume, const std::vector<MaterialId>& material, int c, int vertex) {
+  std::vector<char> enclosing(mesh.vertex_count(), 0);
+  bool any = false;
+  for (int o = 0; o < mesh.vertex_count(); ++o) {
+    if (o == c || box[o].empty() || volume[o] <= 0 || material[o] != material[c]) continue;
+    if ((box[o].min.array() <= box[c].min.array()).all() && (box[o].max.array() >= box[c].max.array()).all()) {
+      enclosing[o] = any = true;
+    }
+  }
+  if (!any) return false;
+  std::vector<std::array<int, 3>> tris;
+  for (const Triangle& t : mesh.triangles()) {
+    if (enclosing[component[t.v[0]]]) tris.push_back(t.v);
+  }
+  return winding_number(mesh.positions(), tris, mesh.positions()[vertex]) > 0.5;
+}
+
+}  // namespace
+
 int remove_debris(SurfaceMesh& mesh, double size) {
   const std::vector<int> component = vertex_components(mesh);
   std::vector<Aabb> box(mesh.vertex_count());
   std::vector<double> volume(mesh.vertex_count(), 0.0);  // Eq. 1 per component, about its root
+  std::vector<MaterialId> material(mesh.vertex_count(), kAir);
   const auto& p = mesh.positions();
   for (const Triangle& t : mesh.triangles()) {
     const int c = component[t.v[0]];
     for (int v : t.v) box[c].extend(p[v]);
     const Vec3& o = p[c];
     volume[c] += (p[t.v[0]] - o).cross(p[t.v[1]] - o).dot(p[t.v[2]] - o) / 6.0;
+    material[c] = t.material;
   }
   std::vector<char> debris(mesh.vertex_count(), 0);
   int removed = 0;
   for (int c = 0; c < mesh.vertex_count(); ++c) {
     if (box[c].empty()) continue;
     const bool small = (box[c].size().array() < size).all();
-    if (!small && !(std::abs(volume[c]) < size * size * size)) continue;
+    const bool inside_out = volume[c] < 0 && !is_cavity(mesh, component, box, volume, material, c, c);
+    if (!small && !(std::abs(volume[c]) < size * size * size) && !inside_out) continue;
     debris[c] = 1;
     ++removed;
   }

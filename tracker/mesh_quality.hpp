@@ -53,8 +53,9 @@ int pinch_singular_vertices(SurfaceMesh& mesh);
 /// Removes connected components that fit in a box of edge `size` in every direction, or that
 /// enclose less than size^3 either way (a sheet squeezed flat, whose volume round-off may turn
 /// negative): debris below the grid's resolution that remeshing, pinching and converging flows
-/// can leave (§7 would make particles of them; those are not built yet). Inner shells (bubbles)
-/// enclose negative volumes of their own size and stay. Returns how many components went.
+/// can leave (§7 would make particles of them; those are not built yet), and components of
+/// negative volume that no positive component of their material encloses (bodies crushed
+/// inside out). Inner shells (bubbles) stay. Returns how many components went.
 int remove_debris(SurfaceMesh& mesh, double size);
 
 }  // namespace meniscus::tracker

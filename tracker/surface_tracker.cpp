@@ -40,7 +40,7 @@ void SurfaceTracker::topology_pass(const VelocityField* u, double t) {
   std::function<Vec3(const Vec3&)> back_trace;
   if (u) back_trace = [u, t, period](const Vec3& x) { return Vec3(x - period * u->at(x, t)); };
   const TopologyStats s = tracker::resolve_topology(mesh_, options_.h, options_.topology_options,
-                                                    back_trace, memory_);
+                                                    back_trace, memory_, rls_ ? &*rls_ : nullptr);
   pending_ += s;
   ledger_.record(VolumeStage::topology, mesh_);
   period_ = 0.0;
@@ -71,21 +71,40 @@ void SurfaceTracker::improve_and_convert() {
   if (!rls_ || rls_->region_count() <= 1) return;
   if (options_.rls_redistance) redistance_rls(*rls_);
   rearrange_regions(*rls_);
-  // Until voxelization gives the ether a material from S, the ether is air.
-  rls_->update_adjacent_materials([](int, int) { return kAir; });
+  // L_R (Eq. 5): the ether next to a region is filled by what S holds there, as the last
+  // pass's field says at its nearest node; air where no pass ran.
+  const Srg* pass_grid = memory_.grid.get();
+  rls_->update_adjacent_materials([&](int level, int node) -> MaterialId {
+    if (!pass_grid) return kAir;
+    const Srg::Stencil st = pass_grid->locate(rls_->grid().node_position(level, node));
+    const int best = static_cast<int>(std::max_element(st.weights.begin(), st.weights.end()) - st.weights.begin());
+    const int code = memory_.field[st.level][st.nodes[best]].code;
+    return code >= kFirstLiquid ? code : kAir;
+  });
 }
 
 FrameSurfaces SurfaceTracker::extract() const {
   std::map<MaterialId, MaterialMesh> by_material;
   for (MaterialId m : mesh_.materials()) by_material[m] = mesh_.material_mesh(m);
+  auto append = [&](MaterialId m, const MaterialMesh& part, bool reversed) {
+    MaterialMesh& dst = by_material[m];
+    dst.material = m;
+    const int base = static_cast<int>(dst.positions.size());
+    dst.positions.insert(dst.positions.end(), part.positions.begin(), part.positions.end());
+    for (const auto& t : part.triangles) {
+      dst.triangles.push_back(reversed ? std::array<int, 3>{t[0] + base, t[2] + base, t[1] + base}
+                                       : std::array<int, 3>{t[0] + base, t[1] + base, t[2] + base});
+    }
+  };
   if (rls_ && rls_->region_count() > 1) {
     for (const RegionMesh& r : contour_regions(*rls_)) {
       if (r.mesh.triangles.empty()) continue;
-      MaterialMesh& dst = by_material[r.mesh.material];
-      dst.material = r.mesh.material;
-      const int base = static_cast<int>(dst.positions.size());
-      dst.positions.insert(dst.positions.end(), r.mesh.positions.begin(), r.mesh.positions.end());
-      for (const auto& tri : r.mesh.triangles) dst.triangles.push_back({tri[0] + base, tri[1] + base, tri[2] + base});
+      append(r.mesh.material, r.mesh, false);
+      // S+ (§6.1): a region inside one liquid of S is a cavity of that liquid's export, so no
+      // two materials' exported volumes overlap. (A region that meets S is contoured into S
+      // by the pass, so it has one ether material or none.)
+      const auto& around = rls_->region(r.code).adjacent;
+      if (around.size() == 1 && around[0] >= kFirstLiquid && around[0] != r.mesh.material) append(around[0], r.mesh, true);
     }
   }
   FrameSurfaces out;

@@ -8,6 +8,7 @@
 #include <set>
 
 #include "tracker/material_estimate.hpp"
+#include "tracker/region_coupling.hpp"
 #include "base/stopwatch.hpp"
 #include "tracker/triangle_bins.hpp"
 #include "tracker/volume_ledger.hpp"
@@ -27,7 +28,8 @@ std::vector<int> flagged(const std::vector<char>& flags) {
 // Eq. 11 for the invalid nodes: the previous pass's (m, d_S) around each back-traced position,
 // with d_S there computed now, from the previous S, for just those stencils.
 void estimate_invalid_nodes(MaterialField& field, const SurfaceMesh& mesh, const Srg& grid, const Voxelization& vox, double radius,
-                            const std::function<Vec3(const Vec3&)>& back_trace, TopologyMemory& memory) {
+                            const std::function<Vec3(const Vec3&)>& back_trace, TopologyMemory& memory,
+                            const RegionalLevelSet* rls) {
   const auto identity = [](const Vec3& x) { return x; };
   const std::function<Vec3(const Vec3&)>& trace = back_trace ? back_trace : identity;
   if (memory.grid) {
@@ -43,7 +45,7 @@ void estimate_invalid_nodes(MaterialField& field, const SurfaceMesh& mesh, const
     fill_distances(memory.field, memory.surface.view(mesh), *memory.grid, flagged(wanted), radius);
   }
   const PreviousMaterials previous{memory.grid.get(), memory.grid ? &memory.field : nullptr};
-  estimate_materials(field, grid, vox, trace, previous, nullptr);
+  estimate_materials(field, grid, vox, trace, previous, rls);
 }
 
 // Exact d_S only where remeshing may read it (Eq. 16): the cells to remesh and two layers
@@ -124,6 +126,8 @@ TopologyStats& TopologyStats::operator+=(const TopologyStats& o) {
   bookkeeping_seconds += o.bookkeeping_seconds;
   cells_tested += o.cells_tested;
   complex_cells += o.complex_cells;
+  coupled_regions += o.coupled_regions;
+  absorbed_regions += o.absorbed_regions;
   thin_necks += o.thin_necks;
   regions += o.regions;
   invalid_nodes += o.invalid_nodes;
@@ -146,22 +150,26 @@ std::vector<std::pair<std::string, double>> TopologyStats::fields() const {
           {"growth_rounds", remesh.growth_rounds}, {"holes_filled", remesh.holes_filled},
           {"reverted", remesh.reverted ? 1.0 : 0.0}, {"bookkeeping_seconds", bookkeeping_seconds},
           {"overlap_nodes", overlap_nodes}, {"self_intersecting_nodes", self_intersecting_nodes},
-          {"refused_regions", remesh.refused}};
+          {"refused_regions", remesh.refused}, {"coupled_regions", coupled_regions},
+          {"absorbed_regions", absorbed_regions}};
 }
 
 TopologyStats resolve_topology(SurfaceMesh& mesh, double h, const TopologyOptions& options,
-                               const std::function<Vec3(const Vec3&)>& back_trace, TopologyMemory& memory) {
+                               const std::function<Vec3(const Vec3&)>& back_trace, TopologyMemory& memory,
+                               RegionalLevelSet* rls) {
   TopologyStats stats;
   if (mesh.triangle_count() == 0) return stats;
   Stopwatch clock;
+  if (rls && rls->region_count() <= 1) rls = nullptr;
   Aabb domain = mesh.bounds();
+  if (rls) domain.extend(region_bounds(*rls));
   const double pad = (options.band + 8.0) * h;
   domain.min -= Vec3::Constant(pad);
   domain.max += Vec3::Constant(pad);
   // The lattice stays where it was from pass to pass: its origin on a multiple of 4h.
   for (int a = 0; a < 3; ++a) domain.min[a] = 4 * h * std::floor(domain.min[a] / (4 * h));
   auto grid = std::make_unique<Srg>(domain, h);
-  grid->refine(mesh_band_levels(mesh, *grid, options.band, {}));
+  grid->refine(mesh_band_levels(mesh, *grid, options.band, rls ? region_band_levels(*rls, *grid, {}) : std::vector<std::uint8_t>{}));
   const Voxelization vox = voxelize(mesh, *grid);
   stats.voxelize_seconds = clock.lap();
   const double radius = 4.0 * h;
@@ -173,12 +181,25 @@ TopologyStats resolve_topology(SurfaceMesh& mesh, double h, const TopologyOption
     stats.overlap_nodes += n.kind == NodeState::Kind::intra_intersecting;
     stats.self_intersecting_nodes += n.kind == NodeState::Kind::self_intersecting;
   }
-  if (stats.invalid_nodes > 0) estimate_invalid_nodes(field, mesh, *grid, vox, radius, back_trace, memory);
+  if (stats.invalid_nodes > 0) estimate_invalid_nodes(field, mesh, *grid, vox, radius, back_trace, memory, rls);
   stats.estimate_seconds = clock.lap();
 
   const CellTestResult test = cell_test(*grid, vox);
   std::vector<Ijk> marked;
   for (const auto& r : test.regions) marked.insert(marked.end(), r.begin(), r.end());
+  // The cell test with RLS (§5.3): the cells of regions that meet S join the marked ones, and
+  // the flood fill takes the union to simple faces again.
+  std::optional<RegionNodes> region_nodes;
+  Coupling coupling;
+  if (rls) {
+    region_nodes = sample_regions(*rls, *grid);
+    coupling = couple_regions(*grid, vox, *region_nodes);
+    stats.coupled_regions = static_cast<int>(coupling.regions.size());
+    if (!coupling.cells.empty()) {
+      marked.insert(marked.end(), coupling.cells.begin(), coupling.cells.end());
+      marked = grow_to_simple_faces(*grid, vox, marked);
+    }
+  }
   std::vector<std::pair<std::vector<Ijk>, int>> necks;  // flood-filled region, thin cells in it
   if (options.split_thin_necks) {
     const std::vector<Ijk> thin = thin_neck_cells(mesh, *grid, vox);
@@ -199,9 +220,11 @@ TopologyStats resolve_topology(SurfaceMesh& mesh, double h, const TopologyOption
   std::vector<std::vector<Ijk>> to_remesh = {marked};
   for (const auto& [region, n] : necks) to_remesh.push_back(region);
   distances_near(field, mesh, *grid, radius, to_remesh);
+  if (!coupling.regions.empty()) apply_region_materials(field, *rls, *region_nodes, coupling, *grid);
   stats.distance_seconds += clock.lap();
   std::optional<TriangleBins> bins;
   std::map<MaterialId, double> volumes;  // before remeshing, for the volume limit
+  bool contoured = false;                // the marked cells were remeshed
   if (!marked.empty() || !necks.empty()) {
     // Room for what the splices add, so that no splice copies S to grow it.
     mesh.reserve(mesh.vertex_count() + mesh.vertex_count() / 8 + 1024,
@@ -212,7 +235,13 @@ TopologyStats resolve_topology(SurfaceMesh& mesh, double h, const TopologyOption
     TopologyOptions limited = options;
     limited.remesh.volumes = &volumes;
     if (!marked.empty()) stats.remesh = remesh_cells(mesh, *grid, vox, field, marked, limited.remesh, &*bins);
+    contoured = stats.remesh.cells > 0 && !stats.remesh.reverted && !stats.remesh.skipped && !stats.remesh.refused;
     remesh_necks(mesh, *grid, vox, field, necks, limited, *bins, stats);
+  }
+  // Contoured into S: the regions leave the RLS, unless S was left as it was.
+  if (!coupling.regions.empty() && contoured) {
+    remove_regions(*rls, coupling.regions);
+    stats.absorbed_regions = static_cast<int>(coupling.regions.size());
   }
   stats.remesh_seconds = clock.lap();
   if (stats.remesh.cells > 0) mesh.remove_unused_vertices();

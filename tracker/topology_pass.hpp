@@ -38,6 +38,8 @@ struct TopologyStats {
   /// inside one material twice or inside-out (self-intersection).
   int overlap_nodes = 0, self_intersecting_nodes = 0;
   int ridging_edges = 0, ditching_edges = 0;
+  int coupled_regions = 0;   ///< RLS regions that touched or crossed S (§5.3)
+  int absorbed_regions = 0;  ///< of those, contoured into S and removed from the RLS (§6.1)
   RemeshStats remesh;
   double fraction_remeshed() const { return cells_tested ? double(remesh.cells) / cells_tested : 0.0; }
   /// Sums the figures of another pass (the tracker reports the passes of a frame together).
@@ -71,7 +73,11 @@ struct TopologyMemory {
 
 /// Runs one pass on S with finest spacing h (the mesh level is 2h). `back_trace` maps a node
 /// position to where its material was at the previous pass (identity if empty).
+/// With `rls`, its regions' material decides where a back-traced node lies inside one (Eq. 11),
+/// and regions that touch or cross S are contoured into S and removed from it
+/// (tracker/region_coupling).
 TopologyStats resolve_topology(SurfaceMesh& mesh, double h, const TopologyOptions& options,
-                               const std::function<Vec3(const Vec3&)>& back_trace, TopologyMemory& memory);
+                               const std::function<Vec3(const Vec3&)>& back_trace, TopologyMemory& memory,
+                               RegionalLevelSet* rls = nullptr);
 
 }  // namespace meniscus::tracker

@@ -102,6 +102,14 @@ TEST(CellTest, DefectsBetweenTwoNodesAreComplex) {
   EXPECT_EQ(complex(contact), 0u);  // a contact within the tolerance is not an event
 }
 
+TEST(CellTest, FacesOnLatticePlanesAreNotComplex) {
+  // Every face of the box on a plane of 2h nodes: the scans put the nodes on either side, and
+  // an edge from such a node meets its crossing at t = 0.
+  const SurfaceMesh s = make_box({0.25, 0.25, 0.25}, {0.75, 0.5, 0.75}, 1.0 / 48, kFirstLiquid);
+  const Srg g = band_grid(s);
+  EXPECT_TRUE(cell_test(g, voxelize(s, g)).complex_cells.empty());
+}
+
 TEST(CellTest, FloodFillEndsOnSimpleFaces) {
   const SurfaceMesh s = two_spheres(-0.08, kFirstLiquid, kFirstLiquid + 1);
   const Srg g = band_grid(s);

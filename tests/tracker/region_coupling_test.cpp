@@ -1,0 +1,129 @@
+// Mesh/RLS coupling in the topology pass (§5.3, §6.1): regions that meet S are contoured into
+// it and leave the RLS; isolated regions stay, with L_R from S, and their exports do not
+// overlap the liquid around them.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "tracker/mesh_overlap.hpp"
+#include "tracker/mesh_validate.hpp"
+#include "tracker/primitive_meshes.hpp"
+#include "tracker/surface_tracker.hpp"
+
+namespace meniscus::tracker {
+namespace {
+
+constexpr double kH = 1.0 / 48;
+constexpr MaterialId kWater = kFirstLiquid, kOil = kFirstLiquid + 1;
+
+Aabb unit_box() {
+  Aabb b;
+  b.extend(Vec3::Zero());
+  b.extend(Vec3::Ones());
+  return b;
+}
+
+double sphere_volume(double r) { return 4.0 / 3.0 * std::numbers::pi * r * r * r; }
+
+// Water in a box from 0.2 to 0.8 in x and z and from 0.2 to `top` in y, as S (0.51: the top
+// between two planes of nodes).
+SurfaceMesh pool(double top) { return make_box({0.2, 0.2, 0.2}, {0.8, top, 0.8}, kH, kWater); }
+
+RegionalLevelSet one_drop(MaterialId m, const Vec3& c, double r, int* code) {
+  RegionalLevelSet rls(unit_box(), kH);
+  *code = rls.add_region(m);
+  rls.initialize({{*code, [c, r](const Vec3& x) { return (x - c).norm() - r; }}});
+  return rls;
+}
+
+bool has_code(const RegionalLevelSet& rls, int code) {
+  for (const auto& level : rls.values()) {
+    for (const RlsValue& v : level) {
+      if (v.code == code) return true;
+    }
+  }
+  return false;
+}
+
+TrackerOptions options() {
+  TrackerOptions o;
+  o.h = kH;
+  return o;
+}
+
+TEST(RegionCoupling, WaterDropTouchingMeshWaterMergesIntoIt) {
+  const double r = 0.12, depth = 0.02;  // the drop dips a cap of one h into the pool
+  int code = 0;
+  SurfaceTracker tracker(pool(0.51), one_drop(kWater, {0.5, 0.51 + r - depth, 0.5}, r, &code), options());
+  const TopologyStats st = tracker.resolve_topology(nullptr, 0.0);
+  EXPECT_EQ(st.coupled_regions, 1);
+  EXPECT_EQ(st.absorbed_regions, 1);
+  EXPECT_FALSE(has_code(*tracker.rls(), code));
+  const MeshReport rep = validate(tracker.mesh());
+  ASSERT_TRUE(rep.ok()) << rep.first_defect();
+  ASSERT_EQ(rep.materials.size(), 1u);
+  EXPECT_EQ(rep.materials[0].component_volumes.size(), 1u);  // one body of water
+  const double box = 0.6 * 0.31 * 0.6;
+  const double cap = std::numbers::pi * depth * depth * (3 * r - depth) / 3;
+  const double expected = box + sphere_volume(r) - cap;
+  EXPECT_NEAR(rep.materials[0].volume, expected, 0.02 * expected);
+  EXPECT_NEAR(rep.materials[0].volume - box, sphere_volume(r) - cap, 0.1 * sphere_volume(r));  // the drop's share
+}
+
+TEST(RegionCoupling, OilDropThroughTheWaterSurfaceBecomesOilMeshAgainstWaterAndAir) {
+  const double r = 0.1;
+  int code = 0;
+  SurfaceTracker tracker(pool(0.51), one_drop(kOil, {0.5, 0.51, 0.5}, r, &code), options());
+  const TopologyStats st = tracker.resolve_topology(nullptr, 0.0);
+  EXPECT_EQ(st.absorbed_regions, 1);
+  EXPECT_FALSE(has_code(*tracker.rls(), code));
+  const MeshReport rep = validate(tracker.mesh());
+  ASSERT_TRUE(rep.ok()) << rep.first_defect();
+  ASSERT_EQ(rep.materials.size(), 2u);
+  const double water = rep.materials[0].volume, oil = rep.materials[1].volume;
+  EXPECT_NEAR(oil, sphere_volume(r), 0.08 * sphere_volume(r));  // a sphere of 2.4 cells contoured on the 2h cells
+  EXPECT_NEAR(water, 0.6 * 0.31 * 0.6 - 0.5 * sphere_volume(r), 0.03 * sphere_volume(r));
+  // Oil above the surface (against air) and below it (against water).
+  double lo = 1, hi = 0;
+  for (int v = 0; v < tracker.mesh().vertex_count(); ++v) {
+    if (tracker.mesh().vertex_materials()[v] != kOil) continue;
+    lo = std::min(lo, tracker.mesh().positions()[v].y());
+    hi = std::max(hi, tracker.mesh().positions()[v].y());
+  }
+  EXPECT_LT(lo, 0.51 - 2 * kH);
+  EXPECT_GT(hi, 0.51 + 2 * kH);
+  // The contact is one interface: the two liquids overlap by less than 0.1% of the oil.
+  const MeshOverlap ov = measure_overlap(tracker.mesh(), unit_box(), kH, kH / 10);
+  EXPECT_EQ(ov.deep, 0);
+  EXPECT_LT(ov.volume, 1e-3 * oil);
+}
+
+TEST(RegionCoupling, RegionsAwayFromSStayAndTakeTheirEtherFromS) {
+  const double r = 0.08;
+  RegionalLevelSet rls(unit_box(), kH);
+  const int inside = rls.add_region(kOil), above = rls.add_region(kOil);
+  const Vec3 c_in(0.5, 0.4, 0.5), c_up(0.5, 0.75, 0.5);
+  rls.initialize({{inside, [&](const Vec3& x) { return (x - c_in).norm() - r; }},
+                  {above, [&](const Vec3& x) { return (x - c_up).norm() - r; }}});
+  SurfaceTracker tracker(make_box({0.2, 0.1, 0.2}, {0.8, 0.62, 0.8}, kH, kWater), std::move(rls), options());
+  const int triangles = tracker.mesh().triangle_count();
+  const TopologyStats st = tracker.resolve_topology(nullptr, 0.0);
+  tracker.improve_and_convert();
+  EXPECT_EQ(st.coupled_regions, 0);
+  EXPECT_EQ(st.absorbed_regions, 0);
+  EXPECT_EQ(tracker.mesh().triangle_count(), triangles);
+  ASSERT_TRUE(has_code(*tracker.rls(), inside));
+  EXPECT_EQ(tracker.rls()->region(inside).adjacent, std::vector<MaterialId>{kWater});
+  EXPECT_EQ(tracker.rls()->region(above).adjacent, std::vector<MaterialId>{kAir});
+  // The export: water with a cavity where the oil inside is, oil closed, no overlap.
+  const FrameSurfaces frame = tracker.extract();
+  ASSERT_EQ(frame.materials.size(), 2u);
+  const double water = enclosed_volume(frame.materials[0].positions, frame.materials[0].triangles);
+  const double oil = enclosed_volume(frame.materials[1].positions, frame.materials[1].triangles);
+  EXPECT_NEAR(oil, 2 * sphere_volume(r), 0.16 * sphere_volume(r));  // two spheres of 3.8 h contoured on h cells
+  EXPECT_NEAR(water, 0.6 * 0.52 * 0.6 - 0.5 * oil, 1e-3 * sphere_volume(r));  // the cavity is the contour
+}
+
+}  // namespace
+}  // namespace meniscus::tracker

@@ -1,0 +1,168 @@
+// Which RLS regions meet S, the cells that contour them into S, and their removal afterwards.
+#include "tracker/region_coupling.hpp"
+
+#include <algorithm>
+#include <limits>
+#include <set>
+
+#include "tracker/redistance_rls.hpp"
+
+namespace meniscus::tracker {
+namespace {
+
+constexpr int kMeshLevel = Srg::kMeshLevel;
+
+Ijk corner(const Ijk& c, int k) { return {c[0] + (k & 1), c[1] + (k >> 1 & 1), c[2] + (k >> 2 & 1)}; }
+
+bool invalid(const NodeState& s) {
+  return s.kind == NodeState::Kind::self_intersecting || s.kind == NodeState::Kind::intra_intersecting;
+}
+
+MaterialId s_material(const NodeState& s) { return s.kind == NodeState::Kind::inside ? s.material : kAir; }
+
+// Whether S passes through the 2h cell: a crossing on one of its twelve edges, a corner in an
+// invalid state, or corners in different materials of S.
+bool crossed_by_s(const Voxelization& vox, const std::array<int, 8>& n) {
+  const auto& states = vox.states[kMeshLevel];
+  for (int k = 0; k < 8; ++k) {
+    if (invalid(states[n[k]]) || s_material(states[n[k]]) != s_material(states[n[0]])) return true;
+  }
+  for (int a = 0; a < 3; ++a) {
+    const auto& start = vox.start[kMeshLevel][a];
+    for (int k = 0; k < 8; ++k) {
+      if (k >> a & 1) continue;  // the edge along a starts at the corner without bit a
+      if (start[n[k] + 1] > start[n[k]]) return true;
+    }
+  }
+  return false;
+}
+
+}  // namespace
+
+Aabb region_bounds(const RegionalLevelSet& rls) {
+  Aabb b;
+  const Srg& g = rls.grid();
+  for (int l = 0; l < Srg::kLevels; ++l) {
+    const auto& v = rls.values()[l];
+    for (int i = 0; i < g.node_count(l); ++i) {
+      if (v[i].code > 0) b.extend(g.node_position(l, i));
+    }
+  }
+  return b;
+}
+
+std::vector<std::uint8_t> region_band_levels(const RegionalLevelSet& rls, const Srg& grid,
+                                             std::vector<std::uint8_t> levels) {
+  if (levels.empty()) levels.assign(grid.cell_count(), 0);
+  const Srg& g = rls.grid();
+  const Vec3 reach = Vec3::Constant(grid.spacing(0));
+  for (int l = 0; l < Srg::kLevels; ++l) {
+    const auto& v = rls.values()[l];
+    for (int i = 0; i < g.node_count(l); ++i) {
+      if (v[i].code <= 0) continue;
+      const Vec3 x = g.node_position(l, i);
+      const Ijk lo = grid.cell_of(x - reach), hi = grid.cell_of(x + reach);
+      for (int z = lo[2]; z <= hi[2]; ++z) {
+        for (int y = lo[1]; y <= hi[1]; ++y) {
+          for (int c = lo[0]; c <= hi[0]; ++c) {
+            auto& level = levels[grid.cell_index({c, y, z})];
+            level = std::max<std::uint8_t>(level, kMeshLevel);
+          }
+        }
+      }
+    }
+  }
+  return levels;
+}
+
+RegionNodes sample_regions(const RegionalLevelSet& rls, const Srg& grid) {
+  RegionNodes out;
+  Aabb near = region_bounds(rls);
+  const double far = std::numeric_limits<float>::max();
+  for (int l = 0; l < Srg::kLevels; ++l) out.value[l].assign(grid.node_count(l), RlsValue(0, far));
+  if (near.empty()) return out;
+  near.min -= Vec3::Constant(2 * grid.spacing(0));
+  near.max += Vec3::Constant(2 * grid.spacing(0));
+  for (int l = 0; l < Srg::kLevels; ++l) {
+    for (int i = 0; i < grid.node_count(l); ++i) {
+      const Vec3 x = grid.node_position(l, i);
+      if (near.contains(x)) out.value[l][i] = rls.sample(x);
+    }
+  }
+  return out;
+}
+
+Coupling couple_regions(const Srg& grid, const Voxelization& vox, const RegionNodes& nodes) {
+  const auto& r = nodes.value[kMeshLevel];
+  // Cells with a region node at a corner, with their corners.
+  std::set<Ijk> candidates;
+  for (int i = 0; i < grid.node_count(kMeshLevel); ++i) {
+    if (r[i].code <= 0) continue;
+    const Ijk p = grid.node_coord(kMeshLevel, i);
+    for (int k = 0; k < 8; ++k) candidates.insert({p[0] - (k & 1), p[1] - (k >> 1 & 1), p[2] - (k >> 2 & 1)});
+  }
+  struct Cell {
+    Ijk c;
+    std::array<int, 8> n;
+    bool crossed;
+  };
+  std::vector<Cell> cells;
+  std::set<int> coupled;
+  for (const Ijk& c : candidates) {
+    Cell cell{c, {}, false};
+    bool complete = true;
+    for (int k = 0; k < 8 && complete; ++k) complete = (cell.n[k] = grid.find_node(kMeshLevel, corner(c, k))) >= 0;
+    if (!complete) continue;
+    cell.crossed = crossed_by_s(vox, cell.n);
+    if (cell.crossed) {
+      for (int k = 0; k < 8; ++k) {
+        if (r[cell.n[k]].code > 0) coupled.insert(r[cell.n[k]].code);
+      }
+    }
+    cells.push_back(cell);
+  }
+  Coupling out;
+  out.regions.assign(coupled.begin(), coupled.end());
+  for (const Cell& cell : cells) {
+    int inside = 0;
+    for (int k = 0; k < 8; ++k) inside += coupled.count(r[cell.n[k]].code) > 0;
+    // The isosurface of a coupled region crosses the cell, or the cell lies inside one and S
+    // crosses it (the extreme case of §5.3).
+    if ((inside > 0 && inside < 8) || (inside == 8 && cell.crossed)) out.cells.push_back(cell.c);
+  }
+  return out;
+}
+
+void apply_region_materials(MaterialField& field, const RegionalLevelSet& rls, const RegionNodes& nodes,
+                            const Coupling& coupling, const Srg& grid) {
+  const auto& regions = coupling.regions;
+  auto coupled = [&](int code) { return std::binary_search(regions.begin(), regions.end(), code); };
+  for (int l = 0; l < Srg::kLevels; ++l) {
+    for (size_t i = 0; i < field[l].size(); ++i) {
+      const RlsValue& r = nodes.value[l][i];
+      if (coupled(r.code)) field[l][i] = {rls.region(r.code).material, r.d};
+    }
+  }
+  for (const Ijk& c : coupling.cells) {
+    for (int k = 0; k < 8; ++k) {
+      const int n = grid.find_node(kMeshLevel, corner(c, k));
+      const RlsValue& r = nodes.value[kMeshLevel][n];
+      if (!coupled(r.code) && r.d < field[kMeshLevel][n].d) field[kMeshLevel][n].d = r.d;
+    }
+  }
+}
+
+void remove_regions(RegionalLevelSet& rls, const std::vector<int>& regions) {
+  if (regions.empty()) return;
+  RegionalLevelSet::LevelValues values = rls.values();
+  for (auto& level : values) {
+    for (RlsValue& v : level) {
+      if (std::binary_search(regions.begin(), regions.end(), v.code)) v.code = 0;
+    }
+  }
+  Srg grid = rls.grid();
+  rls.assign(std::move(grid), std::move(values));
+  redistance_rls(rls);
+}
+
+}  // namespace meniscus::tracker

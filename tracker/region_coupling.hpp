@@ -1,0 +1,50 @@
+// Mesh/RLS coupling inside the topology pass (paper §3.3 Eq. 3-4, §5.3 "Cell Test with RLS",
+// §6.1 type-2 operation): RLS regions that touch or cross S are marked; the 2h cells their
+// isosurfaces cross, and the cells inside them that S crosses, become complex; their nodes take
+// (M_R, d_R) and their neighbours d = min(d_S, d_R), so the pass's remeshing contours them into S
+// with per-material marching cubes stitched to S along the region boundary; then they leave the
+// RLS. Isolated regions (far from S) are left alone. The contouring is on the 2h mesh cells,
+// not on h cells as the paper's Alg. 3 does (see the coupling issue's note).
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "tracker/mesh_distance.hpp"
+#include "tracker/regional_level_set.hpp"
+#include "tracker/voxelize.hpp"
+
+namespace meniscus::tracker {
+
+/// Bounding box of the nodes inside some region (empty when no node is).
+Aabb region_bounds(const RegionalLevelSet& rls);
+
+/// `levels` (background cells of the pass's `grid`; empty: all 0) raised to the mesh level
+/// wherever a region's node lies within one background cell.
+std::vector<std::uint8_t> region_band_levels(const RegionalLevelSet& rls, const Srg& grid,
+                                             std::vector<std::uint8_t> levels);
+
+/// f's region part (r, d_R) sampled on the pass's grid, per level and node (r = 0 away from regions).
+struct RegionNodes {
+  std::array<std::vector<RlsValue>, Srg::kLevels> value;
+};
+RegionNodes sample_regions(const RegionalLevelSet& rls, const Srg& grid);
+
+struct Coupling {
+  std::vector<int> regions;  ///< codes of the regions that touch or cross S, ascending
+  std::vector<Ijk> cells;    ///< the mesh-level cells to remesh for them, sorted
+};
+
+/// The cell test with RLS: a region is coupled when a 2h cell with one of its nodes at a corner
+/// is crossed by S (or has corners in an invalid state, or in different materials of S).
+Coupling couple_regions(const Srg& grid, const Voxelization& vox, const RegionNodes& nodes);
+
+/// Eq. 3-4 for the coupled regions: their nodes take m = M_R(r) and d = d_R on every level;
+/// the ether corners of the coupling's cells d = min(d_S, d_R), so Eq. 16 finds the isosurface.
+void apply_region_materials(MaterialField& field, const RegionalLevelSet& rls, const RegionNodes& nodes,
+                            const Coupling& coupling, const Srg& grid);
+
+/// The regions' nodes become ether (code 0); the remaining interfaces' distances are recomputed.
+void remove_regions(RegionalLevelSet& rls, const std::vector<int>& regions);
+
+}  // namespace meniscus::tracker
