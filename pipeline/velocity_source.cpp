@@ -138,7 +138,7 @@ FrameAdvance VelocitySource::advance_frame(tracker::SurfaceTracker& tracker, dou
     s_materials += watch.lap();
     std::vector<double> targets;
     if (volume_control_) {
-      targets = volume_control_->targets(tracker::material_volumes(tracker.mesh()),
+      targets = volume_control_->targets(tracker.liquid_volumes(),
                                          static_cast<int>(solver_->density().size()), dt);
     }
     solver_->step(cm, now, dt, targets);

@@ -11,6 +11,8 @@
 #include "tracker/redistance_rls.hpp"
 #include "tracker/region_rearrange.hpp"
 #include "tracker/rls_contour.hpp"
+#include "tracker/voxelize.hpp"
+#include "tracker/volume_ledger.hpp"
 
 namespace meniscus::tracker {
 
@@ -18,6 +20,15 @@ SurfaceTracker::SurfaceTracker(SurfaceMesh initial, std::optional<RegionalLevelS
     : mesh_(std::move(initial)), rls_(std::move(rls)), options_(options) {
   options_.quality.h = options_.h;
   ledger_.reset(mesh_);
+  // L_R before any pass, so the first frame's exports carve the regions too: S scanned once on
+  // the RLS grid.
+  if (rls_ && rls_->region_count() > 1 && mesh_.triangle_count() > 0) {
+    const Voxelization vox = voxelize(mesh_, rls_->grid());
+    rls_->update_adjacent_materials([&](int level, int node) {
+      const NodeState& s = vox.states[level][node];
+      return s.kind == NodeState::Kind::inside ? s.material : kAir;
+    });
+  }
 }
 
 void SurfaceTracker::advance(const VelocityField& u, double t, double dt) {
@@ -110,6 +121,19 @@ FrameSurfaces SurfaceTracker::extract() const {
   FrameSurfaces out;
   for (auto& [m, mesh] : by_material) out.materials.push_back(std::move(mesh));
   return out;
+}
+
+std::map<MaterialId, double> SurfaceTracker::liquid_volumes() const {
+  std::map<MaterialId, double> v = material_volumes(mesh_);
+  if (!rls_ || rls_->region_count() <= 1) return v;
+  for (const RegionMesh& r : contour_regions(*rls_)) {
+    if (r.mesh.triangles.empty()) continue;
+    const double volume = enclosed_volume(r.mesh.positions, r.mesh.triangles);
+    v[r.mesh.material] += volume;
+    const auto& around = rls_->region(r.code).adjacent;  // the cavity, as extract() makes it
+    if (around.size() == 1 && around[0] >= kFirstLiquid && around[0] != r.mesh.material) v[around[0]] -= volume;
+  }
+  return v;
 }
 
 double SurfaceTracker::max_speed(const VelocityField& u, double t) const {

@@ -61,6 +61,9 @@ class SurfaceTracker {
   void improve_and_convert();
   FrameSurfaces extract() const;
 
+  /// Each liquid's volume as the frame's exports hold it: S, plus its regions (S+), less the
+  /// regions it surrounds alone (their cavities). Contours the regions, so it costs them.
+  std::map<MaterialId, double> liquid_volumes() const;
   /// Fastest speed of u over mesh vertices and RLS interface nodes at time t (for CFL).
   double max_speed(const VelocityField& u, double t) const;
   const SurfaceMesh& mesh() const { return mesh_; }

@@ -128,6 +128,7 @@ TopologyStats& TopologyStats::operator+=(const TopologyStats& o) {
   complex_cells += o.complex_cells;
   coupled_regions += o.coupled_regions;
   absorbed_regions += o.absorbed_regions;
+  coupled_cells += o.coupled_cells;
   thin_necks += o.thin_necks;
   regions += o.regions;
   invalid_nodes += o.invalid_nodes;
@@ -151,7 +152,7 @@ std::vector<std::pair<std::string, double>> TopologyStats::fields() const {
           {"reverted", remesh.reverted ? 1.0 : 0.0}, {"bookkeeping_seconds", bookkeeping_seconds},
           {"overlap_nodes", overlap_nodes}, {"self_intersecting_nodes", self_intersecting_nodes},
           {"refused_regions", remesh.refused}, {"coupled_regions", coupled_regions},
-          {"absorbed_regions", absorbed_regions}};
+          {"absorbed_regions", absorbed_regions}, {"coupled_cells", coupled_cells}};
 }
 
 TopologyStats resolve_topology(SurfaceMesh& mesh, double h, const TopologyOptions& options,
@@ -195,6 +196,7 @@ TopologyStats resolve_topology(SurfaceMesh& mesh, double h, const TopologyOption
     region_nodes = sample_regions(*rls, *grid);
     coupling = couple_regions(*grid, vox, *region_nodes);
     stats.coupled_regions = static_cast<int>(coupling.regions.size());
+    stats.coupled_cells = static_cast<int>(coupling.cells.size());
     if (!coupling.cells.empty()) {
       marked.insert(marked.end(), coupling.cells.begin(), coupling.cells.end());
       marked = grow_to_simple_faces(*grid, vox, marked);

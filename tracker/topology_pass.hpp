@@ -40,6 +40,7 @@ struct TopologyStats {
   int ridging_edges = 0, ditching_edges = 0;
   int coupled_regions = 0;   ///< RLS regions that touched or crossed S (§5.3)
   int absorbed_regions = 0;  ///< of those, contoured into S and removed from the RLS (§6.1)
+  int coupled_cells = 0;     ///< 2h cells marked for them (the type-2 share of the marked cells)
   RemeshStats remesh;
   double fraction_remeshed() const { return cells_tested ? double(remesh.cells) / cells_tested : 0.0; }
   /// Sums the figures of another pass (the tracker reports the passes of a frame together).

@@ -123,6 +123,10 @@ TEST(RegionCoupling, RegionsAwayFromSStayAndTakeTheirEtherFromS) {
   const double oil = enclosed_volume(frame.materials[1].positions, frame.materials[1].triangles);
   EXPECT_NEAR(oil, 2 * sphere_volume(r), 0.16 * sphere_volume(r));  // two spheres of 3.8 h contoured on h cells
   EXPECT_NEAR(water, 0.6 * 0.52 * 0.6 - 0.5 * oil, 1e-3 * sphere_volume(r));  // the cavity is the contour
+  // What volume control measures is what the exports hold.
+  const auto volumes = tracker.liquid_volumes();
+  EXPECT_NEAR(volumes.at(kWater), water, 1e-12);
+  EXPECT_NEAR(volumes.at(kOil), oil, 1e-12);
 }
 
 }  // namespace
