@@ -1,6 +1,6 @@
-// libFuzzer target: mesh file bytes -> a mesh-file body (pipeline/mesh_body.*): assimp's PLY,
-// OBJ or STL importer, welding, placement and the closed-manifold check, as `meniscus validate`
-// does them. A rejection must keep fuzz/error_lines.hpp; an accepted mesh must be closed,
+// libFuzzer target: mesh file bytes -> a mesh-file body (pipeline/mesh_body.*): our PLY reader
+// or assimp's OBJ or STL importer, welding, placement and the closed-manifold check, as
+// `meniscus validate` does them. A rejection must keep fuzz/error_lines.hpp; an accepted mesh must be closed,
 // manifold and finite, since the tracker trusts it from then on.
 #include <unistd.h>
 
@@ -50,10 +50,6 @@ extern "C" int LLVMFuzzerInitialize(int*, char***) {
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string_view bytes(reinterpret_cast<const char*>(data), size);
-  // MENISCUS_FUZZ_NO_OBJ: leave assimp's OBJ importer out (scripts/fuzz in CI, while its
-  // intermittent heap corruption, which no saved input replays, is open).
-  static const bool no_obj = std::getenv("MENISCUS_FUZZ_NO_OBJ") != nullptr;
-  if (no_obj && extension_of(bytes) == ".obj") return 0;
   pipeline::BodyDesc body;
   body.pointer = "/bodies/0";
   body.file = g_dir / ("body" + extension_of(bytes));

@@ -1,15 +1,18 @@
-// Property test of the topology pass (§5, §6.1) with the quality pass (§7): seeded random
+// Property tests of the topology pass (§5, §6.1) with the quality pass (§7): seeded random
 // sphere packings of up to five materials stirred by curl noise. After every pass every
 // material's mesh is closed and manifold, nothing is NaN, and no material's surface lies
 // inside another material deeper than h/10.
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <map>
 #include <random>
+#include <set>
 
 #include "tracker/fluid/analytic_fields.hpp"
 #include "tracker/mesh_overlap.hpp"
 #include "tracker/mesh_validate.hpp"
+#include "tracker/mesh_connectivity.hpp"
 #include "tracker/primitive_meshes.hpp"
 #include "tracker/surface_tracker.hpp"
 #include "tracker/triangle_grid.hpp"
@@ -80,6 +83,80 @@ TEST_P(TopologyProperty, InvariantsHoldAfterEveryPass) {
 
 // Four seeds of 50 passes: 200 topology passes in all.
 INSTANTIATE_TEST_SUITE_P(Seeds, TopologyProperty, ::testing::Values(1, 2, 3, 4));
+
+// The exported frame (S, the regions' contours and their cavities) as one mesh to validate.
+SurfaceMesh exported(const SurfaceTracker& tracker) {
+  SurfaceMesh out;
+  for (const MaterialMesh& m : tracker.extract().materials) {
+    SurfaceMesh part;
+    for (const Vec3& p : m.positions) part.add_vertex(p, m.material);
+    for (const auto& t : m.triangles) part.add_triangle(t[0], t[1], t[2], m.material);
+    out.append(part);
+  }
+  return out;
+}
+
+// The same packings with every other sphere an RLS region (mesh and RLS bodies of 2 to 5
+// materials): regions that meet S are contoured into it (tracker/region_coupling), and the
+// exported frame keeps the invariants after every pass.
+class TopologyPropertyWithRls : public ::testing::TestWithParam<int> {};
+
+TEST_P(TopologyPropertyWithRls, ExportsStayClosedAndApartAfterEveryPass) {
+  const int seed = GetParam();
+  const int materials = 2 + seed % 4;
+  const SurfaceMesh all = packing(seed, materials);
+  SurfaceMesh mesh_part;
+  RegionalLevelSet rls(unit_box(), kH);
+  std::vector<ImplicitRegion> regions;
+  const std::vector<int> component = vertex_components(all);
+  std::map<int, std::vector<int>> by_component;  // root -> triangles
+  for (int t = 0; t < all.triangle_count(); ++t) by_component[component[all.triangles()[t].v[0]]].push_back(t);
+  int k = 0;
+  for (const auto& [root, tris] : by_component) {
+    Vec3 c = Vec3::Zero();
+    std::set<int> vs;
+    for (int t : tris) vs.insert(all.triangles()[t].v.begin(), all.triangles()[t].v.end());
+    for (int v : vs) c += all.positions()[v];
+    c /= static_cast<double>(vs.size());
+    const double r = (all.positions()[*vs.begin()] - c).norm();
+    const MaterialId m = all.triangles()[tris[0]].material;
+    if (k++ % 2 == 1) {
+      const int code = rls.add_region(m);
+      regions.push_back({code, [c, r](const Vec3& x) { return (x - c).norm() - r; }});
+    } else {
+      mesh_part.append(make_icosphere(c, r, kH, m));
+    }
+  }
+  rls.initialize(regions);
+  TrackerOptions opt;
+  opt.h = kH;
+  SurfaceTracker tracker(std::move(mesh_part), std::move(rls), opt);
+  fluid::CurlNoiseOptions noise;
+  noise.seed = seed;
+  noise.amplitude = 0.3;
+  const fluid::CurlNoiseField u(unit_box(), noise);
+  double t = 0;
+  const double dt = 0.02;
+  int absorbed = 0;
+  for (int pass = 0; pass < 50; ++pass) {
+    for (int s = 0; s < 2; ++s, t += dt) tracker.advance(u, t, dt);
+    const TopologyStats st = tracker.resolve_topology(&u, t);
+    absorbed += st.absorbed_regions;
+    const std::string when = "seed " + std::to_string(seed) + ", pass " + std::to_string(pass);
+    EXPECT_FALSE(st.remesh.reverted) << when << ": " << st.remesh.failure;
+    tracker.improve_and_convert();
+    const MeshReport r = validate(tracker.mesh());
+    ASSERT_TRUE(r.ok()) << when << ": " << r.first_defect();
+    const SurfaceMesh frame = exported(tracker);
+    const MeshReport e = validate(frame);
+    ASSERT_TRUE(e.ok()) << when << ", exported: " << e.first_defect();
+    for (const Vec3& p : frame.positions()) ASSERT_TRUE(p.allFinite()) << when;
+    ASSERT_EQ(deep_overlaps(frame), 0) << when << ", exported";
+  }
+  EXPECT_GT(absorbed, 0) << "no region ever met S";  // seeds 1-4 absorb 3, 3, 1 and 2
+}
+
+INSTANTIATE_TEST_SUITE_P(Seeds, TopologyPropertyWithRls, ::testing::Values(1, 2, 3, 4));
 
 }  // namespace
 }  // namespace meniscus::tracker
