@@ -25,51 +25,44 @@ bool invalid(const NodeState& s) {
 
 MaterialId material_of(const NodeState& s) { return s.kind == NodeState::Kind::empty ? kAir : s.material; }
 
-// Whether walking the edge between two valid nodes takes some material's inside count outside
-// {0, 1} (a leave before an enter is an inside-out fold, two enters an overlap of one material),
-// ends it other than the far node's state says, or stays inside two materials at once for
-// longer than a contact. All of these can lie between two nodes (bodies crushed or pressed
-// thinner than 2h), where no node state shows them. A node on a surface (a face on a lattice
-// plane) may be on one side for the scan that gave its state and on the other for the scan
-// along this edge: the first crossing of a material may rebase the count, and a far end that
-// disagrees without a crossing of that material, or within the contact tolerance of one, is no
-// defect.
+// Whether walking the edge takes some material's inside count outside {0, 1} (a leave before
+// an enter is an inside-out fold, two enters an overlap of one material), or stays inside two
+// materials at once for longer than a contact. Both can lie between two nodes (bodies crushed
+// or pressed thinner than 2h), where no node state shows them. The walk starts from the node's
+// state as this axis's scan saw it, so a node on a surface (a face on a lattice plane, a grid
+// line inside an interface) is on the same side as for the edge's crossings; crossings at one
+// point (a line grazing a surface, a contact crossed where it meets another) count as one.
 template <class It>
-bool inconsistent_order(const NodeState& from, const NodeState& to, It begin, It end) {
-  struct Count {
-    MaterialId material;
-    int inside;
-    bool crossed;
-    float near_end;  // how close to either node its crossings came, in edge units
-  };
-  std::array<Count, 8> count{};
+bool inconsistent_order(const NodeState& from, It begin, It end) {
+  if (from.kind == NodeState::Kind::self_intersecting || from.kind == NodeState::Kind::intra_intersecting) return true;
+  std::array<std::pair<MaterialId, int>, 8> count{};
   int n = 0, inside = 0;
   float overlap_from = 0;
-  if (from.kind == NodeState::Kind::inside) count[n++] = {from.material, 1, false, 1.0f};
-  for (It c = begin; c != end; ++c) {
-    int k = 0;
-    while (k < n && count[k].material != c->material) ++k;
-    if (k == n) {
-      if (n == static_cast<int>(count.size())) return true;  // eight materials on one edge
-      count[n++] = {c->material, 0, false, 1.0f};
+  if (from.kind == NodeState::Kind::inside) {
+    count[n++] = {from.material, 1};
+    inside = 1;
+  }
+  constexpr float kSamePoint = 1e-5f;
+  for (It c = begin; c != end;) {
+    It group_end = c;
+    for (; group_end != end && group_end->t - c->t <= kSamePoint; ++group_end) {
+      int k = 0;
+      while (k < n && count[k].first != group_end->material) ++k;
+      if (k == n) {
+        if (n == static_cast<int>(count.size())) return true;  // eight materials on one edge
+        count[n++] = {group_end->material, 0};
+      }
+      count[k].second += group_end->sign;
     }
-    Count& m = count[k];
-    m.inside += c->sign;
-    if (m.inside < 0 || m.inside > 1) {
-      if (m.crossed) return true;
-      m.inside = std::clamp(m.inside, 0, 1);
-    }
-    m.crossed = true;
-    m.near_end = std::min({m.near_end, c->t, 1.0f - c->t});
     const int before = inside;
     inside = 0;
-    for (int q = 0; q < n; ++q) inside += count[q].inside;
+    for (int q = 0; q < n; ++q) {
+      if (count[q].second < 0 || count[q].second > 1) return true;
+      inside += count[q].second;
+    }
     if (before < 2 && inside >= 2) overlap_from = c->t;
     if (before >= 2 && inside < 2 && c->t - overlap_from > kContactTolerance) return true;
-  }
-  for (int q = 0; q < n; ++q) {
-    const int expected = to.kind == NodeState::Kind::inside && to.material == count[q].material ? 1 : 0;
-    if (count[q].crossed && count[q].inside != expected && count[q].near_end >= kContactTolerance) return true;
+    c = group_end;
   }
   return false;
 }
@@ -88,7 +81,7 @@ EdgeClass classify_edge(const Voxelization& vox, int node, int next, int axis) {
     e.ridging = true;
     return e;
   }
-  if (inconsistent_order(states[node], states[next], cross.begin() + start[node], cross.begin() + start[node + 1])) {
+  if (inconsistent_order(vox.line_states[axis][node], cross.begin() + start[node], cross.begin() + start[node + 1])) {
     e.ridging = true;
     return e;
   }

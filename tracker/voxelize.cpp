@@ -143,6 +143,7 @@ Voxelization voxelize(const SurfaceMesh& mesh, const Srg& grid) {
       }
       std::sort(order.begin(), order.end());
       if (axis == 0) out.states[l].assign(n, {});
+      if (l == Srg::kMeshLevel) out.line_states[axis].assign(n, {});
       std::vector<std::pair<int, EdgeCrossing>> edge_hits;
       std::vector<Hit> hits;
       Queue queue;
@@ -180,6 +181,7 @@ Voxelization voxelize(const SurfaceMesh& mesh, const Srg& grid) {
           const double x = grid.origin()[axis] + s * grid.node_coord(l, node)[axis];
           for (; h < hits.size() && hits[h].coord < x; ++h) apply(queue, hits[h].material, hits[h].sign);
           const NodeState st = state_of(queue);
+          if (l == Srg::kMeshLevel) out.line_states[axis][node] = st;
           if (axis == 0) {
             out.states[l][node] = st;
           } else if (!(out.states[l][node] == st)) {
