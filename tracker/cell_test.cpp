@@ -34,7 +34,7 @@ MaterialId material_of(const NodeState& s) { return s.kind == NodeState::Kind::e
 // point (a line grazing a surface, a contact crossed where it meets another) count as one.
 template <class It>
 bool inconsistent_order(const NodeState& from, It begin, It end) {
-  if (from.kind == NodeState::Kind::self_intersecting || from.kind == NodeState::Kind::intra_intersecting) return true;
+  if (invalid(from)) return true;
   std::array<std::pair<MaterialId, int>, 8> count{};
   int n = 0, inside = 0;
   float overlap_from = 0;

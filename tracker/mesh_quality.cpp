@@ -2,8 +2,6 @@
 // file, on the shared state of tracker/quality_mesh), and debris removal.
 #include "tracker/mesh_quality.hpp"
 
-#include "tracker/winding_number.hpp"
-
 #include <cmath>
 
 #include "tracker/mesh_connectivity.hpp"

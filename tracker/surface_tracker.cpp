@@ -94,6 +94,18 @@ void SurfaceTracker::improve_and_convert() {
   });
 }
 
+namespace {
+
+// S+ (§6.1): a region inside one liquid of S is a cavity of that liquid's export, so no two
+// materials' exported volumes overlap; the liquid, or air where there is none. (A region that
+// meets S is contoured into S by the pass, so it has one ether material or none.)
+MaterialId cavity_of(const RegionalLevelSet& rls, const RegionMesh& r) {
+  const auto& around = rls.region(r.code).adjacent;
+  return around.size() == 1 && around[0] >= kFirstLiquid && around[0] != r.mesh.material ? around[0] : kAir;
+}
+
+}  // namespace
+
 FrameSurfaces SurfaceTracker::extract() const {
   std::map<MaterialId, MaterialMesh> by_material;
   for (MaterialId m : mesh_.materials()) by_material[m] = mesh_.material_mesh(m);
@@ -111,11 +123,7 @@ FrameSurfaces SurfaceTracker::extract() const {
     for (const RegionMesh& r : contour_regions(*rls_)) {
       if (r.mesh.triangles.empty()) continue;
       append(r.mesh.material, r.mesh, false);
-      // S+ (§6.1): a region inside one liquid of S is a cavity of that liquid's export, so no
-      // two materials' exported volumes overlap. (A region that meets S is contoured into S
-      // by the pass, so it has one ether material or none.)
-      const auto& around = rls_->region(r.code).adjacent;
-      if (around.size() == 1 && around[0] >= kFirstLiquid && around[0] != r.mesh.material) append(around[0], r.mesh, true);
+      if (const MaterialId around = cavity_of(*rls_, r); around != kAir) append(around, r.mesh, true);
     }
   }
   FrameSurfaces out;
@@ -130,8 +138,7 @@ std::map<MaterialId, double> SurfaceTracker::liquid_volumes() const {
     if (r.mesh.triangles.empty()) continue;
     const double volume = enclosed_volume(r.mesh.positions, r.mesh.triangles);
     v[r.mesh.material] += volume;
-    const auto& around = rls_->region(r.code).adjacent;  // the cavity, as extract() makes it
-    if (around.size() == 1 && around[0] >= kFirstLiquid && around[0] != r.mesh.material) v[around[0]] -= volume;
+    if (const MaterialId around = cavity_of(*rls_, r); around != kAir) v[around] -= volume;
   }
   return v;
 }
