@@ -4,6 +4,10 @@ add_library(meniscus_pipeline STATIC
   scene_parse.cpp
   mesh_io.cpp
   ply_reader.cpp
+  ply_writer.cpp
+  export_mesh.cpp
+  gltf_writer.cpp
+  vdb_writer.cpp
   mesh_body.cpp
   body_shapes.cpp
   initial_surfaces.cpp
@@ -24,7 +28,7 @@ add_library(meniscus_pipeline STATIC
 target_include_directories(meniscus_pipeline PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(meniscus_pipeline
   PUBLIC meniscus_fluid meniscus_render meniscus_tracker nlohmann_json::nlohmann_json
-  PRIVATE assimp::assimp)
+  PRIVATE assimp::assimp OpenVDB::openvdb)
 
 add_executable(meniscus main.cpp)
 target_link_libraries(meniscus PRIVATE meniscus_pipeline CLI11::CLI11)

@@ -15,7 +15,7 @@ FrameSinks make_sinks(const SceneDesc& scene, const std::filesystem::path& out, 
   if (scene.output.preview) sinks.push_back(std::make_unique<PreviewSink>(scene, out));
   if (scene.output.render) sinks.push_back(std::make_unique<RenderSink>(scene, out));
   if (scene.output.turntable_frames > 0) sinks.push_back(std::make_unique<TurntableSink>(scene, out));
-  if (scene.output.meshes) sinks.push_back(std::make_unique<MeshExportSink>(scene, out));
+  if (exports_meshes(scene)) sinks.push_back(std::make_unique<MeshExportSink>(scene, out));
   for (auto& s : extra) sinks.push_back(std::move(s));
   sinks.push_back(std::make_unique<StatsSink>(out / "stats.jsonl", scene.time.frames));
   return sinks;

@@ -1,22 +1,87 @@
-// PLY export of a frame's meshes (pipeline/mesh_io.*), one file per material, each written
-// atomically, named by the scene's material names.
+// The exports of a frame, each file written atomically, named by the scene's material names.
 #include "pipeline/mesh_export_sink.hpp"
 
+#include <nlohmann/json.hpp>
+
 #include "base/stopwatch.hpp"
-#include "pipeline/mesh_io.hpp"
+#include "pipeline/export_mesh.hpp"
+#include "pipeline/gltf_writer.hpp"
 #include "pipeline/output_files.hpp"
-#include "pipeline/render_bridge.hpp"
+#include "pipeline/ply_writer.hpp"
+#include "pipeline/vdb_writer.hpp"
 
 namespace meniscus::pipeline {
+namespace {
+
+nlohmann::json vec_json(const Vec3& v) { return {v.x(), v.y(), v.z()}; }
+
+// What an importer needs beyond the files: materials, camera, timing, the up axis.
+std::string manifest(const SceneDesc& scene) {
+  const ExportDesc& ex = scene.output.exports;
+  nlohmann::json j;
+  j["format"] = "meniscus-export";
+  j["version"] = 1;
+  j["scene"] = scene.name;
+  j["fps"] = scene.time.fps;
+  j["frames"] = scene.time.frames;
+  j["up_axis"] = ex.up_axis == UpAxis::z ? "z" : "y";
+  j["files"] = {{"ply", scene.output.meshes}, {"glb", ex.glb}, {"vdb", ex.vdb}, {"solids", ex.solids}};
+  for (const auto& m : scene.materials) {
+    const char* kind = m.kind == MaterialKind::air ? "air" : m.kind == MaterialKind::solid ? "solid" : "liquid";
+    j["materials"].push_back({{"name", m.name}, {"kind", kind}, {"color", vec_json(m.color)}, {"ior", m.ior},
+                              {"surface", m.surface == render::SurfaceKind::diffuse ? "diffuse" : "dielectric"},
+                              {"albedo", vec_json(m.albedo)}, {"attenuation_color", vec_json(m.attenuation_color)},
+                              {"attenuation_distance", m.attenuation_distance}});
+  }
+  const auto& c = scene.camera;
+  const auto& ro = scene.output.render_options;
+  j["camera"] = {{"position", vec_json(to_up_axis(c.position.cast<double>(), ex.up_axis))},
+                 {"look_at", vec_json(to_up_axis(c.look_at.cast<double>(), ex.up_axis))},
+                 {"up", vec_json(to_up_axis(c.up.cast<double>(), ex.up_axis))},
+                 {"fov_deg", c.fov_deg}, {"image_size", {ro.width, ro.height}}};
+  return j.dump(2) + "\n";
+}
+
+VdbOptions vdb_options(const SceneDesc& scene) {
+  return {scene.output.exports.vdb_voxel * scene.h(), scene.output.exports.vdb_half_width, scene.output.exports.up_axis};
+}
+
+}  // namespace
+
+bool exports_meshes(const SceneDesc& scene) {
+  return scene.output.meshes || scene.output.exports.glb || scene.output.exports.vdb;
+}
 
 MeshExportSink::MeshExportSink(const SceneDesc& scene, const std::filesystem::path& out)
-    : scene_(scene), dir_(prepare_output_folder(out / "mesh")) {}
+    : scene_(scene), dir_(prepare_output_folder(out / "mesh")) {
+  write_file_atomic(dir_ / "scene.json", manifest(scene));
+}
+
+void MeshExportSink::write_solids(const Frame& frame) {
+  solids_written_ = true;
+  if (!scene_.output.exports.solids || !frame.solids) return;
+  const std::vector<ExportMesh> solids = export_solids(scene_, *frame.solids);
+  for (const auto& s : solids) {
+    if (scene_.output.meshes) write_file_atomic(dir_ / (s.name + ".ply"), encode_ply(s));
+    if (scene_.output.exports.glb) write_file_atomic(dir_ / (s.name + ".glb"), encode_glb(scene_, {s}));
+    if (scene_.output.exports.vdb) write_file_atomic(dir_ / (s.name + ".vdb"), encode_vdb({s}, vdb_options(scene_), nullptr, 0.0));
+  }
+}
 
 void MeshExportSink::write(const Frame& frame, FrameStats& stats) {
   Stopwatch watch;
-  for (const auto& m : frame.surfaces.materials) {
-    const std::string& name = scene_.materials[scene_material_of(scene_, m.material)].name;
-    write_file_atomic(dir_ / frame_file_name(name + "_", frame.index, ".ply"), encode_ply(m));
+  if (!solids_written_) write_solids(frame);
+  const std::vector<ExportMesh> liquids = export_liquids(scene_, frame.surfaces, frame.velocity, frame.time);
+  if (scene_.output.meshes) {
+    for (const auto& m : liquids) write_file_atomic(dir_ / frame_file_name(m.name + "_", frame.index, ".ply"), encode_ply(m));
+  }
+  if (scene_.output.exports.glb) {
+    write_file_atomic(dir_ / frame_file_name("frame_", frame.index, ".glb"), encode_glb(scene_, liquids));
+  }
+  if (scene_.output.exports.vdb) {
+    const tracker::VelocityField* u = scene_.output.exports.velocity ? frame.velocity : nullptr;
+    write_file_atomic(dir_ / frame_file_name("frame_", frame.index, ".vdb"),
+                      encode_vdb(liquids, vdb_options(scene_), u, frame.time));
   }
   stats.seconds.emplace_back("export", watch.lap());
 }

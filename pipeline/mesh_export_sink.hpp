@@ -1,5 +1,8 @@
-// Mesh export sink: every frame's closed per-material meshes (S+ appended) as binary PLY,
-// mesh/<material>_NNNN.ply, for external renderers.
+// Mesh export sink: every frame's closed per-material meshes (S+ appended) for external
+// renderers, as the scene's "output" asks: binary PLY per liquid (mesh/<material>_NNNN.ply,
+// with normals and velocity), a .glb and a .vdb per frame (mesh/frame_NNNN.*), the solid
+// bodies once per run (mesh/<solid>.*), and mesh/scene.json, which tells importers (the
+// Blender script) what the files hold.
 #pragma once
 
 #include <filesystem>
@@ -10,13 +13,19 @@ namespace meniscus::pipeline {
 
 class MeshExportSink final : public FrameSink {
  public:
-  /// Prepares out/mesh. `scene` must outlive the sink (it names the materials).
+  /// Prepares out/mesh and writes its scene.json. `scene` must outlive the sink.
   MeshExportSink(const SceneDesc& scene, const std::filesystem::path& out);
   void write(const Frame& frame, FrameStats& stats) override;
 
  private:
+  void write_solids(const Frame& frame);
+
   const SceneDesc& scene_;
   std::filesystem::path dir_;
+  bool solids_written_ = false;
 };
+
+/// Whether the scene writes anything into mesh/ (PLY, glTF or VDB).
+bool exports_meshes(const SceneDesc& scene);
 
 }  // namespace meniscus::pipeline

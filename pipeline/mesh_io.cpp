@@ -1,7 +1,6 @@
 // Body meshes in (PLY by pipeline/ply_reader, the rest by assimp) and PLY export of material meshes.
 #include "pipeline/mesh_io.hpp"
 
-#include <assimp/Exporter.hpp>
 #include <assimp/Importer.hpp>
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
@@ -18,6 +17,7 @@
 
 #include "pipeline/input_error.hpp"
 #include "pipeline/ply_reader.hpp"
+#include "pipeline/ply_writer.hpp"
 
 namespace meniscus::pipeline {
 
@@ -150,36 +150,10 @@ tracker::SurfaceMesh load_mesh_file(const std::filesystem::path& file, tracker::
 }
 
 std::vector<std::uint8_t> encode_ply(const tracker::MaterialMesh& mesh) {
-  aiScene scene;
-  scene.mRootNode = new aiNode();
-  scene.mRootNode->mNumMeshes = 1;
-  scene.mRootNode->mMeshes = new unsigned[1]{0};
-  scene.mNumMaterials = 1;
-  scene.mMaterials = new aiMaterial*[1]{new aiMaterial()};
-  scene.mNumMeshes = 1;
-  auto* m = new aiMesh();
-  scene.mMeshes = new aiMesh*[1]{m};
-  m->mMaterialIndex = 0;
-  m->mPrimitiveTypes = aiPrimitiveType_TRIANGLE;
-  m->mNumVertices = static_cast<unsigned>(mesh.positions.size());
-  m->mVertices = new aiVector3D[m->mNumVertices];
-  for (unsigned i = 0; i < m->mNumVertices; ++i) {
-    const auto& p = mesh.positions[i];
-    m->mVertices[i] = aiVector3D(static_cast<ai_real>(p.x()), static_cast<ai_real>(p.y()),
-                                 static_cast<ai_real>(p.z()));
-  }
-  m->mNumFaces = static_cast<unsigned>(mesh.triangles.size());
-  m->mFaces = new aiFace[m->mNumFaces];
-  for (unsigned f = 0; f < m->mNumFaces; ++f) {
-    m->mFaces[f].mNumIndices = 3;
-    m->mFaces[f].mIndices = new unsigned[3];
-    for (int k = 0; k < 3; ++k) m->mFaces[f].mIndices[k] = static_cast<unsigned>(mesh.triangles[f][k]);
-  }
-  Assimp::Exporter exporter;
-  const aiExportDataBlob* blob = exporter.ExportToBlob(&scene, "plyb");
-  if (!blob) throw std::runtime_error(std::string("PLY export failed: ") + exporter.GetErrorString());
-  const auto* data = static_cast<const std::uint8_t*>(blob->data);
-  return std::vector<std::uint8_t>(data, data + blob->size);
+  ExportMesh e;
+  e.positions = mesh.positions;
+  e.triangles = mesh.triangles;
+  return encode_ply(e);
 }
 
 }  // namespace meniscus::pipeline

@@ -1,6 +1,6 @@
 // Mesh files in and out: loading bodies from PLY (our own reader, pipeline/ply_reader) and
-// OBJ/STL/glTF/... (assimp, whose headers stay in mesh_io.cpp), and encoding per-material
-// meshes as binary PLY.
+// OBJ/STL/glTF/... (assimp, whose headers stay in mesh_io.cpp), and encoding a bare material
+// mesh as binary PLY.
 #pragma once
 
 #include <cstdint>
@@ -16,7 +16,7 @@ namespace meniscus::pipeline {
 /// joined. Throws InputError "<file>: <reason>" when the file is missing or unreadable.
 tracker::SurfaceMesh load_mesh_file(const std::filesystem::path& file, tracker::MaterialId m);
 
-/// Binary little-endian PLY of one material's mesh (vertices and triangles).
+/// Binary little-endian PLY of one material's mesh (vertices and triangles only; pipeline/ply_writer).
 std::vector<std::uint8_t> encode_ply(const tracker::MaterialMesh& mesh);
 
 }  // namespace meniscus::pipeline

@@ -99,9 +99,24 @@ struct TrackerDesc {
   tracker::RlsBandOptions rls_band;
 };
 
+enum class UpAxis { y, z };
+
+/// What the mesh exports write ("output": {"export": {...}}), besides the PLYs' on/off switch.
+struct ExportDesc {
+  bool glb = false;       ///< mesh/frame_NNNN.glb: every liquid as a named node, glTF materials
+  bool vdb = false;       ///< mesh/frame_NNNN.vdb: a narrow-band SDF per liquid, the velocity
+  bool solids = true;     ///< the solid bodies once per run, mesh/<solid>.ply (.glb, .vdb)
+  bool normals = true;    ///< per-vertex normals in PLY and glTF
+  bool velocity = true;   ///< per-vertex velocity (scene units per second) in PLY and glTF
+  UpAxis up_axis = UpAxis::y;  ///< PLY and VDB; glTF is y-up by definition
+  double vdb_voxel = 1.0;      ///< VDB voxel size, in h
+  double vdb_half_width = 3.0; ///< VDB narrow band's half width, in voxels
+};
+
 struct OutputDesc {
   bool preview = true;
   bool meshes = true;
+  ExportDesc exports;
   render::PreviewOptions preview_options;
   bool render = false;  ///< path-traced frames in render/
   bool render_hdr = false;  ///< also the linear radiance as render/frame_0000.hdr

@@ -474,6 +474,19 @@ void parse_output(ObjectReader& top, SceneDesc& scene) {
   OutputDesc& o = scene.output;
   o.preview = r.boolean("preview", o.preview);
   o.meshes = r.boolean("meshes", o.meshes);
+  ObjectReader ex = r.object("export");
+  if (ex.valid()) {
+    ExportDesc& e = o.exports;
+    e.glb = ex.boolean("glb", e.glb);
+    e.vdb = ex.boolean("vdb", e.vdb);
+    e.solids = ex.boolean("solids", e.solids);
+    e.normals = ex.boolean("normals", e.normals);
+    e.velocity = ex.boolean("velocity", e.velocity);
+    e.up_axis = ex.choice("up_axis", {"y", "z"}, "y") == "z" ? UpAxis::z : UpAxis::y;
+    e.vdb_voxel = ex.number("vdb_voxel", e.vdb_voxel, {0.25, 16.0, false});
+    e.vdb_half_width = ex.number("vdb_half_width", e.vdb_half_width, {1.0, 32.0, false});
+    ex.finish();
+  }
   if (auto size = r.numbers("image_size", 2, {16.0, 8192.0, false})) {
     if ((*size)[0] != std::floor((*size)[0]) || (*size)[1] != std::floor((*size)[1])) {
       r.error("image_size", "expected two integers [width, height]");

@@ -58,6 +58,7 @@ Frame Simulation::frame() const {
   f.substeps = advance_.substeps;
   f.surfaces = tracker_.extract();
   f.solids = solids_;
+  f.velocity = &velocity_.field();
   f.stats = stats_of(f.surfaces);
   return f;
 }

@@ -29,6 +29,8 @@ struct Frame {
   int substeps = 0;   ///< substeps that led here from the previous frame; 0 for frame 0
   tracker::FrameSurfaces surfaces;                       ///< closed per-material meshes, S+ appended
   std::shared_ptr<const std::vector<SolidMesh>> solids;  ///< static; every frame shares them
+  /// The velocity at `time` (exports sample it); owned by the Simulation, valid until its next step.
+  const tracker::VelocityField* velocity = nullptr;
   FrameStats stats;
 };
 

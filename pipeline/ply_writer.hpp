@@ -1,0 +1,15 @@
+// Binary little-endian PLY of one exported mesh: float x y z, then nx ny nz and vx vy vz when
+// the mesh carries them, and triangles as `vertex_indices` (list uchar int), so that assimp,
+// Blender and Houdini read it as it is.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "pipeline/export_mesh.hpp"
+
+namespace meniscus::pipeline {
+
+std::vector<std::uint8_t> encode_ply(const ExportMesh& mesh);
+
+}  // namespace meniscus::pipeline

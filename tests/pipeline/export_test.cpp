@@ -1,0 +1,233 @@
+// The exports as their readers see them: PLY normals and velocity, glTF materials read back by
+// assimp, VDB grids read back by OpenVDB (names, narrow band, sign against the mesh), the up
+// axis, and a run that writes every format with its solids once.
+#include <gtest/gtest.h>
+
+#include <assimp/GltfMaterial.h>
+#include <assimp/Importer.hpp>
+#include <assimp/material.h>
+#include <assimp/scene.h>
+#include <openvdb/io/File.h>
+#include <openvdb/openvdb.h>
+#include <openvdb/tools/Interpolation.h>
+
+#include <cstring>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "pipeline/export_mesh.hpp"
+#include "pipeline/gltf_writer.hpp"
+#include "pipeline/output_files.hpp"
+#include "pipeline/ply_writer.hpp"
+#include "pipeline/run_scene.hpp"
+#include "pipeline/vdb_writer.hpp"
+#include "scene_test_util.hpp"
+#include "tracker/primitive_meshes.hpp"
+
+namespace meniscus::pipeline {
+namespace {
+
+using tracker::kFirstLiquid;
+
+// A rigid rotation about the y axis through (0.5, 0.5, 0.5): u = omega x (x - c).
+class Spin final : public tracker::VelocityField {
+ public:
+  Vec3 at(const Vec3& x, double) const override { return Vec3(0, 2, 0).cross(x - Vec3(0.5, 0.5, 0.5)); }
+};
+
+const Vec3 kCentre{0.45, 0.5, 0.55};
+constexpr double kRadius = 0.2;
+
+SceneDesc sphere_scene(const nlohmann::json& exports) {
+  nlohmann::json j = testing::small_scene();
+  j["materials"][0]["ior"] = 1.36;
+  j["materials"][0]["attenuation_distance"] = 0.08;
+  j["materials"][0]["attenuation_color"] = {0.7, 0.1, 0.1};
+  j["output"]["export"] = exports;
+  return parse_scene(j.dump(), "small.json", ".");
+}
+
+tracker::FrameSurfaces sphere_frame() {
+  tracker::FrameSurfaces f;
+  f.materials.push_back(tracker::make_icosphere(kCentre, kRadius, 0.02, kFirstLiquid).material_mesh(kFirstLiquid));
+  return f;
+}
+
+TEST(Export, PlyCarriesNormalsAndVelocityThatAssimpAndTheHeaderAgreeOn) {
+  const SceneDesc scene = sphere_scene(nlohmann::json::object());
+  const Spin spin;
+  const auto meshes = export_liquids(scene, sphere_frame(), &spin, 0.0);
+  ASSERT_EQ(meshes.size(), 1u);
+  const ExportMesh& m = meshes[0];
+  EXPECT_EQ(m.name, "water");
+  testing::TempDir dir;
+  const auto path = dir.path() / "water_0000.ply";
+  const auto bytes = encode_ply(m);
+  write_file_atomic(path, bytes);
+
+  Assimp::Importer importer;
+  const aiScene* s = importer.ReadFile(path.string(), 0);
+  ASSERT_TRUE(s && s->mNumMeshes == 1) << importer.GetErrorString();
+  const aiMesh* am = s->mMeshes[0];
+  ASSERT_TRUE(am->HasNormals());
+  ASSERT_EQ(am->mNumVertices, m.positions.size());
+  for (unsigned i = 0; i < am->mNumVertices; ++i) {
+    const Vec3 p(am->mVertices[i].x, am->mVertices[i].y, am->mVertices[i].z);
+    const Vec3 n(am->mNormals[i].x, am->mNormals[i].y, am->mNormals[i].z);
+    // The sphere's outward normal, up to the faceting of 0.02-long edges.
+    ASSERT_GT(n.dot((p - kCentre).normalized()), 0.99) << i;
+  }
+  // assimp drops vx vy vz: read them where the header says they are.
+  const std::string text(bytes.begin(), bytes.end());
+  ASSERT_NE(text.find("property float vx\nproperty float vy\nproperty float vz\n"), std::string::npos);
+  const size_t body = text.find("end_header\n") + 11;
+  for (size_t i = 0; i < m.positions.size(); i += 97) {
+    float v[9];
+    std::memcpy(v, bytes.data() + body + 36 * i, sizeof v);
+    const Vec3 expect = spin.at(m.positions[i], 0.0);
+    for (int k = 0; k < 3; ++k) EXPECT_NEAR(v[6 + k], expect[k], 1e-6);
+  }
+}
+
+TEST(Export, ZUpTurnsPositionsNormalsAndVelocities) {
+  const Spin spin;
+  const auto y = export_liquids(sphere_scene(nlohmann::json::object()), sphere_frame(), &spin, 0.0);
+  const auto z = export_liquids(sphere_scene({{"up_axis", "z"}}), sphere_frame(), &spin, 0.0);
+  ASSERT_EQ(y[0].positions.size(), z[0].positions.size());
+  for (size_t i = 0; i < y[0].positions.size(); ++i) {
+    EXPECT_EQ(z[0].positions[i], Vec3(y[0].positions[i].x(), -y[0].positions[i].z(), y[0].positions[i].y()));
+    EXPECT_NEAR(z[0].normals[i].z(), y[0].normals[i].y(), 1e-12);
+    EXPECT_NEAR(z[0].velocities[i].y(), -y[0].velocities[i].z(), 1e-12);
+  }
+  // Turning keeps the mesh outward-oriented (a rotation, not a mirror).
+  EXPECT_NEAR(tracker::enclosed_volume(z[0].positions, z[0].triangles),
+              tracker::enclosed_volume(y[0].positions, y[0].triangles), 1e-12);
+}
+
+TEST(Export, GlbReadBackByAssimpHasNamedNodesAndTheSceneMaterials) {
+  const SceneDesc scene = sphere_scene(nlohmann::json::object());
+  const Spin spin;
+  tracker::FrameSurfaces f = sphere_frame();
+  f.materials.push_back(tracker::make_icosphere({0.7, 0.5, 0.5}, 0.1, 0.03, kFirstLiquid + 1).material_mesh(kFirstLiquid + 1));
+  const auto meshes = export_liquids(scene, f, &spin, 0.0);
+  testing::TempDir dir;
+  const auto path = dir.path() / "frame_0000.glb";
+  write_file_atomic(path, encode_glb(scene, meshes));
+
+  Assimp::Importer importer;
+  const aiScene* s = importer.ReadFile(path.string(), 0);
+  ASSERT_TRUE(s) << importer.GetErrorString();
+  ASSERT_EQ(s->mNumMeshes, 2u);
+  ASSERT_TRUE(s->mRootNode->FindNode("water") && s->mRootNode->FindNode("oil"));
+  EXPECT_EQ(s->mNumCameras, 1u);
+  for (unsigned i = 0; i < s->mNumMeshes; ++i) {
+    const aiMesh* am = s->mMeshes[i];
+    const ExportMesh& m = meshes[i];
+    EXPECT_EQ(am->mNumVertices, m.positions.size());
+    EXPECT_EQ(am->mNumFaces, m.triangles.size());
+    EXPECT_TRUE(am->HasNormals());
+    const aiMaterial* mat = s->mMaterials[am->mMaterialIndex];
+    aiString name;
+    mat->Get(AI_MATKEY_NAME, name);
+    EXPECT_EQ(std::string(name.C_Str()), m.name);
+    float ior = 0, transmission = 0;
+    EXPECT_EQ(mat->Get(AI_MATKEY_REFRACTI, ior), aiReturn_SUCCESS);
+    EXPECT_FLOAT_EQ(ior, static_cast<float>(scene.materials[m.material].ior));
+    EXPECT_EQ(mat->Get(AI_MATKEY_TRANSMISSION_FACTOR, transmission), aiReturn_SUCCESS);
+    EXPECT_FLOAT_EQ(transmission, 1.0f);
+  }
+  const aiMaterial* water = s->mMaterials[s->mMeshes[0]->mMaterialIndex];
+  float distance = 0;
+  EXPECT_EQ(water->Get(AI_MATKEY_VOLUME_ATTENUATION_DISTANCE, distance), aiReturn_SUCCESS);
+  EXPECT_FLOAT_EQ(distance, 0.08f);
+}
+
+TEST(Export, VdbHoldsANarrowBandSdfPerLiquidAndTheVelocity) {
+  const SceneDesc scene = sphere_scene(nlohmann::json::object());
+  const Spin spin;
+  const auto meshes = export_liquids(scene, sphere_frame(), &spin, 0.0);
+  const double h = scene.h(), voxel = 0.5 * h;
+  testing::TempDir dir;
+  const auto path = dir.path() / "frame_0000.vdb";
+  write_file_atomic(path, encode_vdb(meshes, {voxel, 3.0, UpAxis::y}, &spin, 0.0));
+
+  openvdb::initialize();
+  openvdb::io::File file(path.string());
+  file.open();
+  auto grids = file.getGrids();
+  file.close();
+  ASSERT_EQ(grids->size(), 2u);
+  auto sdf = openvdb::gridPtrCast<openvdb::FloatGrid>(grids->at(0));
+  auto vel = openvdb::gridPtrCast<openvdb::Vec3SGrid>(grids->at(1));
+  ASSERT_TRUE(sdf && vel);
+  EXPECT_EQ(sdf->getName(), "water");
+  EXPECT_EQ(sdf->getGridClass(), openvdb::GRID_LEVEL_SET);
+  EXPECT_EQ(vel->getName(), "velocity");
+  EXPECT_NEAR(sdf->background(), 3.0 * voxel, 1e-6);  // the band's half width
+  EXPECT_NEAR(sdf->voxelSize()[0], voxel, 1e-12);
+
+  // Sign and distance at points along rays from the centre, against the sphere.
+  openvdb::tools::GridSampler<openvdb::FloatGrid, openvdb::tools::BoxSampler> sample(*sdf);
+  int checked = 0;
+  for (int k = 0; k < 50; ++k) {
+    const Vec3 dir_k = Vec3(std::sin(0.7 * k) * std::cos(1.3 * k), std::cos(0.7 * k), std::sin(0.7 * k) * std::sin(1.3 * k)).normalized();
+    for (double r : {0.0, 0.5 * kRadius, kRadius - 2 * voxel, kRadius - voxel, kRadius + voxel, kRadius + 2 * voxel, 2 * kRadius}) {
+      const Vec3 p = kCentre + r * dir_k;
+      const double d = sample.wsSample(openvdb::Vec3R(p.x(), p.y(), p.z()));
+      const double exact = r - kRadius;
+      if (std::abs(exact) < 2.5 * voxel) {  // in the band
+        EXPECT_NEAR(d, exact, 0.25 * voxel) << r;
+      }
+      EXPECT_EQ(d < 0, exact < 0) << "r " << r;
+      ++checked;
+    }
+  }
+  EXPECT_EQ(checked, 350);
+  // The velocity covers the band and is the field's there.
+  EXPECT_EQ(vel->activeVoxelCount(), sdf->activeVoxelCount());
+  for (auto it = vel->cbeginValueOn(); it; ++it) {
+    const openvdb::Vec3d w = vel->indexToWorld(it.getCoord());
+    const Vec3 expect = spin.at(Vec3(w.x(), w.y(), w.z()), 0.0);
+    ASSERT_NEAR((*it)[0], expect.x(), 1e-5);
+    ASSERT_NEAR((*it)[2], expect.z(), 1e-5);
+  }
+}
+
+TEST(Export, ARunWritesEveryFormatAndItsSolidsOnce) {
+  nlohmann::json j = testing::small_scene();
+  j["materials"].push_back({{"name", "glass"}, {"kind", "solid"}});
+  j["bodies"].push_back({{"shape", "box"}, {"min", {0.0, 0.0, 0.0}}, {"max", {1.0, 0.1, 1.0}}, {"material", "glass"}});
+  j["output"] = {{"preview", false}, {"export", {{"glb", true}, {"vdb", true}, {"up_axis", "z"}}}};
+  const SceneDesc scene = parse_scene(j.dump(), "small.json", ".");
+  testing::TempDir dir;
+  RunOptions opt;
+  opt.output_dir = dir.path();
+  opt.quiet = true;
+  EXPECT_EQ(run_scene(scene, opt).frames_written, 3);
+  const auto mesh = dir.path() / "mesh";
+  for (const char* f : {"glass.ply", "glass.glb", "glass.vdb", "scene.json"}) EXPECT_TRUE(std::filesystem::exists(mesh / f)) << f;
+  for (int k = 0; k < 3; ++k) {
+    for (const std::string f : {"water_", "oil_"}) EXPECT_TRUE(std::filesystem::exists(mesh / frame_file_name(f, k, ".ply")));
+    EXPECT_TRUE(std::filesystem::exists(mesh / frame_file_name("frame_", k, ".glb")));
+    EXPECT_TRUE(std::filesystem::exists(mesh / frame_file_name("frame_", k, ".vdb")));
+  }
+  std::ifstream in(mesh / "scene.json");
+  const auto manifest = nlohmann::json::parse(in);
+  EXPECT_EQ(manifest["up_axis"], "z");
+  int solids = 0;
+  for (const auto& m : manifest["materials"]) solids += m["kind"] == "solid" && m["name"] == "glass";
+  EXPECT_EQ(solids, 1);
+  EXPECT_EQ(manifest["files"]["vdb"], true);
+}
+
+TEST(Export, ExportKeysAreValidated) {
+  nlohmann::json j = testing::small_scene();
+  j["output"]["export"] = {{"up_axis", "x"}, {"vdb_voxel", -1}, {"glbb", true}};
+  const std::string e = testing::parse_errors(j.dump());
+  EXPECT_NE(e.find("/output/export/up_axis"), std::string::npos) << e;
+  EXPECT_NE(e.find("/output/export/vdb_voxel"), std::string::npos) << e;
+  EXPECT_NE(e.find("/output/export/glbb"), std::string::npos) << e;
+}
+
+}  // namespace
+}  // namespace meniscus::pipeline
