@@ -39,6 +39,14 @@ std::string manifest(const SceneDesc& scene) {
                  {"look_at", vec_json(to_up_axis(c.look_at.cast<double>(), ex.up_axis))},
                  {"up", vec_json(to_up_axis(c.up.cast<double>(), ex.up_axis))},
                  {"fov_deg", c.fov_deg}, {"image_size", {ro.width, ro.height}}};
+  const auto& e = scene.environment;
+  j["environment"] = {{"light_direction", vec_json(to_up_axis(e.light_direction.cast<double>().normalized(), ex.up_axis))},
+                      {"sky_zenith", vec_json(e.sky_zenith.cast<double>())},
+                      {"sky_horizon", vec_json(e.sky_horizon.cast<double>())}};
+  if (e.ground) {
+    // The plane's height along the export's up axis (y-up: y = h; z-up: z = h).
+    j["environment"]["ground"] = {{"height", e.ground_height}, {"albedo", vec_json(e.ground_albedo.cast<double>())}};
+  }
   return j.dump(2) + "\n";
 }
 

@@ -47,3 +47,7 @@ meniscus_tests(regression_tests PRE_TEST
   SOURCES regressions/replay_test.cpp
   LIBS meniscus_pipeline)
 add_dependencies(regression_tests meniscus)
+# The exports in a real client: Debian's Blender imports a run (tests/blender/).
+add_test(NAME Blender.ImportBuildsClosedAnimatedLiquids
+  COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/blender/blender_import_test.py $<TARGET_FILE:meniscus> ${PROJECT_SOURCE_DIR})
+set_tests_properties(Blender.ImportBuildsClosedAnimatedLiquids PROPERTIES TIMEOUT 600)
