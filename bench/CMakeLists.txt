@@ -26,3 +26,6 @@ target_link_libraries(stress PRIVATE meniscus_fluid)
 # thin-sheet erasure is printed, not failed, until sheets convert to RLS (bench/stress.cpp).
 add_test(NAME Stress.SeededSubsetHasNoDefects
          COMMAND stress --runs 8 --passes 60 --seed 7 --losses-reported-only)
+
+add_executable(export_offsets export_offsets.cpp)
+target_link_libraries(export_offsets PRIVATE meniscus_pipeline)

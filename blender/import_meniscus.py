@@ -36,8 +36,8 @@ def meniscus_show_frame(scene, depsgraph=None):
         prefix = ob.get("meniscus_prefix")
         if prefix is None:
             continue
-        k = min(max(scene.frame_current, ob["meniscus_first"]), ob["meniscus_last"])
-        mesh = bpy.data.meshes.get("%s%04d" % (prefix, k))
+        # A frame without this surface (an interface that is not there yet) shows nothing.
+        mesh = bpy.data.meshes.get("%s%04d" % (prefix, scene.frame_current)) or bpy.data.meshes.get("meniscus_empty")
         if mesh is not None and ob.data != mesh:
             ob.data = mesh
 
@@ -87,7 +87,9 @@ def read_ply(path):
             return None
         return np.stack([vertices[n].astype(np.float32) for n in names], axis=1)
 
-    return vec(("x", "y", "z")), faces["i"].astype(np.int32), vec(("nx", "ny", "nz")), vec(("vx", "vy", "vz"))
+    comments = [line[len("comment "):] for line in header if line.startswith("comment ")]
+    return (vec(("x", "y", "z")), faces["i"].astype(np.int32), vec(("nx", "ny", "nz")), vec(("vx", "vy", "vz")),
+            comments)
 
 
 def to_z_up(v, up_axis):
@@ -98,7 +100,7 @@ def to_z_up(v, up_axis):
 
 
 def build_mesh(name, path, up_axis, material):
-    positions, triangles, normals, velocities = read_ply(path)
+    positions, triangles, normals, velocities, _ = read_ply(path)
     positions, normals, velocities = (to_z_up(a, up_axis) for a in (positions, normals, velocities))
     me = bpy.data.meshes.new(name)
     me.vertices.add(len(positions))
@@ -145,6 +147,47 @@ def make_material(m):
     mat["meniscus_ior"] = m["ior"]
     mat.diffuse_color = (*m["color"], 1.0)  # the viewport's solid colour
     return mat
+
+
+def volume_only(material):
+    """The liquid as a medium only (interfaces mode): a Transparent surface, its absorption kept.
+    Its coincident copies then only switch media; the interface surfaces refract."""
+    mat = material.copy()
+    mat.name = material.name + "_medium"
+    nodes, links = mat.node_tree.nodes, mat.node_tree.links
+    transparent = nodes.new("ShaderNodeBsdfTransparent")
+    links.new(transparent.outputs["BSDF"], nodes["Material Output"].inputs["Surface"])
+    return mat
+
+
+def interface_material(name, ior_inside, ior_outside):
+    """A surface between two media, normals out of the inside: Cycles' Glass BSDF takes the
+    ratio inside / outside on its front and inverts it on its back."""
+    mat = bpy.data.materials.new(name)
+    mat.use_nodes = True
+    nodes, links = mat.node_tree.nodes, mat.node_tree.links
+    nodes.remove(nodes["Principled BSDF"])
+    glass = nodes.new("ShaderNodeBsdfGlass")
+    glass.inputs["Roughness"].default_value = 0.0
+    glass.inputs["IOR"].default_value = ior_inside / ior_outside
+    links.new(glass.outputs["BSDF"], nodes["Material Output"].inputs["Surface"])
+    mat["meniscus_ior"] = ior_inside / ior_outside
+    return mat
+
+
+def add_sequence(scene, name, mesh_dir, stem, up_axis, material):
+    """An object `name` showing <stem>_NNNN.ply of the current frame; returns its frames."""
+    frames = frames_of(mesh_dir, stem)
+    if not frames:
+        return []
+    meshes = [build_mesh("%s_%04d" % (stem, k), os.path.join(mesh_dir, "%s_%04d.ply" % (stem, k)), up_axis, material)
+              for k in frames]
+    for me in meshes:
+        me.use_fake_user = True  # kept in the file while another frame's mesh is shown
+    ob = bpy.data.objects.new(name, meshes[0])
+    ob["meniscus_prefix"] = stem + "_"
+    scene.collection.objects.link(ob)
+    return frames
 
 
 def look_at(position, target, up):
@@ -196,7 +239,10 @@ def main(argv):
     scene.render.resolution_x, scene.render.resolution_y = width, height
     scene.render.engine = "CYCLES"
 
-    report = {"objects": [], "frames": [], "solids": []}
+    report = {"objects": [], "frames": [], "solids": [], "interfaces": []}
+    interfaces = manifest.get("interface") == "interfaces" and os.path.isdir(os.path.join(mesh_dir, "interfaces"))
+    empty = bpy.data.meshes.new("meniscus_empty")
+    empty.use_fake_user = True
     first = last = None
     for m in manifest["materials"]:
         kind = m["kind"]
@@ -210,20 +256,25 @@ def main(argv):
                 scene.collection.objects.link(ob)
                 report["solids"].append(m["name"])
             continue
-        frames = frames_of(mesh_dir, m["name"])
+        if interfaces:
+            material = volume_only(material)
+        frames = add_sequence(scene, m["name"], mesh_dir, m["name"], up_axis, material)
         if not frames:
             continue
-        meshes = [build_mesh("%s_%04d" % (m["name"], k), os.path.join(mesh_dir, "%s_%04d.ply" % (m["name"], k)),
-                             up_axis, material) for k in frames]
-        for me in meshes:
-            me.use_fake_user = True  # kept in the file while another frame's mesh is shown
-        ob = bpy.data.objects.new(m["name"], meshes[0])
-        ob["meniscus_prefix"] = m["name"] + "_"
-        ob["meniscus_first"], ob["meniscus_last"] = frames[0], frames[-1]
-        scene.collection.objects.link(ob)
         first = frames[0] if first is None else min(first, frames[0])
         last = frames[-1] if last is None else max(last, frames[-1])
         report["objects"].append(m["name"])
+    if interfaces:
+        # Each surface between two media once, refracting by the ratio of their IORs.
+        idir = os.path.join(mesh_dir, "interfaces")
+        stems = sorted({f[:-len("_0000.ply")] for f in os.listdir(idir) if f.endswith(".ply")})
+        for stem in stems:
+            first_file = os.path.join(idir, "%s_%04d.ply" % (stem, frames_of(idir, stem)[0]))
+            comments = dict(c.split(" ", 1) for c in read_ply(first_file)[4] if " " in c)
+            ior_in = float(comments["inside"].split()[1])
+            ior_out = float(comments["outside"].split()[1])
+            add_sequence(scene, stem, idir, stem, up_axis, interface_material(stem, ior_in, ior_out))
+            report["interfaces"].append(stem)
     if first is None:
         fail("%s: no liquid meshes (<material>_NNNN.ply) to import" % mesh_dir)
     scene.frame_start, scene.frame_end = first, last

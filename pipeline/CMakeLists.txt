@@ -6,6 +6,7 @@ add_library(meniscus_pipeline STATIC
   ply_reader.cpp
   ply_writer.cpp
   export_mesh.cpp
+  export_interfaces.cpp
   gltf_writer.cpp
   vdb_writer.cpp
   mesh_body.cpp

@@ -88,7 +88,8 @@ json camera_node(const render::Camera& c) {
 
 }  // namespace
 
-std::vector<std::uint8_t> encode_glb(const SceneDesc& scene, const std::vector<ExportMesh>& meshes) {
+std::vector<std::uint8_t> encode_glb(const SceneDesc& scene, const std::vector<ExportMesh>& meshes,
+                                     const std::vector<MaterialDesc>& materials) {
   GlbBuilder b;
   b.doc["asset"] = {{"version", "2.0"}, {"generator", "meniscus"}};
   b.doc["extensionsUsed"] = {"KHR_materials_ior", "KHR_materials_transmission", "KHR_materials_volume"};
@@ -116,7 +117,7 @@ std::vector<std::uint8_t> encode_glb(const SceneDesc& scene, const std::vector<E
       for (const auto& p : m.positions) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
       const double thickness = m.positions.empty() ? 0.0 : (hi - lo).minCoeff();
       material_index[m.material] = static_cast<int>(b.doc["materials"].size());
-      b.doc["materials"].push_back(material_json(scene.materials[m.material], thickness));
+      b.doc["materials"].push_back(material_json(materials[m.material], thickness));
     }
     b.doc["meshes"].push_back({{"name", m.name},
                                {"primitives", {{{"attributes", attributes}, {"indices", ind},

@@ -11,6 +11,11 @@
 
 namespace meniscus::pipeline {
 
-std::vector<std::uint8_t> encode_glb(const SceneDesc& scene, const std::vector<ExportMesh>& meshes);
+/// Each mesh's `material` indexes `materials` (the scene's, or with the interfaces' appended).
+std::vector<std::uint8_t> encode_glb(const SceneDesc& scene, const std::vector<ExportMesh>& meshes,
+                                     const std::vector<MaterialDesc>& materials);
+inline std::vector<std::uint8_t> encode_glb(const SceneDesc& scene, const std::vector<ExportMesh>& meshes) {
+  return encode_glb(scene, meshes, scene.materials);
+}
 
 }  // namespace meniscus::pipeline

@@ -2,9 +2,12 @@
 #include "pipeline/mesh_export_sink.hpp"
 
 #include <nlohmann/json.hpp>
+#include <set>
 
 #include "base/stopwatch.hpp"
+#include "pipeline/export_interfaces.hpp"
 #include "pipeline/export_mesh.hpp"
+#include "pipeline/input_error.hpp"
 #include "pipeline/gltf_writer.hpp"
 #include "pipeline/output_files.hpp"
 #include "pipeline/ply_writer.hpp"
@@ -25,6 +28,9 @@ std::string manifest(const SceneDesc& scene) {
   j["fps"] = scene.time.fps;
   j["frames"] = scene.time.frames;
   j["up_axis"] = ex.up_axis == UpAxis::z ? "z" : "y";
+  const char* modes[] = {"coincident", "overlap", "gap", "interfaces"};
+  j["interface"] = modes[static_cast<int>(ex.interface)];
+  j["offset"] = ex.interface == InterfaceMode::overlap || ex.interface == InterfaceMode::gap ? ex.offset * scene.h() : 0.0;
   j["files"] = {{"ply", scene.output.meshes}, {"glb", ex.glb}, {"vdb", ex.vdb}, {"solids", ex.solids}};
   for (const auto& m : scene.materials) {
     const char* kind = m.kind == MaterialKind::air ? "air" : m.kind == MaterialKind::solid ? "solid" : "liquid";
@@ -62,6 +68,24 @@ bool exports_meshes(const SceneDesc& scene) {
 
 MeshExportSink::MeshExportSink(const SceneDesc& scene, const std::filesystem::path& out)
     : scene_(scene), dir_(prepare_output_folder(out / "mesh")) {
+  std::vector<std::string> liquids;
+  for (const auto& m : scene.materials) {
+    if (m.kind == MaterialKind::air) air_name_ = m.name, air_ior_ = m.ior;
+    if (m.kind == MaterialKind::liquid) liquids.push_back(m.name);
+  }
+  if (scene.output.exports.interface == InterfaceMode::interfaces) {
+    prepare_output_folder(dir_ / "interfaces");
+    std::set<std::string> names;
+    for (size_t i = 0; i < liquids.size(); ++i) {
+      for (size_t j = i + 1; j <= liquids.size(); ++j) {
+        const std::string n = liquids[i] + "__" + (j < liquids.size() ? liquids[j] : air_name_);
+        if (!names.insert(n).second) {
+          throw InputError(scene.source.string() + ": /output/export/interface: two pairs of materials would share the file name '" +
+                           n + "'; rename a material");
+        }
+      }
+    }
+  }
   write_file_atomic(dir_ / "scene.json", manifest(scene));
 }
 
@@ -79,15 +103,40 @@ void MeshExportSink::write_solids(const Frame& frame) {
 void MeshExportSink::write(const Frame& frame, FrameStats& stats) {
   Stopwatch watch;
   if (!solids_written_) write_solids(frame);
-  const std::vector<ExportMesh> liquids = export_liquids(scene_, frame.surfaces, frame.velocity, frame.time);
+  const ExportDesc& ex = scene_.output.exports;
+  std::vector<ExportMesh> liquids = export_liquids(scene_, frame.surfaces, frame.velocity, frame.time);
+  if (ex.interface == InterfaceMode::overlap) offset_contacts(liquids, ex.offset * scene_.h());
+  if (ex.interface == InterfaceMode::gap) offset_contacts(liquids, -ex.offset * scene_.h());
+  std::vector<InterfaceMesh> interfaces;
+  if (ex.interface == InterfaceMode::interfaces) interfaces = interface_meshes(liquids, air_name_);
   if (scene_.output.meshes) {
     for (const auto& m : liquids) write_file_atomic(dir_ / frame_file_name(m.name + "_", frame.index, ".ply"), encode_ply(m));
+    for (const auto& i : interfaces) {
+      const auto& in = scene_.materials[i.inside];
+      const std::string out_name = i.outside < 0 ? air_name_ : scene_.materials[i.outside].name;
+      const double out_ior = i.outside < 0 ? air_ior_ : scene_.materials[i.outside].ior;
+      const std::vector<std::string> comments{"inside " + in.name + " " + std::to_string(in.ior),
+                                              "outside " + out_name + " " + std::to_string(out_ior)};
+      write_file_atomic(dir_ / "interfaces" / frame_file_name(i.mesh.name + "_", frame.index, ".ply"),
+                        encode_ply(i.mesh, comments));
+    }
   }
-  if (scene_.output.exports.glb) {
-    write_file_atomic(dir_ / frame_file_name("frame_", frame.index, ".glb"), encode_glb(scene_, liquids));
+  if (ex.glb) {
+    // Interfaces as extra nodes, each with a clear material of the IOR ratio inside / outside.
+    std::vector<ExportMesh> meshes = liquids;
+    std::vector<MaterialDesc> materials = scene_.materials;
+    for (const auto& i : interfaces) {
+      MaterialDesc d;
+      d.name = i.mesh.name;
+      d.ior = scene_.materials[i.inside].ior / (i.outside < 0 ? air_ior_ : scene_.materials[i.outside].ior);
+      meshes.push_back(i.mesh);
+      meshes.back().material = static_cast<int>(materials.size());
+      materials.push_back(d);
+    }
+    write_file_atomic(dir_ / frame_file_name("frame_", frame.index, ".glb"), encode_glb(scene_, meshes, materials));
   }
-  if (scene_.output.exports.vdb) {
-    const tracker::VelocityField* u = scene_.output.exports.velocity ? frame.velocity : nullptr;
+  if (ex.vdb) {
+    const tracker::VelocityField* u = ex.velocity ? frame.velocity : nullptr;
     write_file_atomic(dir_ / frame_file_name("frame_", frame.index, ".vdb"),
                       encode_vdb(liquids, vdb_options(scene_), u, frame.time));
   }

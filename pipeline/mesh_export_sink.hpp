@@ -1,8 +1,9 @@
 // Mesh export sink: every frame's closed per-material meshes (S+ appended) for external
 // renderers, as the scene's "output" asks: binary PLY per liquid (mesh/<material>_NNNN.ply,
 // with normals and velocity), a .glb and a .vdb per frame (mesh/frame_NNNN.*), the solid
-// bodies once per run (mesh/<solid>.*), and mesh/scene.json, which tells importers (the
-// Blender script) what the files hold.
+// bodies once per run (mesh/<solid>.*), the contacts offset or written once per pair of media
+// (mesh/interfaces/<inside>__<outside>_NNNN.ply), and mesh/scene.json, which tells importers
+// (the Blender script) what the files hold.
 #pragma once
 
 #include <filesystem>
@@ -13,7 +14,8 @@ namespace meniscus::pipeline {
 
 class MeshExportSink final : public FrameSink {
  public:
-  /// Prepares out/mesh and writes its scene.json. `scene` must outlive the sink.
+  /// Prepares out/mesh and writes its scene.json. `scene` must outlive the sink. InputError
+  /// when two pairs of media would share an interface file name.
   MeshExportSink(const SceneDesc& scene, const std::filesystem::path& out);
   void write(const Frame& frame, FrameStats& stats) override;
 
@@ -22,6 +24,8 @@ class MeshExportSink final : public FrameSink {
 
   const SceneDesc& scene_;
   std::filesystem::path dir_;
+  std::string air_name_ = "air";
+  double air_ior_ = 1.0;
   bool solids_written_ = false;
 };
 

@@ -23,9 +23,10 @@ void put_vec(std::vector<std::uint8_t>& out, const Vec3& v) {
 
 }  // namespace
 
-std::vector<std::uint8_t> encode_ply(const ExportMesh& mesh) {
+std::vector<std::uint8_t> encode_ply(const ExportMesh& mesh, const std::vector<std::string>& comments) {
   const bool normals = !mesh.normals.empty(), velocities = !mesh.velocities.empty();
   std::string header = "ply\nformat binary_little_endian 1.0\ncomment meniscus\n";
+  for (const auto& c : comments) header += "comment " + c + "\n";
   header += "element vertex " + std::to_string(mesh.positions.size()) + "\n";
   header += "property float x\nproperty float y\nproperty float z\n";
   if (normals) header += "property float nx\nproperty float ny\nproperty float nz\n";

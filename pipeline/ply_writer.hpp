@@ -4,12 +4,14 @@
 #pragma once
 
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include "pipeline/export_mesh.hpp"
 
 namespace meniscus::pipeline {
 
-std::vector<std::uint8_t> encode_ply(const ExportMesh& mesh);
+/// `comments` become header comment lines (no line breaks in them).
+std::vector<std::uint8_t> encode_ply(const ExportMesh& mesh, const std::vector<std::string>& comments = {});
 
 }  // namespace meniscus::pipeline

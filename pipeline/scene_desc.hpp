@@ -100,6 +100,9 @@ struct TrackerDesc {
 };
 
 enum class UpAxis { y, z };
+/// How mesh exports write the two coincident copies of a contact between liquids
+/// (pipeline/export_interfaces.hpp).
+enum class InterfaceMode { coincident, overlap, gap, interfaces };
 
 /// What the mesh exports write ("output": {"export": {...}}), besides the PLYs' on/off switch.
 struct ExportDesc {
@@ -109,6 +112,8 @@ struct ExportDesc {
   bool normals = true;    ///< per-vertex normals in PLY and glTF
   bool velocity = true;   ///< per-vertex velocity (scene units per second) in PLY and glTF
   UpAxis up_axis = UpAxis::y;  ///< PLY and VDB; glTF is y-up by definition
+  InterfaceMode interface = InterfaceMode::coincident;
+  double offset = 0.03;        ///< overlap, gap: distance between a contact's two copies, in h
   double vdb_voxel = 1.0;      ///< VDB voxel size, in h
   double vdb_half_width = 3.0; ///< VDB narrow band's half width, in voxels
 };

@@ -483,6 +483,10 @@ void parse_output(ObjectReader& top, SceneDesc& scene) {
     e.normals = ex.boolean("normals", e.normals);
     e.velocity = ex.boolean("velocity", e.velocity);
     e.up_axis = ex.choice("up_axis", {"y", "z"}, "y") == "z" ? UpAxis::z : UpAxis::y;
+    const std::string mode = ex.choice("interface", {"coincident", "overlap", "gap", "interfaces"}, "coincident");
+    e.interface = mode == "overlap" ? InterfaceMode::overlap : mode == "gap" ? InterfaceMode::gap
+                : mode == "interfaces" ? InterfaceMode::interfaces : InterfaceMode::coincident;
+    e.offset = ex.number("offset", e.offset, {0.0, 0.5, true});
     e.vdb_voxel = ex.number("vdb_voxel", e.vdb_voxel, {0.25, 16.0, false});
     e.vdb_half_width = ex.number("vdb_half_width", e.vdb_half_width, {1.0, 32.0, false});
     ex.finish();

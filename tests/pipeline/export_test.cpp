@@ -12,9 +12,11 @@
 #include <openvdb/tools/Interpolation.h>
 
 #include <cstring>
+#include <map>
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "pipeline/export_interfaces.hpp"
 #include "pipeline/export_mesh.hpp"
 #include "pipeline/gltf_writer.hpp"
 #include "pipeline/output_files.hpp"
@@ -22,6 +24,7 @@
 #include "pipeline/run_scene.hpp"
 #include "pipeline/vdb_writer.hpp"
 #include "scene_test_util.hpp"
+#include "tracker/point_triangle.hpp"
 #include "tracker/primitive_meshes.hpp"
 
 namespace meniscus::pipeline {
@@ -220,13 +223,191 @@ TEST(Export, ARunWritesEveryFormatAndItsSolidsOnce) {
   EXPECT_EQ(manifest["files"]["vdb"], true);
 }
 
+
+// A closed box [lo, hi] with `n` quads per unit length along each axis, every quad split along
+// the same world diagonal, so that two boxes sharing a face share its triangles exactly.
+ExportMesh lattice_box(const Vec3& lo, const Vec3& hi, int n, int material, const std::string& name) {
+  ExportMesh m;
+  m.name = name, m.material = material;
+  std::array<int, 3> cells;
+  for (int a = 0; a < 3; ++a) cells[a] = static_cast<int>(std::lround((hi[a] - lo[a]) * n));
+  std::map<std::array<int, 3>, int> index;
+  auto vertex = [&](std::array<int, 3> c) {
+    const auto [it, fresh] = index.try_emplace(c, static_cast<int>(m.positions.size()));
+    // On the global lattice of 1/n, so that two boxes' shared points are bitwise equal.
+    if (fresh) {
+      Vec3 p;
+      for (int a = 0; a < 3; ++a) p[a] = static_cast<double>(std::lround(lo[a] * n) + c[a]) / n;
+      m.positions.push_back(p);
+    }
+    return it->second;
+  };
+  for (int w = 0; w < 3; ++w) {
+    const int u = (w + 1) % 3, v = (w + 2) % 3;
+    for (int side = 0; side < 2; ++side) {
+      for (int i = 0; i < cells[u]; ++i) {
+        for (int j = 0; j < cells[v]; ++j) {
+          auto corner = [&](int di, int dj) {
+            std::array<int, 3> c;
+            c[w] = side * cells[w], c[u] = i + di, c[v] = j + dj;
+            return vertex(c);
+          };
+          const int a = corner(0, 0), b = corner(1, 0), c = corner(1, 1), d = corner(0, 1);
+          // (u, v, w) is right-handed: a b c turns about +w; the low side turns the other way.
+          if (side == 1) m.triangles.push_back({a, b, c}), m.triangles.push_back({a, c, d});
+          else m.triangles.push_back({a, c, b}), m.triangles.push_back({a, d, c});
+        }
+      }
+    }
+  }
+  return m;
+}
+
+std::vector<ExportMesh> two_boxes() {
+  return {lattice_box({0.2, 0.2, 0.2}, {0.5, 0.7, 0.6}, 20, 1, "water"),
+          lattice_box({0.5, 0.3, 0.2}, {0.8, 0.6, 0.6}, 20, 2, "oil")};
+}
+
+// Distance from p to the nearest triangle of `m` among those `pick` selects.
+double distance_to(const ExportMesh& m, const Vec3& p, const std::vector<int>& neighbours, int pick) {
+  double best = INFINITY;
+  for (size_t t = 0; t < m.triangles.size(); ++t) {
+    if (neighbours[t] != pick) continue;
+    const auto& tri = m.triangles[t];
+    best = std::min(best, tracker::point_triangle_distance(p, m.positions[tri[0]], m.positions[tri[1]], m.positions[tri[2]]));
+  }
+  return best;
+}
+
+// Whether segment pq crosses triangle abc (strictly inside both).
+bool segment_crosses(const Vec3& p, const Vec3& q, const Vec3& a, const Vec3& b, const Vec3& c) {
+  const Vec3 n = (b - a).cross(c - a);
+  const double dp = n.dot(p - a), dq = n.dot(q - a);
+  if (dp * dq >= 0) return false;
+  const Vec3 x = p + (q - p) * (dp / (dp - dq));
+  const double s1 = n.dot((b - a).cross(x - a)), s2 = n.dot((c - b).cross(x - b)), s3 = n.dot((a - c).cross(x - c));
+  return (s1 > 0 && s2 > 0 && s3 > 0) || (s1 < 0 && s2 < 0 && s3 < 0);
+}
+
+// Edges of m crossing its own triangles that do not share a vertex with them.
+int self_intersections(const ExportMesh& m) {
+  int crossings = 0;
+  for (const auto& e : m.triangles) {
+    for (int k = 0; k < 3; ++k) {
+      const int p = e[k], q = e[(k + 1) % 3];
+      for (const auto& t : m.triangles) {
+        if (t[0] == p || t[1] == p || t[2] == p || t[0] == q || t[1] == q || t[2] == q) continue;
+        crossings += segment_crosses(m.positions[p], m.positions[q], m.positions[t[0]], m.positions[t[1]], m.positions[t[2]]);
+      }
+    }
+  }
+  return crossings;
+}
+
+TEST(ExportInterfaces, ContactsAreFoundOncePerPairOfCopies) {
+  const auto boxes = two_boxes();
+  const auto nb = contact_neighbours(boxes);
+  // The shared face x = 0.5, y in [0.3, 0.6], z in [0.2, 0.6]: 6 x 8 quads of 1/20.
+  EXPECT_EQ(std::count(nb[0].begin(), nb[0].end(), 1), 96);
+  EXPECT_EQ(std::count(nb[1].begin(), nb[1].end(), 0), 96);
+}
+
+TEST(ExportInterfaces, OverlapAndGapPutTheCopiesTheRequestedDistanceApart) {
+  const double h = 1.0 / 64, d = 0.03 * h;
+  for (const double signed_d : {d, -d}) {
+    auto boxes = two_boxes();
+    const auto before = boxes;
+    const auto nb = contact_neighbours(boxes);
+    const OffsetStats st = offset_contacts(boxes, signed_d);
+    EXPECT_GT(st.contact_vertices, 2 * 7 * 9 - 1);
+    EXPECT_EQ(st.limited_vertices, 0);
+    double worst = 0;
+    for (int i = 0; i < 2; ++i) {
+      const ExportMesh& m = boxes[i];
+      for (size_t t = 0; t < m.triangles.size(); ++t) {
+        if (nb[i][t] < 0) continue;
+        for (int v : m.triangles[t]) {
+          // Each copy moved half the distance along its own outward normal (+x for water).
+          const double moved = (m.positions[v] - before[i].positions[v]).x() * (i == 0 ? 1 : -1);
+          EXPECT_NEAR(moved, 0.5 * signed_d, 1e-12);
+          worst = std::max(worst, std::abs(distance_to(boxes[1 - i], m.positions[v], nb[1 - i], i) - d));
+        }
+      }
+      EXPECT_EQ(self_intersections(m), 0) << m.name;
+    }
+    EXPECT_LT(worst, 0.1 * h);
+    // Overlap pushes water's copy into the oil: beyond the oil's copy along +x.
+    EXPECT_EQ(boxes[0].positions[0].x() < 0.5 + 1e-9, true);
+  }
+}
+
+TEST(ExportInterfaces, InterfacesWriteEverySurfaceBetweenTwoMediaOnce) {
+  const auto boxes = two_boxes();
+  const auto parts = interface_meshes(boxes, "air");
+  ASSERT_EQ(parts.size(), 3u);
+  std::map<std::string, const InterfaceMesh*> by_name;
+  for (const auto& p : parts) by_name[p.mesh.name] = &p;
+  ASSERT_TRUE(by_name.count("water__oil") && by_name.count("water__air") && by_name.count("oil__air"));
+  EXPECT_EQ(by_name["water__oil"]->mesh.triangles.size(), 96u);
+  EXPECT_EQ(by_name["water__oil"]->inside, 1);
+  EXPECT_EQ(by_name["water__oil"]->outside, 2);
+  EXPECT_EQ(by_name["oil__air"]->outside, -1);
+  EXPECT_EQ(by_name["water__air"]->mesh.triangles.size() + 96, boxes[0].triangles.size());
+  EXPECT_EQ(by_name["oil__air"]->mesh.triangles.size() + 96, boxes[1].triangles.size());
+  // Oriented out of water into oil: +x.
+  const ExportMesh& c = by_name["water__oil"]->mesh;
+  for (const auto& t : c.triangles) {
+    ASSERT_GT((c.positions[t[1]] - c.positions[t[0]]).cross(c.positions[t[2]] - c.positions[t[0]]).x(), 0);
+  }
+  // The three open pieces close up again: every edge is used twice over all of them, but for the
+  // contact's rim (2 x (6 + 8) edges), where three surfaces meet.
+  std::map<std::pair<long, long>, int> uses;
+  auto key = [](const Vec3& p) { return std::lround(p.x() * 1e6) * 1000003L * 1000003L + std::lround(p.y() * 1e6) * 1000003L + std::lround(p.z() * 1e6); };
+  for (const auto& p : parts) {
+    for (const auto& t : p.mesh.triangles) {
+      for (int k = 0; k < 3; ++k) {
+        long a = key(p.mesh.positions[t[k]]), b = key(p.mesh.positions[t[(k + 1) % 3]]);
+        ++uses[{std::min(a, b), std::max(a, b)}];
+      }
+    }
+  }
+  int triple = 0, other = 0;
+  for (const auto& [e, n] : uses) n == 3 ? ++triple : n == 2 ? 0 : ++other;
+  EXPECT_EQ(triple, 28);
+  EXPECT_EQ(other, 0);
+}
+
+TEST(ExportInterfaces, ARunInInterfacesModeWritesEachPairWithBothIors) {
+  nlohmann::json j = testing::small_scene();
+  j["bodies"][1]["center"] = {0.3, 0.5, 0.5};  // the oil inside the water: all of it a contact
+  j["bodies"][1]["radius"] = 0.08;
+  j["output"] = {{"preview", false}, {"export", {{"interface", "interfaces"}, {"glb", true}}}};
+  const SceneDesc scene = parse_scene(j.dump(), "small.json", ".");
+  testing::TempDir dir;
+  RunOptions opt;
+  opt.output_dir = dir.path();
+  opt.quiet = true;
+  opt.last_frame = 0;
+  EXPECT_EQ(run_scene(scene, opt).frames_written, 1);
+  const auto f = dir.path() / "mesh" / "interfaces" / "water__air_0000.ply";
+  ASSERT_TRUE(std::filesystem::exists(f));
+  std::ifstream in(f, std::ios::binary);
+  const std::string head((std::istreambuf_iterator<char>(in)), {});
+  EXPECT_NE(head.find("comment inside water 1.33"), std::string::npos);
+  EXPECT_NE(head.find("comment outside air 1.0"), std::string::npos);
+  EXPECT_TRUE(std::filesystem::exists(dir.path() / "mesh" / "interfaces" / "water__oil_0000.ply"));
+  EXPECT_FALSE(std::filesystem::exists(dir.path() / "mesh" / "interfaces" / "oil__air_0000.ply"));
+}
+
 TEST(Export, ExportKeysAreValidated) {
   nlohmann::json j = testing::small_scene();
-  j["output"]["export"] = {{"up_axis", "x"}, {"vdb_voxel", -1}, {"glbb", true}};
+  j["output"]["export"] = {{"up_axis", "x"}, {"vdb_voxel", -1}, {"glbb", true}, {"interface", "overlapp"}, {"offset", 0}};
   const std::string e = testing::parse_errors(j.dump());
   EXPECT_NE(e.find("/output/export/up_axis"), std::string::npos) << e;
   EXPECT_NE(e.find("/output/export/vdb_voxel"), std::string::npos) << e;
   EXPECT_NE(e.find("/output/export/glbb"), std::string::npos) << e;
+  EXPECT_NE(e.find("/output/export/interface"), std::string::npos) << e;
+  EXPECT_NE(e.find("/output/export/offset"), std::string::npos) << e;
 }
 
 }  // namespace
