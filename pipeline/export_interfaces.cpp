@@ -6,6 +6,8 @@
 #include <map>
 #include <unordered_map>
 
+#include "tracker/triangle_grid.hpp"
+
 namespace meniscus::pipeline {
 namespace {
 
@@ -35,7 +37,170 @@ TriKey key_of(const ExportMesh& m, const std::array<int, 3>& t) {
   return k;
 }
 
+// The solid's triangle nearest to p within reach, and p's signed distance outside it.
+struct WallPoint {
+  int solid = -1;
+  Vec3 point, normal;  // on the wall; the wall's outward normal there
+  double outside = 0;
+};
+
+class Walls {
+ public:
+  Walls(const std::vector<ExportMesh>& solids, double reach) : solids_(solids), reach_(reach) {
+    for (const auto& s : solids) grids_.emplace_back(s.positions, s.triangles, std::max(reach, 1e-9));
+  }
+  WallPoint at(const Vec3& p) const {
+    WallPoint best;
+    double best_d = INFINITY;
+    for (size_t s = 0; s < solids_.size(); ++s) {
+      const auto n = grids_[s].nearest(p, reach_);
+      if (n.triangle < 0 || n.distance >= best_d) continue;
+      const auto& t = solids_[s].triangles[n.triangle];
+      const auto& x = solids_[s].positions;
+      Vec3 normal = (x[t[1]] - x[t[0]]).cross(x[t[2]] - x[t[0]]);
+      if (normal.squaredNorm() == 0) continue;  // a degenerate wall triangle has no side
+      normal.normalize();
+      best = {static_cast<int>(s), n.point, normal, (p - n.point).dot(normal)};
+      best_d = n.distance;
+    }
+    return best;
+  }
+
+ private:
+  const std::vector<ExportMesh>& solids_;
+  double reach_;
+  std::vector<tracker::TriangleGrid> grids_;
+};
+
+bool segment_crosses(const Vec3& p, const Vec3& q, const Vec3& a, const Vec3& b, const Vec3& c) {
+  const Vec3 n = (b - a).cross(c - a);
+  const double dp = n.dot(p - a), dq = n.dot(q - a);
+  if (dp * dq >= 0) return false;
+  const Vec3 x = p + (q - p) * (dp / (dp - dq));
+  const double s1 = n.dot((b - a).cross(x - a)), s2 = n.dot((c - b).cross(x - b)), s3 = n.dot((a - c).cross(x - c));
+  return (s1 > 0 && s2 > 0 && s3 > 0) || (s1 < 0 && s2 < 0 && s3 < 0);
+}
+
+bool triangles_cross(const ExportMesh& m, const std::array<int, 3>& a, const std::array<int, 3>& b) {
+  const auto& x = m.positions;
+  for (int k = 0; k < 3; ++k) {
+    if (segment_crosses(x[a[k]], x[a[(k + 1) % 3]], x[b[0]], x[b[1]], x[b[2]])) return true;
+    if (segment_crosses(x[b[k]], x[b[(k + 1) % 3]], x[a[0]], x[a[1]], x[a[2]])) return true;
+  }
+  return false;
+}
+
+// Calls f(a, b) for every pair of triangles of m that cross, share no vertex, and of which a
+// has a moved vertex (b may too: then the pair may come twice).
+template <typename F>
+void for_each_crossing(const ExportMesh& m, const std::vector<bool>& moved, double cell, F&& f) {
+  const tracker::TriangleGrid grid(m.positions, m.triangles, cell);
+  for (size_t a = 0; a < m.triangles.size(); ++a) {
+    const auto& ta = m.triangles[a];
+    if (!(moved[ta[0]] || moved[ta[1]] || moved[ta[2]])) continue;
+    const Vec3 c = (m.positions[ta[0]] + m.positions[ta[1]] + m.positions[ta[2]]) / 3.0;
+    double r = 0;
+    for (int v : ta) r = std::max(r, (m.positions[v] - c).norm());
+    for (int b : grid.near(c, r)) {
+      const auto& tb = m.triangles[b];
+      bool shared = false;
+      for (int v : ta) shared = shared || std::count(tb.begin(), tb.end(), v);
+      if (!shared && triangles_cross(m, ta, tb)) f(static_cast<int>(a), b);
+    }
+  }
+}
+
 }  // namespace
+
+long count_crossings(const ExportMesh& m, const std::vector<bool>& moved, double cell) {
+  long n = 0;
+  for_each_crossing(m, moved, cell, [&n](int, int) { ++n; });
+  return n;
+}
+
+int undo_crossings(std::vector<ExportMesh>& meshes, const std::vector<ExportMesh>& before, double cell) {
+  int undone = 0;
+  for (size_t i = 0; i < meshes.size(); ++i) {
+    ExportMesh& m = meshes[i];
+    std::vector<bool> moved(m.positions.size());
+    for (size_t v = 0; v < moved.size(); ++v) moved[v] = m.positions[v] != before[i].positions[v];
+    // Crossings the unmoved mesh had already are not the offsets' to undo.
+    const long had = count_crossings(before[i], moved, cell);
+    for (int round = 0; round < 8; ++round) {
+      std::vector<int> back;
+      for_each_crossing(m, moved, cell, [&](int a, int b) {
+        for (int t : {a, b}) {
+          for (int v : m.triangles[t]) {
+            if (moved[v]) back.push_back(v);
+          }
+        }
+      });
+      if (back.empty() || count_crossings(m, moved, cell) <= had) break;
+      for (int v : back) {
+        if (!moved[v]) continue;
+        m.positions[v] = before[i].positions[v];
+        moved[v] = false;
+        ++undone;
+      }
+    }
+  }
+  return undone;
+}
+
+OffsetReport apply_offsets(std::vector<ExportMesh>& meshes, const std::vector<ExportMesh>& solids, double distance,
+                           double reach, double cell) {
+  const std::vector<ExportMesh> before = meshes;
+  OffsetReport r;
+  r.contacts = offset_contacts(meshes, distance);  // first: it finds contacts by the copies' exact positions
+  r.walls = offset_against_solids(meshes, solids, distance, reach);
+  r.undone = undo_crossings(meshes, before, cell);
+  return r;
+}
+
+std::vector<std::vector<int>> solid_neighbours(const std::vector<ExportMesh>& meshes,
+                                               const std::vector<ExportMesh>& solids, double reach) {
+  std::vector<std::vector<int>> out(meshes.size());
+  const Walls walls(solids, reach);
+  for (size_t i = 0; i < meshes.size(); ++i) {
+    out[i].resize(meshes[i].positions.size());
+    for (size_t v = 0; v < out[i].size(); ++v) out[i][v] = walls.at(meshes[i].positions[v]).solid;
+  }
+  return out;
+}
+
+OffsetStats offset_against_solids(std::vector<ExportMesh>& meshes, const std::vector<ExportMesh>& solids,
+                                  double distance, double reach) {
+  OffsetStats stats;
+  const Walls walls(solids, reach);
+  for (auto& m : meshes) {
+    std::vector<std::vector<int>> around(m.positions.size());
+    for (size_t t = 0; t < m.triangles.size(); ++t) {
+      for (int v : m.triangles[t]) around[v].push_back(static_cast<int>(t));
+    }
+    auto normal_of = [&m](int t) {
+      const auto& tri = m.triangles[t];
+      return Vec3((m.positions[tri[1]] - m.positions[tri[0]]).cross(m.positions[tri[2]] - m.positions[tri[0]]));
+    };
+    for (size_t v = 0; v < m.positions.size(); ++v) {
+      const WallPoint w = walls.at(m.positions[v]);
+      if (w.solid < 0) continue;
+      ++stats.contact_vertices;
+      const Vec3 from = m.positions[v];
+      const Vec3 step = (w.point - w.normal * distance) - from;
+      std::vector<Vec3> before;
+      for (int t : around[v]) before.push_back(normal_of(t));
+      bool moved = false;
+      for (double f = 1.0; f > 0.05 && !moved; f *= 0.5) {
+        m.positions[v] = from + f * step;
+        moved = true;
+        for (size_t k = 0; k < around[v].size() && moved; ++k) moved = normal_of(around[v][k]).dot(before[k]) > 0;
+        if (moved && f < 1.0) ++stats.limited_vertices;
+      }
+      if (!moved) m.positions[v] = from, ++stats.limited_vertices;
+    }
+  }
+  return stats;
+}
 
 std::vector<std::vector<int>> contact_neighbours(const std::vector<ExportMesh>& meshes) {
   std::vector<std::vector<int>> out(meshes.size());
@@ -87,13 +252,21 @@ OffsetStats offset_contacts(std::vector<ExportMesh>& meshes, double distance) {
   return stats;
 }
 
-std::vector<InterfaceMesh> interface_meshes(const std::vector<ExportMesh>& meshes, const std::string& air_name) {
+std::vector<InterfaceMesh> interface_meshes(const std::vector<ExportMesh>& meshes, const std::string& air_name,
+                                            const std::vector<ExportMesh>& solids, double reach) {
   const auto neighbours = contact_neighbours(meshes);
-  std::map<std::pair<int, int>, std::vector<int>> pieces;  // (mesh, neighbour mesh or -1) -> triangles
-  for (size_t i = 0; i < meshes.size(); ++i) {
+  const auto walls = solid_neighbours(meshes, solids, reach);
+  const int n = static_cast<int>(meshes.size());
+  // (mesh, neighbour) -> triangles; neighbour: another mesh, n + s for solid s, -1 the air.
+  std::map<std::pair<int, int>, std::vector<int>> pieces;
+  for (int i = 0; i < n; ++i) {
     for (size_t t = 0; t < meshes[i].triangles.size(); ++t) {
-      const int j = neighbours[i][t];
-      if (j < 0 || int(i) < j) pieces[{int(i), j}].push_back(int(t));  // a contact once, from the lower mesh
+      int j = neighbours[i][t];
+      const auto& tri = meshes[i].triangles[t];
+      if (j < 0 && walls[i][tri[0]] >= 0 && walls[i][tri[0]] == walls[i][tri[1]] && walls[i][tri[0]] == walls[i][tri[2]]) {
+        j = n + walls[i][tri[0]];
+      }
+      if (j < 0 || i < j) pieces[{i, j}].push_back(int(t));  // a contact once, from the lower mesh
     }
   }
   std::vector<InterfaceMesh> out;
@@ -101,9 +274,10 @@ std::vector<InterfaceMesh> interface_meshes(const std::vector<ExportMesh>& meshe
     const ExportMesh& src = meshes[pair.first];
     InterfaceMesh im;
     im.inside = src.material;
-    im.outside = pair.second < 0 ? -1 : meshes[pair.second].material;
+    const ExportMesh* other = pair.second < 0 ? nullptr : pair.second < n ? &meshes[pair.second] : &solids[pair.second - n];
+    im.outside = other ? other->material : -1;
     im.mesh.material = src.material;
-    im.mesh.name = src.name + "__" + (pair.second < 0 ? air_name : meshes[pair.second].name);
+    im.mesh.name = src.name + "__" + (other ? other->name : air_name);
     std::vector<int> index(src.positions.size(), -1);
     for (int t : tris) {
       std::array<int, 3> tri;

@@ -68,17 +68,21 @@ bool exports_meshes(const SceneDesc& scene) {
 
 MeshExportSink::MeshExportSink(const SceneDesc& scene, const std::filesystem::path& out)
     : scene_(scene), dir_(prepare_output_folder(out / "mesh")) {
-  std::vector<std::string> liquids;
+  std::vector<std::string> liquids, others;  // others: what a liquid's surface can face besides a liquid
   for (const auto& m : scene.materials) {
     if (m.kind == MaterialKind::air) air_name_ = m.name, air_ior_ = m.ior;
     if (m.kind == MaterialKind::liquid) liquids.push_back(m.name);
+    if (m.kind == MaterialKind::solid) others.push_back(m.name);
   }
+  others.push_back(air_name_);
   if (scene.output.exports.interface == InterfaceMode::interfaces) {
     prepare_output_folder(dir_ / "interfaces");
     std::set<std::string> names;
+    std::vector<std::string> faced = liquids;
+    faced.insert(faced.end(), others.begin(), others.end());
     for (size_t i = 0; i < liquids.size(); ++i) {
-      for (size_t j = i + 1; j <= liquids.size(); ++j) {
-        const std::string n = liquids[i] + "__" + (j < liquids.size() ? liquids[j] : air_name_);
+      for (size_t j = i + 1; j < faced.size(); ++j) {
+        const std::string n = liquids[i] + "__" + faced[j];
         if (!names.insert(n).second) {
           throw InputError(scene.source.string() + ": /output/export/interface: two pairs of materials would share the file name '" +
                            n + "'; rename a material");
@@ -91,9 +95,9 @@ MeshExportSink::MeshExportSink(const SceneDesc& scene, const std::filesystem::pa
 
 void MeshExportSink::write_solids(const Frame& frame) {
   solids_written_ = true;
-  if (!scene_.output.exports.solids || !frame.solids) return;
-  const std::vector<ExportMesh> solids = export_solids(scene_, *frame.solids);
-  for (const auto& s : solids) {
+  if (frame.solids) solids_ = export_solids(scene_, *frame.solids);
+  if (!scene_.output.exports.solids) return;
+  for (const auto& s : solids_) {
     if (scene_.output.meshes) write_file_atomic(dir_ / (s.name + ".ply"), encode_ply(s));
     if (scene_.output.exports.glb) write_file_atomic(dir_ / (s.name + ".glb"), encode_glb(scene_, {s}));
     if (scene_.output.exports.vdb) write_file_atomic(dir_ / (s.name + ".vdb"), encode_vdb({s}, vdb_options(scene_), nullptr, 0.0));
@@ -105,10 +109,14 @@ void MeshExportSink::write(const Frame& frame, FrameStats& stats) {
   if (!solids_written_) write_solids(frame);
   const ExportDesc& ex = scene_.output.exports;
   std::vector<ExportMesh> liquids = export_liquids(scene_, frame.surfaces, frame.velocity, frame.time);
-  if (ex.interface == InterfaceMode::overlap) offset_contacts(liquids, ex.offset * scene_.h());
-  if (ex.interface == InterfaceMode::gap) offset_contacts(liquids, -ex.offset * scene_.h());
+  // A liquid surface within half a cell of a wall touches it.
+  const double reach = 0.5 * scene_.h();
+  if (ex.interface == InterfaceMode::overlap || ex.interface == InterfaceMode::gap) {
+    const double d = (ex.interface == InterfaceMode::overlap ? 1 : -1) * ex.offset * scene_.h();
+    apply_offsets(liquids, solids_, d, reach, scene_.h());
+  }
   std::vector<InterfaceMesh> interfaces;
-  if (ex.interface == InterfaceMode::interfaces) interfaces = interface_meshes(liquids, air_name_);
+  if (ex.interface == InterfaceMode::interfaces) interfaces = interface_meshes(liquids, air_name_, solids_, reach);
   if (scene_.output.meshes) {
     for (const auto& m : liquids) write_file_atomic(dir_ / frame_file_name(m.name + "_", frame.index, ".ply"), encode_ply(m));
     for (const auto& i : interfaces) {

@@ -8,6 +8,7 @@
 
 #include <filesystem>
 
+#include "pipeline/export_mesh.hpp"
 #include "pipeline/frame_sink.hpp"
 
 namespace meniscus::pipeline {
@@ -27,6 +28,7 @@ class MeshExportSink final : public FrameSink {
   std::string air_name_ = "air";
   double air_ior_ = 1.0;
   bool solids_written_ = false;
+  std::vector<ExportMesh> solids_;  // the offsets and interfaces measure contacts against them
 };
 
 /// Whether the scene writes anything into mesh/ (PLY, glTF or VDB).

@@ -47,26 +47,51 @@ TriangleGrid::TriangleGrid(std::span<const Vec3> positions, std::span<const std:
   }
 }
 
-double TriangleGrid::distance(const Vec3& p, double radius) const {
-  if (items_.empty()) return radius;
-  double best = radius;
+template <typename F>
+void TriangleGrid::for_each_near(const Vec3& p, double radius, F&& f) const {
+  if (items_.empty()) return;
   std::array<int, 3> lo, hi;
   for (int a = 0; a < 3; ++a) {
     lo[a] = std::max(0, static_cast<int>(std::floor((p[a] - radius - origin_[a]) / cell_)));
     hi[a] = std::min(dims_[a] - 1, static_cast<int>(std::floor((p[a] + radius - origin_[a]) / cell_)));
-    if (lo[a] > hi[a]) return radius;
+    if (lo[a] > hi[a]) return;
   }
   for (int z = lo[2]; z <= hi[2]; ++z) {
     for (int y = lo[1]; y <= hi[1]; ++y) {
       for (int x = lo[0]; x <= hi[0]; ++x) {
         const size_t b = (size_t(z) * dims_[1] + y) * dims_[0] + x;
-        for (int k = start_[b]; k < start_[b + 1]; ++k) {
-          const auto& t = triangles_[items_[k]];
-          best = std::min(best, point_triangle_distance(p, positions_[t[0]], positions_[t[1]], positions_[t[2]]));
-        }
+        for (int k = start_[b]; k < start_[b + 1]; ++k) f(items_[k]);
       }
     }
   }
+}
+
+double TriangleGrid::distance(const Vec3& p, double radius) const {
+  double best = radius;
+  for_each_near(p, radius, [&](int i) {
+    const auto& t = triangles_[i];
+    best = std::min(best, point_triangle_distance(p, positions_[t[0]], positions_[t[1]], positions_[t[2]]));
+  });
+  return best;
+}
+
+std::vector<int> TriangleGrid::near(const Vec3& p, double radius) const {
+  std::vector<int> out;
+  for_each_near(p, radius, [&](int i) { out.push_back(i); });
+  std::sort(out.begin(), out.end());
+  out.erase(std::unique(out.begin(), out.end()), out.end());
+  return out;
+}
+
+TriangleGrid::Nearest TriangleGrid::nearest(const Vec3& p, double radius) const {
+  Nearest best;
+  best.distance = radius;
+  for_each_near(p, radius, [&](int i) {
+    const auto& t = triangles_[i];
+    const Vec3 q = closest_point_on_triangle(p, positions_[t[0]], positions_[t[1]], positions_[t[2]]);
+    const double d = (p - q).norm();
+    if (d < best.distance || (best.triangle < 0 && d <= radius)) best = {i, q, d};
+  });
   return best;
 }
 

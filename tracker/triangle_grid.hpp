@@ -18,7 +18,21 @@ class TriangleGrid {
   /// Distance from p to the nearest triangle, if one lies within `radius`; otherwise `radius`.
   double distance(const Vec3& p, double radius) const;
 
+  struct Nearest {
+    int triangle = -1;  ///< -1: none within the radius
+    Vec3 point = Vec3::Zero();
+    double distance = 0.0;
+  };
+  /// The nearest triangle within `radius` of p and its closest point.
+  Nearest nearest(const Vec3& p, double radius) const;
+  /// The triangles binned within `radius` of p (by their bounding boxes when binned), each once.
+  std::vector<int> near(const Vec3& p, double radius) const;
+
  private:
+  // Calls f(triangle index) for every triangle binned within `radius` of p (a triangle may repeat).
+  template <typename F>
+  void for_each_near(const Vec3& p, double radius, F&& f) const;
+
   std::span<const Vec3> positions_;
   std::span<const std::array<int, 3>> triangles_;
   double cell_;

@@ -279,29 +279,9 @@ double distance_to(const ExportMesh& m, const Vec3& p, const std::vector<int>& n
   return best;
 }
 
-// Whether segment pq crosses triangle abc (strictly inside both).
-bool segment_crosses(const Vec3& p, const Vec3& q, const Vec3& a, const Vec3& b, const Vec3& c) {
-  const Vec3 n = (b - a).cross(c - a);
-  const double dp = n.dot(p - a), dq = n.dot(q - a);
-  if (dp * dq >= 0) return false;
-  const Vec3 x = p + (q - p) * (dp / (dp - dq));
-  const double s1 = n.dot((b - a).cross(x - a)), s2 = n.dot((c - b).cross(x - b)), s3 = n.dot((a - c).cross(x - c));
-  return (s1 > 0 && s2 > 0 && s3 > 0) || (s1 < 0 && s2 < 0 && s3 < 0);
-}
-
-// Edges of m crossing its own triangles that do not share a vertex with them.
-int self_intersections(const ExportMesh& m) {
-  int crossings = 0;
-  for (const auto& e : m.triangles) {
-    for (int k = 0; k < 3; ++k) {
-      const int p = e[k], q = e[(k + 1) % 3];
-      for (const auto& t : m.triangles) {
-        if (t[0] == p || t[1] == p || t[2] == p || t[0] == q || t[1] == q || t[2] == q) continue;
-        crossings += segment_crosses(m.positions[p], m.positions[q], m.positions[t[0]], m.positions[t[1]], m.positions[t[2]]);
-      }
-    }
-  }
-  return crossings;
+// Crossing triangle pairs anywhere in m.
+long self_intersections(const ExportMesh& m) {
+  return count_crossings(m, std::vector<bool>(m.positions.size(), true), 0.05);
 }
 
 TEST(ExportInterfaces, ContactsAreFoundOncePerPairOfCopies) {
@@ -375,6 +355,69 @@ TEST(ExportInterfaces, InterfacesWriteEverySurfaceBetweenTwoMediaOnce) {
   for (const auto& [e, n] : uses) n == 3 ? ++triple : n == 2 ? 0 : ++other;
   EXPECT_EQ(triple, 28);
   EXPECT_EQ(other, 0);
+}
+
+
+TEST(ExportInterfaces, OverlapReachesIntoTheWallAndGapStopsShortOfIt) {
+  const double h = 1.0 / 64, d = 0.03 * h, reach = 0.5 * h;
+  // A wall slab 0.002 (0.13 h) beyond the water's face x = 0.5.
+  ExportMesh wall = lattice_box({0.5, 0.1, 0.1}, {0.9, 0.8, 0.7}, 20, 3, "cup");
+  for (auto& p : wall.positions) p.x() += 0.002;
+  const std::vector<ExportMesh> solids{wall};
+  for (const double signed_d : {d, -d}) {
+    std::vector<ExportMesh> water{lattice_box({0.2, 0.2, 0.2}, {0.5, 0.7, 0.6}, 20, 1, "water")};
+    const auto before = water;
+    const OffsetStats st = offset_against_solids(water, solids, signed_d, reach);
+    EXPECT_EQ(st.contact_vertices, 11 * 9);  // the face x = 0.5: 11 x 9 lattice points
+    EXPECT_EQ(st.limited_vertices, 0);
+    for (size_t v = 0; v < water[0].positions.size(); ++v) {
+      const Vec3& p0 = before[0].positions[v];
+      const Vec3& p = water[0].positions[v];
+      if (p0.x() == 0.5) {
+        EXPECT_NEAR(p.x(), 0.502 + signed_d, 1e-12);  // into the wall by d, or d short of it
+      } else {
+        EXPECT_EQ(p, p0);
+      }
+    }
+    EXPECT_EQ(self_intersections(water[0]), 0);
+  }
+}
+
+TEST(ExportInterfaces, AMoveThatMakesAMeshCrossItselfIsPutBack) {
+  const std::vector<ExportMesh> before{lattice_box({0.2, 0.2, 0.2}, {0.4, 0.4, 0.4}, 20, 1, "water")};
+  std::vector<ExportMesh> moved = before;
+  // A vertex of the face x = 0.2 pushed through the face x = 0.4; one of the face y = 0.4 moved
+  // harmlessly.
+  int through = -1, harmless = -1;
+  for (size_t v = 0; v < before[0].positions.size(); ++v) {
+    const Vec3& p = before[0].positions[v];
+    if (p.x() == 0.2 && std::abs(p.y() - 0.3) < 1e-9 && std::abs(p.z() - 0.3) < 1e-9) through = static_cast<int>(v);
+    if (p.y() == 0.4 && std::abs(p.x() - 0.3) < 1e-9 && std::abs(p.z() - 0.3) < 1e-9) harmless = static_cast<int>(v);
+  }
+  ASSERT_GE(through, 0);
+  ASSERT_GE(harmless, 0);
+  moved[0].positions[through] = Vec3(0.45, 0.311, 0.307);  // off the lattice: no edge-on hits
+  moved[0].positions[harmless].y() = 0.401;
+  std::vector<bool> mask(before[0].positions.size(), false);
+  mask[through] = mask[harmless] = true;
+  EXPECT_GT(count_crossings(moved[0], mask, 0.05), 0);
+  EXPECT_EQ(undo_crossings(moved, before, 0.05), 1);
+  EXPECT_EQ(moved[0].positions[through], before[0].positions[through]);
+  EXPECT_EQ(moved[0].positions[harmless].y(), 0.401);
+  EXPECT_EQ(count_crossings(moved[0], mask, 0.05), 0);
+}
+
+TEST(ExportInterfaces, ALiquidAgainstAWallGetsItsOwnInterface) {
+  ExportMesh wall = lattice_box({0.5, 0.1, 0.1}, {0.9, 0.8, 0.7}, 20, 3, "cup");
+  for (auto& p : wall.positions) p.x() += 0.002;
+  const std::vector<ExportMesh> water{lattice_box({0.2, 0.2, 0.2}, {0.5, 0.7, 0.6}, 20, 1, "water")};
+  const auto parts = interface_meshes(water, "air", {wall}, 0.5 / 64);
+  ASSERT_EQ(parts.size(), 2u);
+  EXPECT_EQ(parts[0].mesh.name, "water__air");
+  EXPECT_EQ(parts[1].mesh.name, "water__cup");
+  EXPECT_EQ(parts[1].outside, 3);
+  EXPECT_EQ(parts[1].mesh.triangles.size(), 2u * 10 * 8);
+  EXPECT_EQ(parts[0].mesh.triangles.size() + parts[1].mesh.triangles.size(), water[0].triangles.size());
 }
 
 TEST(ExportInterfaces, ARunInInterfacesModeWritesEachPairWithBothIors) {
