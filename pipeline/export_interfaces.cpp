@@ -37,6 +37,16 @@ TriKey key_of(const ExportMesh& m, const std::array<int, 3>& t) {
   return k;
 }
 
+// The axis of the lattice edge p lies on (two of its coordinates on lattice planes), or -1.
+int edge_axis(const Vec3& p, const Vec3& origin, double h) {
+  int axis = -1, off = 0;
+  for (int a = 0; a < 3; ++a) {
+    const double u = (p[a] - origin[a]) / h;
+    if (std::abs(u - std::round(u)) > 1e-6) axis = a, ++off;
+  }
+  return off == 1 ? axis : -1;
+}
+
 // The solid's triangle nearest to p within reach, and p's signed distance outside it.
 struct WallPoint {
   int solid = -1;
@@ -241,12 +251,24 @@ OffsetStats offset_contacts(std::vector<ExportMesh>& meshes, double distance) {
       const double len = normal[v].norm();
       if (len == 0) continue;
       ++stats.contact_vertices;
+      const Vec3 n = normal[v] / len;
+      const bool from_rls = m.rls_first_vertex >= 0 && static_cast<int>(v) >= m.rls_first_vertex;
+      const int axis = from_rls ? edge_axis(m.positions[v], m.rls_origin, m.rls_h) : -1;
+      if (axis >= 0 && std::abs(n[axis]) > 0.3) {
+        // Along the edge: the move's part along n is distance / 2.
+        const double u = (m.positions[v][axis] - m.rls_origin[axis]) / m.rls_h;
+        const double room = 0.5 * m.rls_h * std::min(u - std::floor(u), std::ceil(u) - u);
+        double step = 0.5 * distance / std::abs(n[axis]);
+        if (step > room || -step > room) step = std::copysign(room, step), ++stats.limited_vertices;
+        m.positions[v][axis] += std::copysign(step, step * n[axis]);
+        continue;
+      }
       double step = 0.5 * distance;
       if (std::abs(step) > 0.25 * shortest[v]) {
         step = std::copysign(0.25 * shortest[v], step);
         ++stats.limited_vertices;
       }
-      m.positions[v] += step * normal[v] / len;
+      m.positions[v] += step * n;
     }
   }
   return stats;

@@ -21,10 +21,12 @@ struct OffsetStats {
   int limited_vertices = 0;  ///< moved less than asked: a quarter of their shortest edge
 };
 
-/// Moves every contact vertex along its contact normal (the area-weighted normal of its mesh's
+/// Moves every contact vertex along its contact normal n (the area-weighted normal of its mesh's
 /// contact triangles) by distance / 2: outward (into the neighbour) for distance > 0, inward for
-/// distance < 0. Opposite copies move apart by |distance|. No vertex moves more than a quarter of
-/// its shortest edge, so no triangle folds over.
+/// distance < 0. Opposite copies move apart by |distance|. A vertex contoured from the RLS moves
+/// along the lattice edge it lies on instead (paper §8), by (distance / 2) / |n . edge|, so that
+/// it stays on its edge; it stays within the middle half of the edge's room either side, and a
+/// mesh vertex moves at most a quarter of its shortest edge, so that no triangle folds over.
 OffsetStats offset_contacts(std::vector<ExportMesh>& meshes, double distance);
 
 /// Per mesh, per vertex: the solid (index into `solids`) whose surface lies within `reach` of

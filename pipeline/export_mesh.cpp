@@ -43,8 +43,15 @@ void finish(ExportMesh& e, const ExportDesc& ex, const tracker::VelocityField* u
 std::vector<ExportMesh> export_liquids(const SceneDesc& scene, const tracker::FrameSurfaces& surfaces,
                                        const tracker::VelocityField* u, double t) {
   std::vector<ExportMesh> out;
-  for (const auto& m : surfaces.materials) {
+  for (size_t i = 0; i < surfaces.materials.size(); ++i) {
+    const auto& m = surfaces.materials[i];
     ExportMesh e;
+    if (surfaces.rls_h > 0 && i < surfaces.rls_first_vertex.size() &&
+        surfaces.rls_first_vertex[i] < static_cast<int>(m.positions.size())) {
+      e.rls_first_vertex = surfaces.rls_first_vertex[i];
+      e.rls_origin = to_up_axis(surfaces.rls_origin, scene.output.exports.up_axis);
+      e.rls_h = surfaces.rls_h;
+    }
     e.material = scene_material_of(scene, m.material);
     e.name = scene.materials[e.material].name;
     e.positions = m.positions;

@@ -21,6 +21,11 @@ struct ExportMesh {
   std::vector<std::array<int, 3>> triangles;
   std::vector<Vec3> normals;     ///< per vertex, unit; empty when not exported
   std::vector<Vec3> velocities;  ///< per vertex, scene units per second; empty when not exported
+  /// Vertices from this index on were contoured from RLS regions and lie on edges of the lattice
+  /// (rls_origin, rls_h), in the export's frame; -1: none.
+  int rls_first_vertex = -1;
+  Vec3 rls_origin = Vec3::Zero();
+  double rls_h = 0.0;
 };
 
 /// Area-weighted vertex normals of a closed, outward-oriented mesh (unit; zero where a vertex

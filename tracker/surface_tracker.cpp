@@ -109,6 +109,8 @@ MaterialId cavity_of(const RegionalLevelSet& rls, const RegionMesh& r) {
 FrameSurfaces SurfaceTracker::extract() const {
   std::map<MaterialId, MaterialMesh> by_material;
   for (MaterialId m : mesh_.materials()) by_material[m] = mesh_.material_mesh(m);
+  std::map<MaterialId, int> from_s;  // vertices each material's part of S has
+  for (const auto& [m, mesh] : by_material) from_s[m] = static_cast<int>(mesh.positions.size());
   auto append = [&](MaterialId m, const MaterialMesh& part, bool reversed) {
     MaterialMesh& dst = by_material[m];
     dst.material = m;
@@ -127,7 +129,11 @@ FrameSurfaces SurfaceTracker::extract() const {
     }
   }
   FrameSurfaces out;
-  for (auto& [m, mesh] : by_material) out.materials.push_back(std::move(mesh));
+  for (auto& [m, mesh] : by_material) {
+    out.rls_first_vertex.push_back(from_s.count(m) ? from_s[m] : 0);
+    out.materials.push_back(std::move(mesh));
+  }
+  if (rls_) out.rls_origin = rls_->grid().origin(), out.rls_h = rls_->grid().h();
   return out;
 }
 

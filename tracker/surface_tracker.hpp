@@ -22,6 +22,12 @@ namespace meniscus::tracker {
 /// S with the contoured RLS regions (S+) appended.
 struct FrameSurfaces {
   std::vector<MaterialMesh> materials;  ///< ascending material id
+  /// Per material: its vertices from this index on were contoured from RLS regions (S+), and so
+  /// lie on the edges of the RLS lattice (origin rls_origin, spacing rls_h); exports offset them
+  /// along those edges (paper §8).
+  std::vector<int> rls_first_vertex;
+  Vec3 rls_origin = Vec3::Zero();
+  double rls_h = 0.0;  ///< 0: no RLS
 };
 
 struct TrackerOptions {

@@ -21,11 +21,14 @@
 #include "pipeline/gltf_writer.hpp"
 #include "pipeline/output_files.hpp"
 #include "pipeline/ply_writer.hpp"
+#include "pipeline/initial_surfaces.hpp"
 #include "pipeline/run_scene.hpp"
+#include "pipeline/simulation.hpp"
 #include "pipeline/vdb_writer.hpp"
 #include "scene_test_util.hpp"
 #include "tracker/point_triangle.hpp"
 #include "tracker/primitive_meshes.hpp"
+#include "tracker/triangle_grid.hpp"
 
 namespace meniscus::pipeline {
 namespace {
@@ -405,6 +408,52 @@ TEST(ExportInterfaces, AMoveThatMakesAMeshCrossItselfIsPutBack) {
   EXPECT_EQ(moved[0].positions[through], before[0].positions[through]);
   EXPECT_EQ(moved[0].positions[harmless].y(), 0.401);
   EXPECT_EQ(count_crossings(moved[0], mask, 0.05), 0);
+}
+
+TEST(ExportInterfaces, RlsContactsMoveAlongTheirLatticeEdges) {
+  nlohmann::json j = testing::small_scene();
+  j["resolution"] = 64;  // the drop 5 h inside the water's surface: it stays a region
+  j["bodies"][1] = {{"shape", "sphere"}, {"center", {0.3, 0.5, 0.5}}, {"radius", 0.07}, {"material", "oil"},
+                    {"representation", "rls"}};  // an RLS drop inside mesh water: contoured into S+
+  const SceneDesc scene = parse_scene(j.dump(), "small.json", ".");
+  Simulation sim(scene, build_initial_surfaces(scene));
+  sim.step();  // the region learns its neighbour (water) in the first pass: then it is a cavity
+  auto meshes = export_liquids(scene, sim.frame().surfaces, nullptr, 0.0);
+  ASSERT_EQ(meshes.size(), 2u);
+  const auto before = meshes;
+  const auto nb = contact_neighbours(meshes);
+  const double h = scene.h(), d = 0.03 * h;
+  const OffsetStats st = offset_contacts(meshes, d);
+  int rls_moved = 0, on_edge = 0, on_axis = 0, close = 0, measured = 0;
+  for (int i = 0; i < 2; ++i) {
+    const ExportMesh& m = meshes[i];
+    ASSERT_GE(m.rls_first_vertex, 0) << m.name;  // oil's region, water's cavity
+    std::vector<std::array<int, 3>> other;
+    for (size_t t = 0; t < meshes[1 - i].triangles.size(); ++t) {
+      if (nb[1 - i][t] == i) other.push_back(meshes[1 - i].triangles[t]);
+    }
+    const tracker::TriangleGrid grid(meshes[1 - i].positions, other, 2 * h);
+    for (size_t v = m.rls_first_vertex; v < m.positions.size(); ++v) {
+      const Vec3 step = m.positions[v] - before[i].positions[v];
+      if (step.squaredNorm() == 0) continue;
+      ++rls_moved;
+      // On a lattice edge: one coordinate off the lattice planes (loop centres have three).
+      int off = 0;
+      for (int a = 0; a < 3; ++a) {
+        const double u = (before[i].positions[v][a] - m.rls_origin[a]) / m.rls_h;
+        off += std::abs(u - std::round(u)) > 1e-6;
+      }
+      on_edge += off == 1;
+      on_axis += off == 1 && (step.array() != 0).count() == 1;
+      ++measured;
+      close += std::abs(grid.distance(m.positions[v], 4 * h) - d) < 0.1 * h;
+    }
+  }
+  EXPECT_GT(rls_moved, 100);
+  // Edge vertices whose surface runs nearly along the edge (|n . edge| <= 0.3) move along n.
+  EXPECT_GT(on_edge, 0.6 * rls_moved);
+  EXPECT_GT(on_axis, 0.85 * on_edge);
+  EXPECT_GT(close, 0.9 * measured) << st.limited_vertices << " limited";
 }
 
 TEST(ExportInterfaces, ALiquidAgainstAWallGetsItsOwnInterface) {
