@@ -20,6 +20,7 @@ add_library(meniscus_fuzz_inputs STATIC
   ${src}/pipeline/scene_parse.cpp
   ${src}/pipeline/mesh_io.cpp
   ${src}/pipeline/ply_reader.cpp
+  ${src}/pipeline/ply_writer.cpp
   ${src}/pipeline/mesh_body.cpp)
 target_include_directories(meniscus_fuzz_inputs PUBLIC ${src})
 target_link_libraries(meniscus_fuzz_inputs PUBLIC Eigen3::Eigen TBB::tbb nlohmann_json::nlohmann_json

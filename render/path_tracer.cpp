@@ -1,6 +1,8 @@
 // Embree path tracer: one Embree geometry per mesh; paths carry the list of closed media they
 // are inside and the highest-priority one is the medium; lower-priority surfaces inside it
-// are passed without scattering, and repeated reports of one surface are dropped.
+// are passed without scattering, and repeated reports of one surface are dropped. Two closed
+// media's coincident copies of a contact (the tracker's meshes: the same three positions,
+// opposite orientation) are crossed as one interface, both media changing at once.
 #include "render/path_tracer.hpp"
 
 #include "base/check.hpp"
@@ -10,7 +12,10 @@
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
+#include <array>
 #include <atomic>
+#include <cstring>
+#include <unordered_map>
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
@@ -62,6 +67,43 @@ void frame(const Vec3f& n, Vec3f& t, Vec3f& b) {
   b = {c, s + n.y() * n.y() * a, -n.y()};
 }
 
+// For every triangle of a closed dielectric medium, the other such mesh holding a triangle at
+// exactly its three positions (a contact's coincident copy), or -1.
+std::vector<std::vector<int>> coincident_copies(const RenderScene& scene) {
+  using Key = std::array<float, 9>;
+  auto key_of = [](const RenderMesh& m, const std::array<std::uint32_t, 3>& t) {
+    std::array<Vec3f, 3> p{m.positions[t[0]], m.positions[t[1]], m.positions[t[2]]};
+    std::sort(p.begin(), p.end(), [](const Vec3f& a, const Vec3f& b) {
+      return std::lexicographical_compare(a.data(), a.data() + 3, b.data(), b.data() + 3);
+    });
+    Key k;
+    for (int i = 0; i < 3; ++i) std::memcpy(&k[3 * i], p[i].data(), 3 * sizeof(float));
+    return k;
+  };
+  std::vector<std::vector<int>> twin(scene.meshes.size());
+  struct KeyHash {
+    size_t operator()(const Key& k) const {
+      size_t h = 1469598103934665603ull;
+      const auto* b = reinterpret_cast<const unsigned char*>(k.data());
+      for (size_t i = 0; i < sizeof(Key); ++i) h = (h ^ b[i]) * 1099511628211ull;
+      return h;
+    }
+  };
+  std::unordered_map<Key, std::pair<int, int>, KeyHash> seen;  // key -> (mesh, triangle)
+  for (size_t i = 0; i < scene.meshes.size(); ++i) {
+    const RenderMesh& m = scene.meshes[i];
+    twin[i].assign(m.triangles.size(), -1);
+    if (m.inside_medium != -2 || scene.materials[m.material].kind == SurfaceKind::diffuse) continue;
+    for (size_t t = 0; t < m.triangles.size(); ++t) {
+      const auto [it, fresh] = seen.try_emplace(key_of(m, m.triangles[t]), static_cast<int>(i), static_cast<int>(t));
+      if (fresh || it->second.first == static_cast<int>(i)) continue;
+      twin[i][t] = it->second.first;
+      twin[it->second.first][it->second.second] = static_cast<int>(i);
+    }
+  }
+  return twin;
+}
+
 }  // namespace
 
 struct PathTracer::Impl {
@@ -70,6 +112,7 @@ struct PathTracer::Impl {
   RTCDevice device = nullptr;
   RTCScene bvh = nullptr;
   std::vector<Vec3f> sigma;  // absorption per material
+  std::vector<std::vector<int>> twin_mesh;  // per mesh, per triangle: the mesh holding its coincident copy, or -1
   float eps = 1e-4f;         // ray offset, relative to the scene's size
   Vec3f sun_dir;
   float sun_cos = 1.0f, sun_solid_angle = 0.0f;
@@ -79,6 +122,7 @@ struct PathTracer::Impl {
     float t = 0;
     int mesh = -1;  // -1: the ground plane
     Vec3f n;        // outward (for the ground: up)
+    int triangle = -1;
   };
 
   static thread_local std::uint64_t rays_traced;
@@ -104,7 +148,7 @@ struct PathTracer::Impl {
       const auto& tri = m.triangles[rh.hit.primID];
       const Vec3f& a = m.positions[tri[0]];
       h = {true, rh.ray.tfar, static_cast<int>(rh.hit.geomID),
-           (m.positions[tri[1]] - a).cross(m.positions[tri[2]] - a).normalized()};
+           (m.positions[tri[1]] - a).cross(m.positions[tri[2]] - a).normalized(), static_cast<int>(rh.hit.primID)};
     }
     const Environment& env = scene.environment;
     if (env.ground && dir.y() != 0.0f) {
@@ -222,11 +266,19 @@ struct PathTracer::Impl {
             if (++passes > 512) break;
             continue;
           }
-          if (entering) {
-            next_media.push_back(mesh.material);
-          } else if (auto it = std::find(next_media.rbegin(), next_media.rend(), mesh.material); it != next_media.rend()) {
-            next_media.erase(std::next(it).base());
-          }
+          auto cross = [&next_media](int material, bool in) {
+            if (in) {
+              next_media.push_back(material);
+            } else if (auto it = std::find(next_media.rbegin(), next_media.rend(), material); it != next_media.rend()) {
+              next_media.erase(std::next(it).base());
+            }
+          };
+          // A contact's other copy, at exactly this triangle and facing the other way: leave one
+          // medium and enter the other here, or the path would refract into a gap between them.
+          const int twin = twin_mesh[h.mesh][h.triangle];
+          if (twin >= 0 && entering) cross(scene.meshes[twin].material, false);
+          cross(mesh.material, entering);
+          if (twin >= 0 && !entering) cross(scene.meshes[twin].material, true);
           from = medium;
           to = medium_of(next_media);
         }
@@ -297,6 +349,7 @@ PathTracer::PathTracer(const RenderScene& scene, const PathTracerOptions& option
     rtcReleaseGeometry(g);
   }
   rtcCommitScene(im.bvh);
+  im.twin_mesh = coincident_copies(scene);
   if (lo.x() <= hi.x()) im.eps = 1e-5f * std::max(1e-3f, (hi - lo).norm());
   for (const RenderMaterial& m : scene.materials) {
     Vec3f s = Vec3f::Zero();

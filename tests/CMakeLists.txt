@@ -51,3 +51,7 @@ add_dependencies(regression_tests meniscus)
 add_test(NAME Blender.ImportBuildsClosedAnimatedLiquids
   COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/blender/blender_import_test.py $<TARGET_FILE:meniscus> ${PROJECT_SOURCE_DIR})
 set_tests_properties(Blender.ImportBuildsClosedAnimatedLiquids PROPERTIES TIMEOUT 600)
+if(MENISCUS_SANITIZE)
+  set_tests_properties(Blender.ImportBuildsClosedAnimatedLiquids PROPERTIES ENVIRONMENT
+    "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp:print_suppressions=0")
+endif()

@@ -104,8 +104,12 @@ TEST(PathTracer, AbsorbingSlabMatchesFresnelAndBeerLambert) {
 }
 
 // A sphere of liquid A half immersed in liquid B (a cylinder up to y = 0): (a) two closed
-// meshes that overlap, resolved by priority; (b) exact single interfaces with their media.
-RenderScene immersed(bool exact) {
+// meshes that overlap, resolved by priority; (b) exact single interfaces with their media;
+// (c) two closed meshes that touch, as the tracker writes them: B's mesh holds its own,
+// reversed copy of the lower hemisphere, at exactly the positions of A's.
+enum class Immersion { overlap, exact, coincident };
+RenderScene immersed(Immersion mode) {
+  const bool exact = mode != Immersion::overlap;
   RenderScene s;
   RenderMaterial a, b;
   a.ior = 1.5f, a.attenuation_color = {0.9f, 0.5f, 0.3f}, a.attenuation_distance = 1.0f, a.priority = 2;
@@ -144,7 +148,13 @@ RenderScene immersed(bool exact) {
     cyl.triangles.push_back({out(j + 1), bot(j), bot(j + 1)});
     cyl.triangles.push_back({bot_c, bot(j + 1), bot(j)});
   }
-  if (exact) {
+  if (mode == Immersion::coincident) {
+    RenderMesh cavity = uv_sphere(Vec3f::Zero(), r, seg, 1, 2);
+    const std::uint32_t base = static_cast<std::uint32_t>(cyl.positions.size());
+    cyl.positions.insert(cyl.positions.end(), cavity.positions.begin(), cavity.positions.end());
+    for (const auto& t : cavity.triangles) cyl.triangles.push_back({t[0] + base, t[2] + base, t[1] + base});
+    s.meshes = {uv_sphere(Vec3f::Zero(), r, seg, 0), cyl};
+  } else if (exact) {
     RenderMesh upper = uv_sphere(Vec3f::Zero(), r, seg, 0, 1), lower = uv_sphere(Vec3f::Zero(), r, seg, 0, 2);
     upper.inside_medium = 0, upper.outside_medium = -1;
     lower.inside_medium = 0, lower.outside_medium = 1;
@@ -160,9 +170,34 @@ RenderScene immersed(bool exact) {
   return s;
 }
 
+double mean_difference(const RadianceImage& a, const RadianceImage& b, double* level) {
+  double diff = 0;
+  *level = 0;
+  for (size_t i = 0; i < a.pixels.size(); ++i) {
+    diff += (a.pixels[i] - b.pixels[i]).cwiseAbs().sum() / 3;
+    *level += a.pixels[i].sum() / 3;
+  }
+  *level /= a.pixels.size();
+  return diff / a.pixels.size();
+}
+
+TEST(PathTracer, CoincidentContactCopiesMatchExactInterfaces) {
+  // Each path that meets the contact crosses both copies as one interface, so it consumes
+  // random numbers as with the exact interface: only round-off differs. Before, a path left
+  // A into a gap of air between the copies, in a pattern that followed the triangles.
+  const PathTracerOptions o{64, 48, 32, 48, 11, 1};
+  const RadianceImage a = PathTracer(immersed(Immersion::coincident), o).render();
+  const RadianceImage b = PathTracer(immersed(Immersion::exact), o).render();
+  double level = 0;
+  const double diff = mean_difference(a, b, &level);
+  EXPECT_GT(level, 0.1);
+  EXPECT_LT(diff, 0.01 * level) << "mean |a - b| " << diff << " of mean radiance " << level;
+}
+
 TEST(PathTracer, NestedDielectricsMatchExactInterfaces) {
   const PathTracerOptions o{64, 48, 32, 48, 11, 1};
-  const RadianceImage a = PathTracer(immersed(false), o).render(), b = PathTracer(immersed(true), o).render();
+  const RadianceImage a = PathTracer(immersed(Immersion::overlap), o).render();
+  const RadianceImage b = PathTracer(immersed(Immersion::exact), o).render();
   // The two describe the same optics and consume random numbers identically, so the images
   // differ only where hit points differ by round-off: a ring artefact at the contact line
   // would show up as a mean difference far above that.
@@ -207,9 +242,9 @@ TEST(PathTracer, EquirectangularMapLightsTheSceneAndShowsWhereItShould) {
 }
 
 TEST(PathTracer, ProgressivePassesEndInTheSameImage) {
-  const PathTracer pt(immersed(false), {32, 24, 8, 24, 3, 1});
+  const PathTracer pt(immersed(Immersion::overlap), {32, 24, 8, 24, 3, 1});
   std::vector<int> passes;
-  const RadianceImage progressive = pt.render(immersed(false).camera, [&](const RadianceImage& img, int spp) {
+  const RadianceImage progressive = pt.render(immersed(Immersion::overlap).camera, [&](const RadianceImage& img, int spp) {
     passes.push_back(spp);
     EXPECT_EQ(img.width, 32);
   });
@@ -222,7 +257,7 @@ TEST(PathTracer, ProgressivePassesEndInTheSameImage) {
 TEST(PathTracer, DeterministicForAnyThreadCount) {
   auto render = [](int threads) {
     tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
-    return encode_png(tone_map(PathTracer(immersed(false), {48, 32, 4, 24, 5, 1}).render()));
+    return encode_png(tone_map(PathTracer(immersed(Immersion::overlap), {48, 32, 4, 24, 5, 1}).render()));
   };
   EXPECT_EQ(render(1), render(2));
 }
