@@ -25,11 +25,13 @@ add_library(meniscus_pipeline STATIC
   turntable_sink.cpp
   mesh_export_sink.cpp
   stats_sink.cpp
-  run_scene.cpp)
+  run_scene.cpp
+  contact_sheet.cpp
+  render_cached.cpp)
 target_include_directories(meniscus_pipeline PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(meniscus_pipeline
   PUBLIC meniscus_fluid meniscus_render meniscus_tracker nlohmann_json::nlohmann_json
-  PRIVATE assimp::assimp OpenVDB::openvdb)
+  PRIVATE assimp::assimp OpenVDB::openvdb PkgConfig::STB)
 
 add_executable(meniscus main.cpp)
 target_link_libraries(meniscus PRIVATE meniscus_pipeline CLI11::CLI11)

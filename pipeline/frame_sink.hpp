@@ -27,5 +27,7 @@ using FrameSinks = std::vector<std::unique_ptr<FrameSink>>;
 /// turntable, mesh export, then `extra`, then the stats log, last so that it records the
 /// seconds of all the others.
 FrameSinks make_sinks(const SceneDesc& scene, const std::filesystem::path& out, FrameSinks extra = {});
+/// The image sinks alone (preview, render, turntable), for drawing frames again from the mesh cache.
+FrameSinks make_image_sinks(const SceneDesc& scene, const std::filesystem::path& out);
 
 }  // namespace meniscus::pipeline

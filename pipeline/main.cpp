@@ -8,9 +8,11 @@
 #include <memory>
 #include <charconv>
 
+#include "pipeline/contact_sheet.hpp"
 #include "pipeline/initial_surfaces.hpp"
 #include "pipeline/input_error.hpp"
 #include "pipeline/memory_estimate.hpp"
+#include "pipeline/render_cached.hpp"
 #include "pipeline/run_scene.hpp"
 #include "pipeline/scene_parse.hpp"
 #include "base/check.hpp"
@@ -61,6 +63,18 @@ bool parse_frame_range(const std::string& text, RunOptions& opt) {
   return true;
 }
 
+// "WxH", each 16..8192.
+bool parse_image_size(const std::string& text, SceneOverrides& o) {
+  const char* end = text.data() + text.size();
+  int w = 0, h = 0;
+  auto [p, ec] = std::from_chars(text.data(), end, w);
+  if (ec != std::errc() || p == end || (*p != 'x' && *p != 'X')) return false;
+  const auto second = std::from_chars(p + 1, end, h);
+  if (second.ec != std::errc() || second.ptr != end || w < 16 || h < 16 || w > 8192 || h > 8192) return false;
+  o.image_width = w, o.image_height = h;
+  return true;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -72,17 +86,25 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
 
   RunOptions run_opt;
-  std::string scene_path, frames, out_dir;
+  std::string scene_path, frames, out_dir, image_size;
   int threads = 0;
+  bool sheet = false;
+  SceneOverrides overrides;
   auto* run = app.add_subcommand("run", "simulate a scene and write frames, meshes and stats");
-  run->add_option("SCENE", scene_path, "scene file (JSON, see scenes/SCHEMA.md)")->required();
-  run->add_option("-o,--output", out_dir, "output folder (default out/<scene-name>)");
-  run->add_option("--frames", frames, "frames to write, A-B inclusive or a single A (default all)");
-  run->add_option("--threads", threads, "worker threads (default: all cores)")->check(CLI::Range(1, 4096));
+  auto* render = app.add_subcommand("render", "draw a run's frames again from its meshes in mesh/ (no simulation)");
+  for (auto* sub : {run, render}) {
+    sub->add_option("SCENE", scene_path, "scene file (JSON, see scenes/SCHEMA.md)")->required();
+    sub->add_option("-o,--output", out_dir, "output folder (default out/<scene-name>)");
+    sub->add_option("--frames", frames, "frames to write, A-B inclusive or a single A (default all)");
+    sub->add_option("--threads", threads, "worker threads (default: all cores)")->check(CLI::Range(1, 4096));
+    sub->add_option("--resolution", overrides.resolution, "override the scene's resolution (a fluid grid it sets scales along)")
+        ->check(CLI::Range(8, 8192));
+    sub->add_option("--image-size", image_size, "override the image size, WxH (preview, render, turntable)");
+    sub->add_flag("--sheet", sheet, "also write contact_sheet.png: the run's frames in one labelled grid");
+    sub->add_flag("-q,--quiet", run_opt.quiet, "no progress output");
+  }
   run->add_flag("--check", run_opt.check, "validate every mesh after each pass (slow)");
-  run->add_flag("-q,--quiet", run_opt.quiet, "no progress output");
   run->add_flag("-v,--verbose", run_opt.verbose, "print each frame's statistics");
-
   std::string validate_path;
   auto* validate = app.add_subcommand("validate", "check a scene file and print a summary");
   validate->add_option("SCENE", validate_path, "scene file")->required();
@@ -109,12 +131,20 @@ int main(int argc, char** argv) {
     if (threads > 0) {
       limit = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, threads);
     }
+    if (!image_size.empty() && !parse_image_size(image_size, overrides)) {
+      const std::string shown = image_size.size() <= 24 ? image_size : image_size.substr(0, 24) + "...";
+      throw InputError("--image-size " + shown + ": expected WxH, e.g. 320x240, each 16..8192");
+    }
     run_opt.output_dir = out_dir;
-    const SceneDesc scene = load_scene(scene_path);
-    const RunResult r = run_scene(scene, run_opt);
+    const SceneDesc scene = load_scene(scene_path, overrides);
+    const RunResult r = *render ? render_from_cache(scene, run_opt) : run_scene(scene, run_opt);
+    if (sheet) {
+      const int last = run_opt.last_frame < 0 ? scene.time.frames - 1 : run_opt.last_frame;
+      const auto path = write_contact_sheet(r.output_dir, scene, run_opt.first_frame, last);
+      if (!run_opt.quiet) std::printf("contact sheet: %s\n", path.c_str());
+    }
     if (!run_opt.quiet) {
-      std::printf("wrote %d frames to %s (preview/, mesh/, stats.jsonl)\n", r.frames_written,
-                  r.output_dir.c_str());
+      std::printf("%s %d frames to %s\n", *render ? "drew" : "wrote", r.frames_written, r.output_dir.c_str());
     }
     return 0;
   } catch (const InputError& e) {

@@ -536,9 +536,35 @@ const MaterialDesc* SceneDesc::find_material(const std::string& n) const {
   return nullptr;
 }
 
+namespace {
+
+void apply_overrides(Json& json, const SceneOverrides& o) {
+  if (!json.is_object()) return;
+  if (o.resolution > 0) {
+    const auto old = json.find("resolution");
+    const auto velocity = json.find("velocity");
+    if (old != json.end() && old->is_number() && old->get<double>() > 0 && velocity != json.end() &&
+        velocity->is_object() && velocity->contains("resolution") && (*velocity)["resolution"].is_number() &&
+        (*velocity)["resolution"].get<double>() > 0) {
+      const double scaled = (*velocity)["resolution"].get<double>() * o.resolution / old->get<double>();
+      (*velocity)["resolution"] = std::max(8, static_cast<int>(std::lround(scaled)));
+    }
+    json["resolution"] = o.resolution;
+  }
+  if (o.image_width > 0 && o.image_height > 0) {
+    if (!json.contains("output") || !json["output"].is_object()) json["output"] = Json::object();
+    Json& out = json["output"];
+    out["image_size"] = {o.image_width, o.image_height};
+    if (out.contains("render") && out["render"].is_object()) out["render"]["image_size"] = {o.image_width, o.image_height};
+  }
+}
+
+}  // namespace
+
 SceneDesc parse_scene(const std::string& text, const std::string& source,
-                      const std::filesystem::path& base_dir) {
-  const Json json = parse_json_text(text, source);
+                      const std::filesystem::path& base_dir, const SceneOverrides& overrides) {
+  Json json = parse_json_text(text, source);
+  apply_overrides(json, overrides);
   Diagnostics diag(source);
   SceneDesc scene;
   ObjectReader top(&json, "", diag);
@@ -589,12 +615,12 @@ SceneDesc parse_scene(const std::string& text, const std::string& source,
   return scene;
 }
 
-SceneDesc load_scene(const std::filesystem::path& file) {
+SceneDesc load_scene(const std::filesystem::path& file, const SceneOverrides& overrides) {
   std::ifstream in(file, std::ios::binary);
   if (!in) throw InputError(file.string() + ": cannot open scene file: " + std::strerror(errno));
   std::stringstream ss;
   ss << in.rdbuf();
-  SceneDesc s = parse_scene(ss.str(), file.string(), file.parent_path());
+  SceneDesc s = parse_scene(ss.str(), file.string(), file.parent_path(), overrides);
   s.source = file;
   return s;
 }

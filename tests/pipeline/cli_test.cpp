@@ -290,3 +290,65 @@ TEST(Cli, FluidSceneInAMeshFileGlass) {
 
 }  // namespace
 }  // namespace meniscus::pipeline
+
+namespace meniscus::pipeline {
+namespace {
+
+std::string file_bytes(const std::filesystem::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return std::string((std::istreambuf_iterator<char>(in)), {});
+}
+
+TEST(Cli, APreviewOfTheCocktailAtLowResolutionWritesAContactSheet) {
+  testing::TempDir dir;
+  const Result r = run("run " + std::string(MENISCUS_SOURCE_DIR) + "/scenes/cocktail_glass.json --resolution 32 "
+                       "--image-size 320x240 --sheet -q -o " + dir.path().string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  const render::Image preview = render::decode_png(
+      [&] { const std::string b = file_bytes(dir.path() / "preview" / "frame_0000.png"); return std::vector<std::uint8_t>(b.begin(), b.end()); }());
+  EXPECT_EQ(preview.width, 320);
+  EXPECT_EQ(preview.height, 240);
+  const std::string sheet_bytes = file_bytes(dir.path() / "contact_sheet.png");
+  const render::Image sheet = render::decode_png(std::vector<std::uint8_t>(sheet_bytes.begin(), sheet_bytes.end()));
+  EXPECT_EQ(sheet.width, 2 * (240 + 4) + 4);  // two frames, one row
+  EXPECT_EQ(sheet.height, 180 + 18 + 2 * 4);
+}
+
+TEST(Cli, RenderRedrawsTheImagesFromTheMeshCacheAndLeavesMeshesAndStats) {
+  testing::TempDir dir;
+  nlohmann::json j = testing::small_scene();
+  const auto scene = dir.write("small.json", j.dump());
+  const std::string out = (dir.path() / "out").string();
+  ASSERT_EQ(run("run " + scene.string() + " -q -o " + out).code, 0);
+  const auto mesh = dir.path() / "out" / "mesh";
+  const std::string water = file_bytes(mesh / "water_0002.ply"), stats = file_bytes(dir.path() / "out" / "stats.jsonl");
+  const std::string before = file_bytes(dir.path() / "out" / "preview" / "frame_0002.png");
+  // The same frames from a camera elsewhere.
+  j["camera"] = {{"position", {2.0, 1.5, 0.5}}, {"look_at", {0.5, 0.5, 0.5}}};
+  const auto moved = dir.write("small_moved.json", j.dump());
+  const Result r = run("render " + moved.string() + " --frames 1-2 -q -o " + out);
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(file_bytes(dir.path() / "out" / "preview" / "frame_0002.png"), before);
+  EXPECT_EQ(file_bytes(mesh / "water_0002.ply"), water);
+  EXPECT_EQ(file_bytes(dir.path() / "out" / "stats.jsonl"), stats);
+  // The unchanged scene draws frame 2 exactly as the run did.
+  ASSERT_EQ(run("render " + scene.string() + " --frames 2 -q -o " + out).code, 0);
+  EXPECT_EQ(file_bytes(dir.path() / "out" / "preview" / "frame_0002.png"), before);
+}
+
+TEST(Cli, RenderWithoutARunAndBadImageSizesSayWhatIsWrong) {
+  testing::TempDir dir;
+  const auto scene = dir.write("small.json", testing::small_scene().dump());
+  const Result none = run("render " + scene.string() + " -o " + (dir.path() / "empty").string());
+  EXPECT_EQ(none.code, 2);
+  EXPECT_NE(none.output.find("run the scene first"), std::string::npos) << none.output;
+  for (const char* bad : {"10x10", "320", "320x", "x240", "320x240x2", "99999x240"}) {
+    const Result r = run("run " + scene.string() + " --image-size " + bad);
+    EXPECT_EQ(r.code, 2) << bad;
+    EXPECT_NE(r.output.find("--image-size"), std::string::npos) << r.output;
+  }
+  EXPECT_EQ(run("run " + scene.string() + " --resolution 4").code, 2);
+}
+
+}  // namespace
+}  // namespace meniscus::pipeline
