@@ -89,6 +89,7 @@ int main(int argc, char** argv) {
   std::string scene_path, frames, out_dir, image_size;
   int threads = 0;
   bool sheet = false;
+  std::string progress = "text";
   SceneOverrides overrides;
   auto* run = app.add_subcommand("run", "simulate a scene and write frames, meshes and stats");
   auto* render = app.add_subcommand("render", "draw a run's frames again from its meshes in mesh/ (no simulation)");
@@ -102,6 +103,8 @@ int main(int argc, char** argv) {
     sub->add_option("--image-size", image_size, "override the image size, WxH (preview, render, turntable)");
     sub->add_flag("--sheet", sheet, "also write contact_sheet.png: the run's frames in one labelled grid");
     sub->add_flag("-q,--quiet", run_opt.quiet, "no progress output");
+    sub->add_option("--progress", progress, "progress on stderr: text (default) or json, one object per frame")
+        ->check(CLI::IsMember({"text", "json"}));
   }
   run->add_flag("--check", run_opt.check, "validate every mesh after each pass (slow)");
   run->add_flag("-v,--verbose", run_opt.verbose, "print each frame's statistics");
@@ -136,6 +139,7 @@ int main(int argc, char** argv) {
       throw InputError("--image-size " + shown + ": expected WxH, e.g. 320x240, each 16..8192");
     }
     run_opt.output_dir = out_dir;
+    run_opt.progress_json = progress == "json";
     const SceneDesc scene = load_scene(scene_path, overrides);
     const RunResult r = *render ? render_from_cache(scene, run_opt) : run_scene(scene, run_opt);
     if (sheet) {

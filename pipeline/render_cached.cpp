@@ -46,7 +46,7 @@ RunResult render_from_cache(const SceneDesc& scene, const RunOptions& opt) {
   const UpAxis up = cached_up_axis(mesh_dir);
   const FrameSinks sinks = make_image_sinks(scene, result.output_dir);
   auto solids = std::make_shared<const std::vector<SolidMesh>>(build_initial_surfaces(scene).solids);
-  Progress progress(last - opt.first_frame + 1, opt.quiet);
+  Progress progress(last - opt.first_frame + 1, progress_style(opt));
   for (int f = opt.first_frame; f <= last; ++f) {
     Frame frame;
     frame.index = f;
@@ -78,7 +78,7 @@ RunResult render_from_cache(const SceneDesc& scene, const RunOptions& opt) {
     stats.frame = f;
     stats.time = frame.time;
     for (const auto& sink : sinks) sink->write(frame, stats);
-    progress.update(++result.frames_written, f);
+    progress.update(++result.frames_written, f, stats.seconds);
   }
   progress.finish();
   return result;

@@ -37,7 +37,7 @@ RunResult run_scene(const SceneDesc& scene, const RunOptions& opt, FrameSinks ex
   prepare_output_folder(result.output_dir);
   const FrameSinks sinks = make_sinks(scene, result.output_dir, std::move(extra_sinks));
 
-  Progress progress(last_frame - opt.first_frame + 1, opt.quiet);
+  Progress progress(last_frame - opt.first_frame + 1, progress_style(opt));
   InitialSurfaces init = build_initial_surfaces(scene);
   for (const auto& w : init.warnings) progress.message("warning: " + w);
   Simulation simulation(scene, std::move(init), {.check = opt.check});
@@ -47,7 +47,7 @@ RunResult run_scene(const SceneDesc& scene, const RunOptions& opt, FrameSinks ex
       const Frame frame = simulation.frame();
       FrameStats stats = frame.stats;
       for (const auto& sink : sinks) sink->write(frame, stats);
-      progress.update(++result.frames_written, frame.index);
+      progress.update(++result.frames_written, frame.index, stats.seconds);
       if (opt.verbose) progress.message(stats.to_json_line());
     }
     if (simulation.frame_index() == last_frame) break;

@@ -4,6 +4,8 @@
 
 #include <filesystem>
 
+#include "pipeline/progress.hpp"
+
 #include "pipeline/frame_sink.hpp"
 #include "pipeline/scene_desc.hpp"
 
@@ -16,7 +18,13 @@ struct RunOptions {
   bool check = false;   ///< validate S after every pass; stop at the first defect
   bool quiet = false;
   bool verbose = false;
+  bool progress_json = false;  ///< one JSON line per frame on stderr instead of the text progress
 };
+
+/// The progress style the options ask for.
+inline ProgressStyle progress_style(const RunOptions& o) {
+  return o.quiet ? ProgressStyle::quiet : o.progress_json ? ProgressStyle::json : ProgressStyle::text;
+}
 
 struct RunResult {
   std::filesystem::path output_dir;

@@ -3,6 +3,7 @@
 
 #include <cstdio>
 #include <fstream>
+#include <sstream>
 
 #include "pipeline/mesh_io.hpp"
 #include "render/image.hpp"
@@ -334,6 +335,30 @@ TEST(Cli, RenderRedrawsTheImagesFromTheMeshCacheAndLeavesMeshesAndStats) {
   // The unchanged scene draws frame 2 exactly as the run did.
   ASSERT_EQ(run("render " + scene.string() + " --frames 2 -q -o " + out).code, 0);
   EXPECT_EQ(file_bytes(dir.path() / "out" / "preview" / "frame_0002.png"), before);
+}
+
+TEST(Cli, ProgressJsonWritesOneObjectPerFrame) {
+  testing::TempDir dir;
+  const auto scene = dir.write("small.json", testing::small_scene().dump());
+  const Result r = run("run " + scene.string() + " --progress json -o " + (dir.path() / "out").string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  std::istringstream lines(r.output);
+  std::string line;
+  int frames = 0;
+  while (std::getline(lines, line)) {
+    if (line.rfind("wrote ", 0) == 0) continue;  // the summary on stdout
+    const auto j = nlohmann::json::parse(line, nullptr, false);
+    ASSERT_FALSE(j.is_discarded()) << line;
+    if (j.contains("message")) continue;
+    EXPECT_EQ(j["frame"], frames);
+    EXPECT_EQ(j["done"], frames + 1);
+    EXPECT_EQ(j["total"], 3);
+    EXPECT_GE(j["elapsed"].get<double>(), 0.0);
+    EXPECT_TRUE(j["seconds"].contains("preview"));
+    EXPECT_EQ(j["seconds"].contains("advect"), frames > 0);
+    ++frames;
+  }
+  EXPECT_EQ(frames, 3);
 }
 
 TEST(Cli, RenderWithoutARunAndBadImageSizesSayWhatIsWrong) {
