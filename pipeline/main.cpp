@@ -15,6 +15,7 @@
 #include "pipeline/render_cached.hpp"
 #include "pipeline/run_scene.hpp"
 #include "pipeline/scene_parse.hpp"
+#include "pipeline/video.hpp"
 #include "base/check.hpp"
 
 namespace {
@@ -108,6 +109,13 @@ int main(int argc, char** argv) {
   }
   run->add_flag("--check", run_opt.check, "validate every mesh after each pass (slow)");
   run->add_flag("-v,--verbose", run_opt.verbose, "print each frame's statistics");
+  VideoOptions video_opt;
+  auto* video = app.add_subcommand("video", "assemble a run's frames into an H.264 mp4 with ffmpeg");
+  video->add_option("SCENE", scene_path, "scene file")->required();
+  video->add_option("-o,--output", out_dir, "the run's output folder (default out/<scene-name>)");
+  video->add_option("--source", video_opt.source, "preview (default), render or turntable")
+      ->check(CLI::IsMember({"preview", "render", "turntable"}));
+  video->add_option("--fps", video_opt.fps, "frames per second (default: the scene's)")->check(CLI::Range(0.1, 1000.0));
   std::string validate_path;
   auto* validate = app.add_subcommand("validate", "check a scene file and print a summary");
   validate->add_option("SCENE", validate_path, "scene file")->required();
@@ -123,6 +131,12 @@ int main(int argc, char** argv) {
     if (*validate) {
       const SceneDesc scene = load_scene(validate_path);
       print_summary(scene, build_initial_surfaces(scene));
+      return 0;
+    }
+    if (*video) {
+      const SceneDesc scene = load_scene(scene_path);
+      const auto dir = out_dir.empty() ? std::filesystem::path("out") / scene.name : std::filesystem::path(out_dir);
+      std::printf("wrote %s\n", make_video(scene, dir, video_opt).c_str());
       return 0;
     }
     if (run_opt.quiet && run_opt.verbose) throw InputError("-q and -v: expected at most one of them");

@@ -19,8 +19,9 @@ struct Result {
   std::string output;  // stdout and stderr together
 };
 
-Result run(const std::string& args) {
-  const std::string cmd = std::string(MENISCUS_EXE) + " " + args + " 2>&1";
+// A shell command's exit code and output (stderr included).
+Result shell(const std::string& command) {
+  const std::string cmd = command + " 2>&1";
   Result r{-1, ""};
   FILE* p = popen(cmd.c_str(), "r");
   char buf[4096];
@@ -29,6 +30,8 @@ Result run(const std::string& args) {
   r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   return r;
 }
+
+Result run(const std::string& args) { return shell(std::string(MENISCUS_EXE) + " " + args); }
 
 TEST(Cli, VersionAndHelp) {
   EXPECT_EQ(run("--version").code, 0);
@@ -359,6 +362,28 @@ TEST(Cli, ProgressJsonWritesOneObjectPerFrame) {
     ++frames;
   }
   EXPECT_EQ(frames, 3);
+}
+
+TEST(Cli, VideoAssemblesTheFramesWithFfmpeg) {
+  testing::TempDir dir;
+  const auto scene = dir.write("small.json", testing::small_scene().dump());
+  const std::string out = (dir.path() / "out").string();
+  EXPECT_EQ(run("video " + scene.string() + " -o " + out).code, 2);  // nothing to assemble yet
+  ASSERT_EQ(run("run " + scene.string() + " -q -o " + out).code, 0);
+  const Result r = run("video " + scene.string() + " --fps 12 -o " + out);
+  ASSERT_EQ(r.code, 0) << r.output;
+  // What a player sees: ffprobe decodes every frame of the H.264 stream.
+  const Result probe = shell("ffprobe -v error -count_frames -select_streams v:0 -show_entries "
+                           "stream=codec_name,nb_read_frames,r_frame_rate -of csv=p=0 " + out + "/preview.mp4");
+  EXPECT_NE(probe.output.find("h264,12/1,3"), std::string::npos) << probe.output;
+  // A gap in the frames is refused, and nothing is left half-written.
+  std::filesystem::remove(dir.path() / "out" / "preview" / "frame_0001.png");
+  const Result gap = run("video " + scene.string() + " -o " + out);
+  EXPECT_EQ(gap.code, 2);
+  EXPECT_NE(gap.output.find("frame_0001.png: missing"), std::string::npos) << gap.output;
+  for (const auto& e : std::filesystem::directory_iterator(dir.path() / "out")) {
+    EXPECT_EQ(e.path().filename().string().find(".tmp"), std::string::npos) << e.path();
+  }
 }
 
 TEST(Cli, RenderWithoutARunAndBadImageSizesSayWhatIsWrong) {
