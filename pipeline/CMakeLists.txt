@@ -28,7 +28,8 @@ add_library(meniscus_pipeline STATIC
   run_scene.cpp
   contact_sheet.cpp
   render_cached.cpp
-  video.cpp)
+  video.cpp
+  render_farm.cpp)
 target_include_directories(meniscus_pipeline PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(meniscus_pipeline
   PUBLIC meniscus_fluid meniscus_render meniscus_tracker nlohmann_json::nlohmann_json

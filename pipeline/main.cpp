@@ -13,6 +13,7 @@
 #include "pipeline/input_error.hpp"
 #include "pipeline/memory_estimate.hpp"
 #include "pipeline/render_cached.hpp"
+#include "pipeline/render_farm.hpp"
 #include "pipeline/run_scene.hpp"
 #include "pipeline/scene_parse.hpp"
 #include "pipeline/video.hpp"
@@ -116,6 +117,17 @@ int main(int argc, char** argv) {
   video->add_option("--source", video_opt.source, "preview (default), render or turntable")
       ->check(CLI::IsMember({"preview", "render", "turntable"}));
   video->add_option("--fps", video_opt.fps, "frames per second (default: the scene's)")->check(CLI::Range(0.1, 1000.0));
+  FarmOptions farm_opt;
+  bool submit = false;
+  auto* farm = app.add_subcommand("farm", "write (and --submit) a Slurm array job that renders from the mesh cache");
+  farm->add_option("SCENE", scene_path, "scene file")->required();
+  farm->add_option("-o,--output", out_dir, "the run's output folder (default out/<scene-name>)");
+  farm->add_option("--frames", frames, "frames to render, A-B or A (default all)");
+  farm->add_option("--chunk", farm_opt.chunk, "frames per array task (default 24)")->check(CLI::Range(1, 1000000));
+  farm->add_flag("--simulate", farm_opt.simulate, "also a first job that simulates the scene; the array waits for it");
+  farm->add_option("--source", farm_opt.video_source, "the video's frames: preview (default), render or turntable")
+      ->check(CLI::IsMember({"preview", "render", "turntable"}));
+  farm->add_flag("--submit", submit, "submit the jobs with sbatch and print their ids");
   std::string validate_path;
   auto* validate = app.add_subcommand("validate", "check a scene file and print a summary");
   validate->add_option("SCENE", validate_path, "scene file")->required();
@@ -137,6 +149,19 @@ int main(int argc, char** argv) {
       const SceneDesc scene = load_scene(scene_path);
       const auto dir = out_dir.empty() ? std::filesystem::path("out") / scene.name : std::filesystem::path(out_dir);
       std::printf("wrote %s\n", make_video(scene, dir, video_opt).c_str());
+      return 0;
+    }
+    if (*farm) {
+      if (!frames.empty() && !parse_frame_range(frames, run_opt)) {
+        throw InputError("--frames " + frames.substr(0, 24) + ": expected A-B or A, with frame numbers from 0");
+      }
+      const SceneDesc scene = load_scene(scene_path);
+      farm_opt.scene_file = scene_path;
+      farm_opt.output_dir = out_dir.empty() ? std::filesystem::path("out") / scene.name : std::filesystem::path(out_dir);
+      farm_opt.first_frame = run_opt.first_frame, farm_opt.last_frame = run_opt.last_frame;
+      const FarmScripts scripts = write_farm_scripts(scene, farm_opt, std::filesystem::read_symlink("/proc/self/exe"));
+      std::printf("wrote %s (%d render tasks)\n", scripts.folder.c_str(), scripts.tasks);
+      if (submit) std::printf("submitted jobs %s\n", submit_farm(scripts).c_str());
       return 0;
     }
     if (run_opt.quiet && run_opt.verbose) throw InputError("-q and -v: expected at most one of them");

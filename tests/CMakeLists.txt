@@ -55,3 +55,11 @@ if(MENISCUS_SANITIZE)
   set_tests_properties(Blender.ImportBuildsClosedAnimatedLiquids PROPERTIES ENVIRONMENT
     "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp:print_suppressions=0")
 endif()
+# The render farm on a real single-node Slurm that the test starts (tests/slurm/).
+add_test(NAME Slurm.FarmRendersChunksAndMakesTheVideo
+  COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/slurm/slurm_farm_test.py $<TARGET_FILE:meniscus> ${PROJECT_SOURCE_DIR})
+set_tests_properties(Slurm.FarmRendersChunksAndMakesTheVideo PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE)
+if(MENISCUS_SANITIZE)
+  set_tests_properties(Slurm.FarmRendersChunksAndMakesTheVideo PROPERTIES ENVIRONMENT
+    "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp:print_suppressions=0")
+endif()
