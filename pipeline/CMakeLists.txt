@@ -29,7 +29,8 @@ add_library(meniscus_pipeline STATIC
   contact_sheet.cpp
   render_cached.cpp
   video.cpp
-  render_farm.cpp)
+  render_farm.cpp
+  stop_request.cpp)
 target_include_directories(meniscus_pipeline PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(meniscus_pipeline
   PUBLIC meniscus_fluid meniscus_render meniscus_tracker nlohmann_json::nlohmann_json

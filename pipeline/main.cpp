@@ -16,6 +16,7 @@
 #include "pipeline/render_farm.hpp"
 #include "pipeline/run_scene.hpp"
 #include "pipeline/scene_parse.hpp"
+#include "pipeline/stop_request.hpp"
 #include "pipeline/video.hpp"
 #include "base/check.hpp"
 
@@ -180,7 +181,14 @@ int main(int argc, char** argv) {
     run_opt.output_dir = out_dir;
     run_opt.progress_json = progress == "json";
     const SceneDesc scene = load_scene(scene_path, overrides);
+    install_stop_handlers();
     const RunResult r = *render ? render_from_cache(scene, run_opt) : run_scene(scene, run_opt);
+    if (r.interrupted) {
+      std::fprintf(stderr, "stopped after frame %d (%d frames written, each whole); %s\n", r.last_written, r.frames_written,
+                   r.last_written >= 0 ? ("--frames " + std::to_string(r.last_written + 1) + "-... writes the rest").c_str()
+                                       : "nothing written yet");
+      return 130;
+    }
     if (sheet) {
       const int last = run_opt.last_frame < 0 ? scene.time.frames - 1 : run_opt.last_frame;
       const auto path = write_contact_sheet(r.output_dir, scene, run_opt.first_frame, last);

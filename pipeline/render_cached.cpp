@@ -13,6 +13,7 @@
 #include "pipeline/output_files.hpp"
 #include "pipeline/ply_reader.hpp"
 #include "pipeline/progress.hpp"
+#include "pipeline/stop_request.hpp"
 
 namespace meniscus::pipeline {
 namespace fs = std::filesystem;
@@ -79,6 +80,11 @@ RunResult render_from_cache(const SceneDesc& scene, const RunOptions& opt) {
     stats.time = frame.time;
     for (const auto& sink : sinks) sink->write(frame, stats);
     progress.update(++result.frames_written, f, stats.seconds);
+    result.last_written = f;
+    if (stop_requested() && f < last) {
+      result.interrupted = true;
+      break;
+    }
   }
   progress.finish();
   return result;

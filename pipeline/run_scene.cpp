@@ -11,6 +11,7 @@
 #include "pipeline/output_files.hpp"
 #include "pipeline/progress.hpp"
 #include "pipeline/simulation.hpp"
+#include "pipeline/stop_request.hpp"
 
 namespace meniscus::pipeline {
 namespace fs = std::filesystem;
@@ -48,9 +49,14 @@ RunResult run_scene(const SceneDesc& scene, const RunOptions& opt, FrameSinks ex
       FrameStats stats = frame.stats;
       for (const auto& sink : sinks) sink->write(frame, stats);
       progress.update(++result.frames_written, frame.index, stats.seconds);
+      result.last_written = frame.index;
       if (opt.verbose) progress.message(stats.to_json_line());
     }
     if (simulation.frame_index() == last_frame) break;
+    if (stop_requested()) {  // between frames: everything written so far is whole
+      result.interrupted = true;
+      break;
+    }
     simulation.step();
   }
   progress.finish();

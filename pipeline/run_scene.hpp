@@ -29,6 +29,8 @@ inline ProgressStyle progress_style(const RunOptions& o) {
 struct RunResult {
   std::filesystem::path output_dir;
   int frames_written = 0;
+  int last_written = -1;     ///< the last frame written (-1: none)
+  bool interrupted = false;  ///< a stop was asked for (SIGINT, SIGTERM): the run ended after a whole frame
 };
 
 /// Throws InputError for bad input found while building (mesh files, output folder, frame

@@ -1,6 +1,11 @@
 // The meniscus executable end to end: exit codes, messages, and the output layout.
 #include <gtest/gtest.h>
 
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <csignal>
 #include <cstdio>
 #include <fstream>
 #include <sstream>
@@ -10,6 +15,8 @@
 #include "tracker/mesh_validate.hpp"
 #include "tracker/primitive_meshes.hpp"
 #include "scene_test_util.hpp"
+
+extern char** environ;
 
 namespace meniscus::pipeline {
 namespace {
@@ -384,6 +391,52 @@ TEST(Cli, VideoAssemblesTheFramesWithFfmpeg) {
   for (const auto& e : std::filesystem::directory_iterator(dir.path() / "out")) {
     EXPECT_EQ(e.path().filename().string().find(".tmp"), std::string::npos) << e.path();
   }
+}
+
+TEST(Cli, SigtermEndsTheRunAfterAWholeFrameWithExit130) {
+  testing::TempDir dir;
+  nlohmann::json j = testing::small_scene();
+  j["resolution"] = 64;
+  j["time"]["frames"] = 2000;  // far longer than the test waits
+  const auto scene = dir.write("long.json", j.dump());
+  const auto out = dir.path() / "out";
+  std::vector<std::string> args{MENISCUS_EXE, "run", scene.string(), "-q", "-o", out.string()};
+  std::vector<char*> argv;
+  for (auto& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  pid_t pid = 0;
+  ASSERT_EQ(posix_spawn(&pid, argv[0], nullptr, nullptr, argv.data(), environ), 0);
+  // Wait for a few frames, then ask it to stop in the middle of whatever it is doing.
+  auto lines = [&] {
+    std::ifstream in(out / "stats.jsonl");
+    return std::count(std::istreambuf_iterator<char>(in), {}, '\n');
+  };
+  for (int i = 0; i < 600 && lines() < 3; ++i) usleep(50000);
+  kill(pid, SIGTERM);
+  int status = 0;
+  ASSERT_EQ(waitpid(pid, &status, 0), pid);
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 130);
+  const long written = lines();
+  EXPECT_GE(written, 3);
+  EXPECT_LT(written, 2000);
+  // Every frame it wrote is whole: a stats line and a decodable preview each, no temporary files.
+  long previews = 0;
+  for (const auto& e : std::filesystem::directory_iterator(out / "preview")) {
+    const std::string b = file_bytes(e.path());
+    EXPECT_NO_THROW(render::decode_png(std::vector<std::uint8_t>(b.begin(), b.end()))) << e.path();
+    ++previews;
+  }
+  EXPECT_EQ(previews, written);
+  for (const auto& folder : {out, out / "preview", out / "mesh"}) {
+    for (const auto& e : std::filesystem::directory_iterator(folder)) {
+      EXPECT_EQ(e.path().filename().string().find(".tmp"), std::string::npos) << e.path();
+    }
+  }
+  std::ifstream in(out / "stats.jsonl");
+  std::string line, last;
+  while (std::getline(in, line)) last = line;
+  EXPECT_FALSE(nlohmann::json::parse(last, nullptr, false).is_discarded()) << last;
 }
 
 TEST(Cli, RenderWithoutARunAndBadImageSizesSayWhatIsWrong) {
