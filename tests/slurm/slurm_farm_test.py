@@ -53,7 +53,8 @@ def start_slurm(d):
     conf = os.path.join(d, "slurm.conf")
     with open(conf, "w") as f:
         f.write("\n".join([
-            "ClusterName=meniscustest", "SlurmctldHost=" + host, "SlurmUser=" + user, "SlurmdUser=" + user,
+            # Addresses given, so that nothing depends on the host name resolving.
+            "ClusterName=meniscustest", "SlurmctldHost=%s(127.0.0.1)" % host, "SlurmUser=" + user, "SlurmdUser=" + user,
             "AuthType=auth/munge", "AuthInfo=socket=" + sock, "CredType=cred/munge",
             "StateSaveLocation=" + os.path.join(d, "state"), "SlurmdSpoolDir=" + os.path.join(d, "spool"),
             "SlurmctldPidFile=" + os.path.join(d, "slurmctld.pid"), "SlurmdPidFile=" + os.path.join(d, "slurmd.pid"),
@@ -62,23 +63,37 @@ def start_slurm(d):
             "SelectTypeParameters=CR_CPU", "ReturnToService=2", "SchedulerType=sched/backfill",
             "JobCompType=jobcomp/none", "AccountingStorageType=accounting_storage/none", "MpiDefault=none",
             "SlurmctldLogFile=" + os.path.join(d, "slurmctld.log"), "SlurmdLogFile=" + os.path.join(d, "slurmd.log"),
-            "NodeName=%s CPUs=%d State=UNKNOWN" % (host, os.cpu_count() or 1),
+            "NodeName=%s NodeAddr=127.0.0.1 CPUs=%d State=UNKNOWN" % (host, os.cpu_count() or 1),
             "PartitionName=test Nodes=%s Default=YES MaxTime=INFINITE State=UP" % host, ""]))
     os.environ["SLURM_CONF"] = conf
     subprocess.run([sbin("slurmctld"), "-f", conf], check=True)
-    subprocess.run([sbin("slurmd"), "-f", conf], check=True)
+    subprocess.run([sbin("slurmd"), "-f", conf, "-N", host], check=True)
     wait_for("an idle Slurm node", lambda: subprocess.run(["sinfo", "-h", "-o", "%t"], capture_output=True, text=True)
              .stdout.strip() == "idle", 60)
 
 
 def stop_slurm(d):
     subprocess.run(["scancel", "--user", pwd.getpwuid(os.getuid()).pw_name], capture_output=True)
+    pids = []
     for name in ("slurmd", "slurmctld", "munged"):
         try:
             with open(os.path.join(d, name + ".pid")) as f:
-                os.kill(int(f.read().strip()), signal.SIGTERM)
+                pid = int(f.read().strip())
+            os.kill(pid, signal.SIGTERM)
+            pids.append(pid)
         except (OSError, ValueError):
             pass
+
+    def gone(pid):
+        try:
+            os.kill(pid, 0)
+            return False
+        except OSError:
+            return True
+    # Before the folder goes: the daemons write into it until they have exited.
+    end = time.time() + 20
+    while time.time() < end and not all(gone(p) for p in pids):
+        time.sleep(0.2)
 
 
 def main(exe, source):
