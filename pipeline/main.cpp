@@ -78,6 +78,79 @@ bool parse_image_size(const std::string& text, SceneOverrides& o) {
   return true;
 }
 
+// What the command line gave, shared by the subcommands.
+struct CliArgs {
+  RunOptions run;
+  std::string scene_path, frames, out_dir, image_size, progress = "text";
+  int threads = 0;
+  bool sheet = false, submit = false;
+  SceneOverrides overrides;
+  VideoOptions video;
+  FarmOptions farm;
+};
+
+// --frames into `opt`; InputError with the usual one-line message.
+void read_frame_range(const std::string& frames, RunOptions& opt) {
+  if (frames.empty() || parse_frame_range(frames, opt)) return;
+  const std::string shown = frames.size() <= 24 ? frames : frames.substr(0, 24) + "...";
+  throw InputError("--frames " + shown + ": expected A-B or A, with frame numbers from 0");
+}
+
+std::filesystem::path output_folder(const SceneDesc& scene, const std::string& out_dir) {
+  return out_dir.empty() ? std::filesystem::path("out") / scene.name : std::filesystem::path(out_dir);
+}
+
+int video_command(const CliArgs& a) {
+  const SceneDesc scene = load_scene(a.scene_path);
+  std::printf("wrote %s\n", make_video(scene, output_folder(scene, a.out_dir), a.video).c_str());
+  return 0;
+}
+
+int farm_command(CliArgs a) {
+  read_frame_range(a.frames, a.run);
+  const SceneDesc scene = load_scene(a.scene_path);
+  a.farm.scene_file = a.scene_path;
+  a.farm.output_dir = output_folder(scene, a.out_dir);
+  a.farm.first_frame = a.run.first_frame, a.farm.last_frame = a.run.last_frame;
+  const FarmScripts scripts = write_farm_scripts(scene, a.farm, std::filesystem::read_symlink("/proc/self/exe"));
+  std::printf("wrote %s (%d render tasks)\n", scripts.folder.c_str(), scripts.tasks);
+  if (a.submit) std::printf("submitted jobs %s\n", submit_farm(scripts).c_str());
+  return 0;
+}
+
+// `run` (simulate) or `render` (from the mesh cache), then the contact sheet.
+int run_command(CliArgs a, bool from_cache) {
+  RunOptions& opt = a.run;
+  if (opt.quiet && opt.verbose) throw InputError("-q and -v: expected at most one of them");
+  read_frame_range(a.frames, opt);
+  std::unique_ptr<tbb::global_control> limit;
+  if (a.threads > 0) {
+    limit = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, a.threads);
+  }
+  if (!a.image_size.empty() && !parse_image_size(a.image_size, a.overrides)) {
+    const std::string shown = a.image_size.size() <= 24 ? a.image_size : a.image_size.substr(0, 24) + "...";
+    throw InputError("--image-size " + shown + ": expected WxH, e.g. 320x240, each 16..8192");
+  }
+  opt.output_dir = a.out_dir;
+  opt.progress_json = a.progress == "json";
+  const SceneDesc scene = load_scene(a.scene_path, a.overrides);
+  install_stop_handlers();
+  const RunResult r = from_cache ? render_from_cache(scene, opt) : run_scene(scene, opt);
+  if (r.interrupted) {
+    std::fprintf(stderr, "stopped after frame %d (%d frames written, each whole); %s\n", r.last_written, r.frames_written,
+                 r.last_written >= 0 ? ("--frames " + std::to_string(r.last_written + 1) + "-... writes the rest").c_str()
+                                     : "nothing written yet");
+    return 130;
+  }
+  if (a.sheet) {
+    const int last = opt.last_frame < 0 ? scene.time.frames - 1 : opt.last_frame;
+    const auto path = write_contact_sheet(r.output_dir, scene, opt.first_frame, last);
+    if (!opt.quiet) std::printf("contact sheet: %s\n", path.c_str());
+  }
+  if (!opt.quiet) std::printf("%s %d frames to %s\n", from_cache ? "drew" : "wrote", r.frames_written, r.output_dir.c_str());
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -88,47 +161,39 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", kVersion);
   app.require_subcommand(1);
 
-  RunOptions run_opt;
-  std::string scene_path, frames, out_dir, image_size;
-  int threads = 0;
-  bool sheet = false;
-  std::string progress = "text";
-  SceneOverrides overrides;
+  CliArgs a;
   auto* run = app.add_subcommand("run", "simulate a scene and write frames, meshes and stats");
   auto* render = app.add_subcommand("render", "draw a run's frames again from its meshes in mesh/ (no simulation)");
   for (auto* sub : {run, render}) {
-    sub->add_option("SCENE", scene_path, "scene file (JSON, see scenes/SCHEMA.md)")->required();
-    sub->add_option("-o,--output", out_dir, "output folder (default out/<scene-name>)");
-    sub->add_option("--frames", frames, "frames to write, A-B inclusive or a single A (default all)");
-    sub->add_option("--threads", threads, "worker threads (default: all cores)")->check(CLI::Range(1, 4096));
-    sub->add_option("--resolution", overrides.resolution, "override the scene's resolution (a fluid grid it sets scales along)")
+    sub->add_option("SCENE", a.scene_path, "scene file (JSON, see scenes/SCHEMA.md)")->required();
+    sub->add_option("-o,--output", a.out_dir, "output folder (default out/<scene-name>)");
+    sub->add_option("--frames", a.frames, "frames to write, A-B inclusive or a single A (default all)");
+    sub->add_option("--threads", a.threads, "worker threads (default: all cores)")->check(CLI::Range(1, 4096));
+    sub->add_option("--resolution", a.overrides.resolution, "override the scene's resolution (a fluid grid it sets scales along)")
         ->check(CLI::Range(8, 8192));
-    sub->add_option("--image-size", image_size, "override the image size, WxH (preview, render, turntable)");
-    sub->add_flag("--sheet", sheet, "also write contact_sheet.png: the run's frames in one labelled grid");
-    sub->add_flag("-q,--quiet", run_opt.quiet, "no progress output");
-    sub->add_option("--progress", progress, "progress on stderr: text (default) or json, one object per frame")
+    sub->add_option("--image-size", a.image_size, "override the image size, WxH (preview, render, turntable)");
+    sub->add_flag("--sheet", a.sheet, "also write contact_sheet.png: the run's frames in one labelled grid");
+    sub->add_flag("-q,--quiet", a.run.quiet, "no progress output");
+    sub->add_option("--progress", a.progress, "progress on stderr: text (default) or json, one object per frame")
         ->check(CLI::IsMember({"text", "json"}));
   }
-  run->add_flag("--check", run_opt.check, "validate every mesh after each pass (slow)");
-  run->add_flag("-v,--verbose", run_opt.verbose, "print each frame's statistics");
-  VideoOptions video_opt;
+  run->add_flag("--check", a.run.check, "validate every mesh after each pass (slow)");
+  run->add_flag("-v,--verbose", a.run.verbose, "print each frame's statistics");
   auto* video = app.add_subcommand("video", "assemble a run's frames into an H.264 mp4 with ffmpeg");
-  video->add_option("SCENE", scene_path, "scene file")->required();
-  video->add_option("-o,--output", out_dir, "the run's output folder (default out/<scene-name>)");
-  video->add_option("--source", video_opt.source, "preview (default), render or turntable")
+  video->add_option("SCENE", a.scene_path, "scene file")->required();
+  video->add_option("-o,--output", a.out_dir, "the run's output folder (default out/<scene-name>)");
+  video->add_option("--source", a.video.source, "preview (default), render or turntable")
       ->check(CLI::IsMember({"preview", "render", "turntable"}));
-  video->add_option("--fps", video_opt.fps, "frames per second (default: the scene's)")->check(CLI::Range(0.1, 1000.0));
-  FarmOptions farm_opt;
-  bool submit = false;
+  video->add_option("--fps", a.video.fps, "frames per second (default: the scene's)")->check(CLI::Range(0.1, 1000.0));
   auto* farm = app.add_subcommand("farm", "write (and --submit) a Slurm array job that renders from the mesh cache");
-  farm->add_option("SCENE", scene_path, "scene file")->required();
-  farm->add_option("-o,--output", out_dir, "the run's output folder (default out/<scene-name>)");
-  farm->add_option("--frames", frames, "frames to render, A-B or A (default all)");
-  farm->add_option("--chunk", farm_opt.chunk, "frames per array task (default 24)")->check(CLI::Range(1, 1000000));
-  farm->add_flag("--simulate", farm_opt.simulate, "also a first job that simulates the scene; the array waits for it");
-  farm->add_option("--source", farm_opt.video_source, "the video's frames: preview (default), render or turntable")
+  farm->add_option("SCENE", a.scene_path, "scene file")->required();
+  farm->add_option("-o,--output", a.out_dir, "the run's output folder (default out/<scene-name>)");
+  farm->add_option("--frames", a.frames, "frames to render, A-B or A (default all)");
+  farm->add_option("--chunk", a.farm.chunk, "frames per array task (default 24)")->check(CLI::Range(1, 1000000));
+  farm->add_flag("--simulate", a.farm.simulate, "also a first job that simulates the scene; the array waits for it");
+  farm->add_option("--source", a.farm.video_source, "the video's frames: preview (default), render or turntable")
       ->check(CLI::IsMember({"preview", "render", "turntable"}));
-  farm->add_flag("--submit", submit, "submit the jobs with sbatch and print their ids");
+  farm->add_flag("--submit", a.submit, "submit the jobs with sbatch and print their ids");
   std::string validate_path;
   auto* validate = app.add_subcommand("validate", "check a scene file and print a summary");
   validate->add_option("SCENE", validate_path, "scene file")->required();
@@ -146,58 +211,9 @@ int main(int argc, char** argv) {
       print_summary(scene, build_initial_surfaces(scene));
       return 0;
     }
-    if (*video) {
-      const SceneDesc scene = load_scene(scene_path);
-      const auto dir = out_dir.empty() ? std::filesystem::path("out") / scene.name : std::filesystem::path(out_dir);
-      std::printf("wrote %s\n", make_video(scene, dir, video_opt).c_str());
-      return 0;
-    }
-    if (*farm) {
-      if (!frames.empty() && !parse_frame_range(frames, run_opt)) {
-        throw InputError("--frames " + frames.substr(0, 24) + ": expected A-B or A, with frame numbers from 0");
-      }
-      const SceneDesc scene = load_scene(scene_path);
-      farm_opt.scene_file = scene_path;
-      farm_opt.output_dir = out_dir.empty() ? std::filesystem::path("out") / scene.name : std::filesystem::path(out_dir);
-      farm_opt.first_frame = run_opt.first_frame, farm_opt.last_frame = run_opt.last_frame;
-      const FarmScripts scripts = write_farm_scripts(scene, farm_opt, std::filesystem::read_symlink("/proc/self/exe"));
-      std::printf("wrote %s (%d render tasks)\n", scripts.folder.c_str(), scripts.tasks);
-      if (submit) std::printf("submitted jobs %s\n", submit_farm(scripts).c_str());
-      return 0;
-    }
-    if (run_opt.quiet && run_opt.verbose) throw InputError("-q and -v: expected at most one of them");
-    if (!frames.empty() && !parse_frame_range(frames, run_opt)) {
-      const std::string shown = frames.size() <= 24 ? frames : frames.substr(0, 24) + "...";
-      throw InputError("--frames " + shown + ": expected A-B or A, with frame numbers from 0");
-    }
-    std::unique_ptr<tbb::global_control> limit;
-    if (threads > 0) {
-      limit = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, threads);
-    }
-    if (!image_size.empty() && !parse_image_size(image_size, overrides)) {
-      const std::string shown = image_size.size() <= 24 ? image_size : image_size.substr(0, 24) + "...";
-      throw InputError("--image-size " + shown + ": expected WxH, e.g. 320x240, each 16..8192");
-    }
-    run_opt.output_dir = out_dir;
-    run_opt.progress_json = progress == "json";
-    const SceneDesc scene = load_scene(scene_path, overrides);
-    install_stop_handlers();
-    const RunResult r = *render ? render_from_cache(scene, run_opt) : run_scene(scene, run_opt);
-    if (r.interrupted) {
-      std::fprintf(stderr, "stopped after frame %d (%d frames written, each whole); %s\n", r.last_written, r.frames_written,
-                   r.last_written >= 0 ? ("--frames " + std::to_string(r.last_written + 1) + "-... writes the rest").c_str()
-                                       : "nothing written yet");
-      return 130;
-    }
-    if (sheet) {
-      const int last = run_opt.last_frame < 0 ? scene.time.frames - 1 : run_opt.last_frame;
-      const auto path = write_contact_sheet(r.output_dir, scene, run_opt.first_frame, last);
-      if (!run_opt.quiet) std::printf("contact sheet: %s\n", path.c_str());
-    }
-    if (!run_opt.quiet) {
-      std::printf("%s %d frames to %s\n", *render ? "drew" : "wrote", r.frames_written, r.output_dir.c_str());
-    }
-    return 0;
+    if (*video) return video_command(a);
+    if (*farm) return farm_command(a);
+    return run_command(a, render->parsed());
   } catch (const InputError& e) {
     for (const auto& line : e.messages()) std::fprintf(stderr, "error: %s\n", line.c_str());
     return 2;

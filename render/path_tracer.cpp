@@ -114,6 +114,7 @@ struct PathTracer::Impl {
   std::vector<Vec3f> sigma;  // absorption per material
   std::vector<std::vector<int>> twin_mesh;  // per mesh, per triangle: the mesh holding its coincident copy, or -1
   float eps = 1e-4f;         // ray offset, relative to the scene's size
+  static constexpr float kFar = 1e30f;
   Vec3f sun_dir;
   float sun_cos = 1.0f, sun_solid_angle = 0.0f;
 
@@ -194,6 +195,44 @@ struct PathTracer::Impl {
     return best;
   }
 
+  // A diffuse bounce at p: next-event estimates of the sun and the sky into L, then the path
+  // goes on from p in a cosine-weighted direction, its throughput times the albedo. Returns
+  // whether the sun was sampled (then the path's own sight of it is not counted again).
+  bool scatter_diffuse(const Hit& h, const Vec3f& p, Vec3f& org, Vec3f& dir, Vec3f& beta, Vec3f& L, Rng& rng) const {
+    const Vec3f albedo = h.mesh < 0 ? scene.environment.ground_albedo
+                                    : scene.materials[scene.meshes[h.mesh].material].albedo;
+    const Vec3f n = h.n.dot(dir) < 0 ? h.n : Vec3f(-h.n);
+    const Vec3f o = p + eps * n;
+    bool sun_sampled = false;
+    if (!scene.environment.uniform && !scene.environment.map && sun_solid_angle > 0 && n.dot(sun_dir) > 0) {
+      // Next-event estimation of the sun: its radiance over its solid angle.
+      Vec3f t, b;
+      frame(sun_dir, t, b);
+      const float u1 = rng.uniform(), u2 = rng.uniform();
+      const float cos_a = 1 - u1 * (1 - sun_cos), sin_a = std::sqrt(std::max(0.0f, 1 - cos_a * cos_a));
+      const Vec3f wi = (cos_a * sun_dir + sin_a * std::cos(2 * kPi * u2) * t + sin_a * std::sin(2 * kPi * u2) * b).normalized();
+      if (n.dot(wi) > 0 && !trace(o, wi, kFar).hit) {
+        L += beta.cwiseProduct(albedo).cwiseProduct(scene.environment.sun_radiance) * (n.dot(wi) * sun_solid_angle / kPi);
+      }
+      sun_sampled = true;
+    }
+    // Cosine-weighted directions around n: one for next-event estimation of the sky (its
+    // radiance where the shadow ray escapes), one to continue the path. The continuation
+    // then adds no sky where it escapes directly, so the sky is counted once.
+    Vec3f t, b;
+    frame(n, t, b);
+    auto cosine_dir = [&] {
+      const float r = std::sqrt(rng.uniform()), phi = 2 * kPi * rng.uniform();
+      return Vec3f(r * std::cos(phi) * t + r * std::sin(phi) * b + std::sqrt(std::max(0.0f, 1 - r * r)) * n).normalized();
+    };
+    const Vec3f wsky = cosine_dir();
+    if (!trace(o, wsky, kFar).hit) L += beta.cwiseProduct(albedo).cwiseProduct(environment(wsky, false));
+    dir = cosine_dir();
+    org = o;
+    beta = beta.cwiseProduct(albedo);
+    return sun_sampled;
+  }
+
   Vec3f radiance(Vec3f org, Vec3f dir, Rng& rng) const {
     Vec3f L = Vec3f::Zero(), beta = Vec3f::Ones();
     float eta_scale = 1.0f;
@@ -201,9 +240,8 @@ struct PathTracer::Impl {
     bool sun_seen_by_nee = false, sky_sampled = false;
     int scatters = 0, passes = 0, last_mesh = -2;
     bool last_entering = false;
-    const float big = 1e30f;
     while (true) {
-      const Hit h = trace(org, dir, big);
+      const Hit h = trace(org, dir, kFar);
       const int medium = medium_of(media);
       if (!h.hit) {
         // After a diffuse bounce the sky (and the sun) came by next-event estimation.
@@ -215,38 +253,8 @@ struct PathTracer::Impl {
       const Vec3f p = org + h.t * dir;
       const bool diffuse = h.mesh < 0 || scene.materials[scene.meshes[h.mesh].material].kind == SurfaceKind::diffuse;
       if (diffuse) {
-        const Vec3f albedo = h.mesh < 0 ? scene.environment.ground_albedo
-                                        : scene.materials[scene.meshes[h.mesh].material].albedo;
-        const Vec3f n = h.n.dot(dir) < 0 ? h.n : Vec3f(-h.n);
-        const Vec3f o = p + eps * n;
-        sun_seen_by_nee = false;
-        if (!scene.environment.uniform && !scene.environment.map && sun_solid_angle > 0 && n.dot(sun_dir) > 0) {
-          // Next-event estimation of the sun: its radiance over its solid angle.
-          Vec3f t, b;
-          frame(sun_dir, t, b);
-          const float u1 = rng.uniform(), u2 = rng.uniform();
-          const float cos_a = 1 - u1 * (1 - sun_cos), sin_a = std::sqrt(std::max(0.0f, 1 - cos_a * cos_a));
-          const Vec3f wi = (cos_a * sun_dir + sin_a * std::cos(2 * kPi * u2) * t + sin_a * std::sin(2 * kPi * u2) * b).normalized();
-          if (n.dot(wi) > 0 && !trace(o, wi, big).hit) {
-            L += beta.cwiseProduct(albedo).cwiseProduct(scene.environment.sun_radiance) * (n.dot(wi) * sun_solid_angle / kPi);
-          }
-          sun_seen_by_nee = true;
-        }
-        // Cosine-weighted directions around n: one for next-event estimation of the sky (its
-        // radiance where the shadow ray escapes), one to continue the path. The continuation
-        // then adds no sky where it escapes directly, so the sky is counted once.
-        Vec3f t, b;
-        frame(n, t, b);
-        auto cosine_dir = [&] {
-          const float r = std::sqrt(rng.uniform()), phi = 2 * kPi * rng.uniform();
-          return Vec3f(r * std::cos(phi) * t + r * std::sin(phi) * b + std::sqrt(std::max(0.0f, 1 - r * r)) * n).normalized();
-        };
-        const Vec3f wsky = cosine_dir();
-        if (!trace(o, wsky, big).hit) L += beta.cwiseProduct(albedo).cwiseProduct(environment(wsky, false));
+        sun_seen_by_nee = scatter_diffuse(h, p, org, dir, beta, L, rng);
         sky_sampled = true;
-        dir = cosine_dir();
-        org = o;
-        beta = beta.cwiseProduct(albedo);
         last_mesh = -2;
         ++scatters;
       } else {
