@@ -30,7 +30,9 @@ add_library(meniscus_pipeline STATIC
   render_cached.cpp
   video.cpp
   render_farm.cpp
-  stop_request.cpp)
+  stop_request.cpp
+  simulation_keys.cpp
+  checkpoint.cpp)
 target_include_directories(meniscus_pipeline PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(meniscus_pipeline
   PUBLIC meniscus_fluid meniscus_render meniscus_tracker nlohmann_json::nlohmann_json

@@ -138,8 +138,8 @@ int run_command(CliArgs a, bool from_cache) {
   const RunResult r = from_cache ? render_from_cache(scene, opt) : run_scene(scene, opt);
   if (r.interrupted) {
     std::fprintf(stderr, "stopped after frame %d (%d frames written, each whole); %s\n", r.last_written, r.frames_written,
-                 r.last_written >= 0 ? ("--frames " + std::to_string(r.last_written + 1) + "-... writes the rest").c_str()
-                                     : "nothing written yet");
+                 r.checkpoint.empty() ? "nothing to resume from yet"
+                                      : ("checkpoint " + r.checkpoint.string() + "; --resume goes on from it").c_str());
     return 130;
   }
   if (a.sheet) {
@@ -147,7 +147,15 @@ int run_command(CliArgs a, bool from_cache) {
     const auto path = write_contact_sheet(r.output_dir, scene, opt.first_frame, last);
     if (!opt.quiet) std::printf("contact sheet: %s\n", path.c_str());
   }
-  if (!opt.quiet) std::printf("%s %d frames to %s\n", from_cache ? "drew" : "wrote", r.frames_written, r.output_dir.c_str());
+  if (!opt.quiet) {
+    std::string simulated;
+    if (!from_cache) {
+      simulated = " (simulated " + std::to_string(r.frames_simulated) + " frames, " + std::to_string(r.substeps) +
+                  " substeps, from " + (r.resumed_from < 0 ? std::string("frame 0") : "the checkpoint of frame " + std::to_string(r.resumed_from)) + ")";
+    }
+    std::printf("%s %d frames to %s%s\n", from_cache ? "drew" : "wrote", r.frames_written, r.output_dir.c_str(),
+                simulated.c_str());
+  }
   return 0;
 }
 
@@ -179,6 +187,9 @@ int main(int argc, char** argv) {
   }
   run->add_flag("--check", a.run.check, "validate every mesh after each pass (slow)");
   run->add_flag("-v,--verbose", a.run.verbose, "print each frame's statistics");
+  run->add_flag("--resume", a.run.resume,
+                "go on from the newest checkpoint in checkpoint/ (frame 0 when there is none), so the same "
+                "command can be rerun until the run is done");
   auto* video = app.add_subcommand("video", "assemble a run's frames into an H.264 mp4 with ffmpeg");
   video->add_option("SCENE", a.scene_path, "scene file")->required();
   video->add_option("-o,--output", a.out_dir, "the run's output folder (default out/<scene-name>)");

@@ -1,6 +1,7 @@
 // Atomic writes with fsync-free rename (the rename is what makes a frame appear whole).
 #include "pipeline/output_files.hpp"
 
+#include <signal.h>
 #include <unistd.h>
 
 #include <atomic>
@@ -67,6 +68,37 @@ fs::path prepare_output_folder(const fs::path& dir) {
   std::fclose(f);
   fs::remove(probe, ec);
   return dir;
+}
+
+namespace {
+
+// The writer's pid of a temp_name(), or -1 for any other name.
+long temp_file_pid(const std::string& name) {
+  const size_t tmp = name.rfind(".tmp.");
+  if (tmp == std::string::npos) return -1;
+  const std::string rest = name.substr(tmp + 5);
+  const size_t dot = rest.find('.');
+  if (dot == 0 || dot == std::string::npos || dot + 1 == rest.size()) return -1;
+  for (size_t i = 0; i < rest.size(); ++i) {
+    if (i != dot && (rest[i] < '0' || rest[i] > '9')) return -1;
+  }
+  return std::stol(rest.substr(0, dot));
+}
+
+}  // namespace
+
+int remove_stale_temp_files(const fs::path& dir) {
+  int removed = 0;
+  std::error_code ec;
+  for (auto it = fs::recursive_directory_iterator(dir, ec); !ec && it != fs::recursive_directory_iterator();
+       it.increment(ec)) {
+    if (!it->is_regular_file(ec)) continue;
+    const long pid = temp_file_pid(it->path().filename().string());
+    if (pid <= 0 || pid > 1L << 30) continue;
+    if (kill(static_cast<pid_t>(pid), 0) == 0 || errno != ESRCH) continue;  // its writer still runs
+    if (fs::remove(it->path(), ec)) ++removed;
+  }
+  return removed;
 }
 
 std::string frame_file_name(const std::string& prefix, int frame, const std::string& ext) {

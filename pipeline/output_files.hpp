@@ -17,6 +17,10 @@ void write_file_atomic(const std::filesystem::path& path, const std::string& tex
 /// "<dir>: cannot write output folder: <reason>" otherwise. Returns `dir` (for initialisers).
 std::filesystem::path prepare_output_folder(const std::filesystem::path& dir);
 
+/// Removes the temporary files (name.tmp.PID.N) that a killed run left under `dir`, in it and
+/// its sub-folders, whose process is gone (a live writer's stay). Returns how many went.
+int remove_stale_temp_files(const std::filesystem::path& dir);
+
 /// "frame_0007.png"-style name: prefix, frame zero-padded to 4 digits, extension.
 std::string frame_file_name(const std::string& prefix, int frame, const std::string& ext);
 

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -131,6 +132,10 @@ struct OutputDesc {
   int turntable_frames = 0;  ///< 0: none
   int turntable_frame = 0;   ///< which simulation frame
   bool turntable_path_traced = false;  ///< path tracer instead of the preview
+  /// Checkpoints in checkpoint/ (pipeline/checkpoint): every this many frames and at the end of
+  /// every run (0: only at the end); the last two are kept unless checkpoint_keep_all.
+  int checkpoint_every = 10;
+  bool checkpoint_keep_all = false;
 };
 
 struct SceneDesc {
@@ -146,6 +151,9 @@ struct SceneDesc {
   render::Camera camera;
   render::Environment environment;
   OutputDesc output;
+  /// The keys that decide the simulation (pipeline/simulation_keys): a checkpoint holds them,
+  /// and only a scene with the same ones resumes from it.
+  std::map<std::string, std::string> simulation_keys;
 
   /// Grid spacing h of the finest level.
   double h() const { return domain.size().maxCoeff() / resolution; }

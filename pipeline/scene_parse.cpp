@@ -10,6 +10,7 @@
 
 #include "pipeline/json_reader.hpp"
 #include "pipeline/memory_estimate.hpp"
+#include "pipeline/simulation_keys.hpp"
 
 namespace meniscus::pipeline {
 namespace {
@@ -508,6 +509,12 @@ void parse_output(ObjectReader& top, SceneDesc& scene) {
     o.turntable_path_traced = tt.choice("renderer", {"preview", "render"}, "preview") == "render";
     tt.finish();
   }
+  ObjectReader cp = r.object("checkpoint");
+  if (cp.valid()) {
+    o.checkpoint_every = cp.integer("every", o.checkpoint_every, 0, 1000000);
+    o.checkpoint_keep_all = cp.boolean("keep_all", o.checkpoint_keep_all);
+    cp.finish();
+  }
   ObjectReader pt = r.object("render");
   if (pt.valid()) {
     auto& p = o.render_options;
@@ -612,6 +619,7 @@ SceneDesc parse_scene(const std::string& text, const std::string& source,
   parse_output(top, scene);
   top.finish();
   diag.throw_if_any();
+  scene.simulation_keys = simulation_keys(json, base_dir);
   return scene;
 }
 

@@ -2,9 +2,11 @@
 // frame's surfaces and statistics handed out for the sinks.
 #include "pipeline/simulation.hpp"
 
+#include <stdexcept>
 #include <string>
 #include <utility>
 
+#include "base/binary_stream.hpp"
 #include "base/check.hpp"
 #include "base/stopwatch.hpp"
 #include "pipeline/render_bridge.hpp"
@@ -49,6 +51,25 @@ void Simulation::step() {
   advance_.seconds.emplace_back("improve", watch.lap());
   volume_changes_ = tracker_.take_volume_changes();
   if (check_) check_mesh(tracker_.mesh(), "advection to frame " + std::to_string(frame_));
+}
+
+void Simulation::save_state(BinaryWriter& out) const {
+  out.put(frame_);
+  tracker_.save_state(out);
+  velocity_.save_state(out);
+}
+
+void Simulation::load_state(BinaryReader& in) {
+  const int frame = in.get<int>();
+  if (frame < 0 || frame >= scene_.time.frames) throw std::runtime_error("frame out of the scene's range");
+  tracker_.load_state(in);
+  velocity_.load_state(in);
+  if (in.left() != 0) throw std::runtime_error("bytes left over after the state");
+  frame_ = frame;
+  time_ = frame_ * (1.0 / scene_.time.fps);
+  advance_ = {};
+  topology_.reset();
+  volume_changes_.clear();
 }
 
 Frame Simulation::frame() const {

@@ -46,7 +46,16 @@ class Simulation {
   /// The current frame: its surfaces (extracted now) and the statistics of the step that led to it.
   Frame frame() const;
   int frame_index() const { return frame_; }
+  /// Everything the next step reads, as bytes (the tracker's and the velocity source's state,
+  /// and the frame index): a run restored from them steps on exactly as this one would.
+  void save_state(BinaryWriter& out) const;
+  /// Restores a saved state into a simulation built from the same scene. The frame it restores
+  /// has no statistics of a step (frame() reports none), so a resumed run writes only the
+  /// frames after it. Throws std::runtime_error when the bytes are malformed.
+  void load_state(BinaryReader& in);
   double time() const { return time_; }
+  /// Substeps of the last step (0 before the first).
+  int last_substeps() const { return advance_.substeps; }
 
  private:
   FrameStats stats_of(const tracker::FrameSurfaces& surfaces) const;

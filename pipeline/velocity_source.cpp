@@ -6,6 +6,7 @@
 #include <cmath>
 #include <memory>
 
+#include "base/binary_stream.hpp"
 #include "pipeline/body_shapes.hpp"
 #include "tracker/fluid/analytic_fields.hpp"
 #include "base/stopwatch.hpp"
@@ -104,6 +105,16 @@ VelocitySource::~VelocitySource() = default;
 
 const tracker::VelocityField& VelocitySource::field() const {
   return solver_ ? static_cast<const tracker::VelocityField&>(solver_->velocity()) : *field_;
+}
+
+void VelocitySource::save_state(BinaryWriter& out) const {
+  if (solver_) solver_->save_state(out);
+  if (volume_control_) volume_control_->save_state(out);
+}
+
+void VelocitySource::load_state(BinaryReader& in) {
+  if (solver_) solver_->load_state(in);
+  if (volume_control_) volume_control_->load_state(in);
 }
 
 FrameAdvance VelocitySource::advance_frame(tracker::SurfaceTracker& tracker, double t, double dt_frame) {

@@ -31,6 +31,10 @@ class VelocitySource {
   FrameAdvance advance_frame(tracker::SurfaceTracker& tracker, double t, double dt_frame);
   /// The velocity now: the analytic field, or the solver's latest (for back-tracing).
   const tracker::VelocityField& field() const;
+  /// The solver's and the volume control's state (nothing for an analytic field, which is a
+  /// function of time alone), for checkpoints.
+  void save_state(BinaryWriter& out) const;
+  void load_state(BinaryReader& in);
 
  private:
   const SceneDesc& scene_;

@@ -40,6 +40,7 @@ meniscus_tests(pipeline_tests
   SOURCES pipeline/scene_parse_test.cpp pipeline/bad_scene_test.cpp pipeline/mesh_io_test.cpp pipeline/ply_reader_test.cpp
           pipeline/initial_surfaces_test.cpp pipeline/output_files_test.cpp pipeline/cli_test.cpp
           pipeline/simulation_test.cpp pipeline/output_safety_test.cpp pipeline/export_test.cpp
+          pipeline/checkpoint_test.cpp
   LIBS meniscus_pipeline assimp::assimp OpenVDB::openvdb)
 add_dependencies(pipeline_tests meniscus)
 # The regression corpus (tests/regressions/README.md): one test per case.

@@ -36,7 +36,8 @@ add_library(meniscus_tracker STATIC
   pinch_vertices.cpp
   mesh_quality.cpp
   advect_mesh.cpp
-  surface_tracker.cpp)
+  surface_tracker.cpp
+  tracker_state.cpp)
 target_include_directories(meniscus_tracker PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(meniscus_tracker PUBLIC meniscus_base Eigen3::Eigen TBB::tbb)
 

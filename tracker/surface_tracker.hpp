@@ -16,6 +16,11 @@
 #include "tracker/velocity_field.hpp"
 #include "tracker/volume_ledger.hpp"
 
+namespace meniscus {
+class BinaryWriter;
+class BinaryReader;
+}  // namespace meniscus
+
 namespace meniscus::tracker {
 
 /// What one frame hands to renderers and exporters: one closed mesh per material present,
@@ -80,6 +85,13 @@ class SurfaceTracker {
   /// Each material's mesh volume change since the last call, by stage (S only: RLS regions
   /// are not in it).
   std::map<MaterialId, StageVolumes> take_volume_changes() { return ledger_.take(); }
+
+  /// The state a later run needs to go on exactly from here, between frames (after
+  /// improve_and_convert): S, the RLS, the last pass's memory and the counters
+  /// (tracker/tracker_state.cpp; pipeline/checkpoint). The options are the scene's, not state.
+  void save_state(BinaryWriter& out) const;
+  /// Replaces this tracker's state by a saved one; throws std::runtime_error if it is malformed.
+  void load_state(BinaryReader& in);
 
  private:
   SurfaceMesh mesh_;

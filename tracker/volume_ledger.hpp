@@ -39,6 +39,13 @@ class VolumeLedger {
   void record_flux(const SurfaceMesh& mesh, const VelocityField& u, double t, double dt);
   /// What was booked since the last take, per material, and starts anew.
   std::map<MaterialId, StageVolumes> take() { return std::exchange(booked_, {}); }
+  /// The volumes last recorded and what is booked, for checkpoints (tracker_state.cpp).
+  const std::map<MaterialId, double>& last() const { return last_; }
+  const std::map<MaterialId, StageVolumes>& booked() const { return booked_; }
+  void restore(std::map<MaterialId, double> last, std::map<MaterialId, StageVolumes> booked) {
+    last_ = std::move(last);
+    booked_ = std::move(booked);
+  }
 
  private:
   std::map<MaterialId, double> last_;

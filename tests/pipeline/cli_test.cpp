@@ -11,9 +11,11 @@
 #include <sstream>
 
 #include "pipeline/mesh_io.hpp"
+#include "pipeline/output_files.hpp"
 #include "render/image.hpp"
 #include "tracker/mesh_validate.hpp"
 #include "tracker/primitive_meshes.hpp"
+#include "cli_util.hpp"
 #include "scene_test_util.hpp"
 
 extern char** environ;
@@ -21,24 +23,10 @@ extern char** environ;
 namespace meniscus::pipeline {
 namespace {
 
-struct Result {
-  int code;
-  std::string output;  // stdout and stderr together
-};
-
-// A shell command's exit code and output (stderr included).
-Result shell(const std::string& command) {
-  const std::string cmd = command + " 2>&1";
-  Result r{-1, ""};
-  FILE* p = popen(cmd.c_str(), "r");
-  char buf[4096];
-  while (size_t n = fread(buf, 1, sizeof buf, p)) r.output.append(buf, n);
-  const int status = pclose(p);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
-
-Result run(const std::string& args) { return shell(std::string(MENISCUS_EXE) + " " + args); }
+using testing::file_bytes;
+using testing::Result;
+using testing::run;
+using testing::shell;
 
 TEST(Cli, VersionAndHelp) {
   EXPECT_EQ(run("--version").code, 0);
@@ -305,11 +293,6 @@ TEST(Cli, FluidSceneInAMeshFileGlass) {
 namespace meniscus::pipeline {
 namespace {
 
-std::string file_bytes(const std::filesystem::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  return std::string((std::istreambuf_iterator<char>(in)), {});
-}
-
 TEST(Cli, APreviewOfTheCocktailAtLowResolutionWritesAContactSheet) {
   testing::TempDir dir;
   const Result r = run("run " + std::string(MENISCUS_SOURCE_DIR) + "/scenes/cocktail_glass.json --resolution 32 "
@@ -437,6 +420,15 @@ TEST(Cli, SigtermEndsTheRunAfterAWholeFrameWithExit130) {
   std::string line, last;
   while (std::getline(in, line)) last = line;
   EXPECT_FALSE(nlohmann::json::parse(last, nullptr, false).is_discarded()) << last;
+  // A checkpoint of the last whole frame, and --resume goes on from it.
+  const int last_frame = static_cast<int>(written) - 1;
+  EXPECT_TRUE(std::filesystem::exists(out / "checkpoint" / frame_file_name("checkpoint_", last_frame, ".bin")));
+  const Result more = run("run " + scene.string() + " -o " + out.string() + " --resume --frames 0-" +
+                          std::to_string(last_frame + 2));
+  EXPECT_EQ(more.code, 0) << more.output;
+  EXPECT_NE(more.output.find("wrote 2 frames"), std::string::npos) << more.output;
+  EXPECT_NE(more.output.find("from the checkpoint of frame " + std::to_string(last_frame)), std::string::npos)
+      << more.output;
 }
 
 TEST(Cli, RenderWithoutARunAndBadImageSizesSayWhatIsWrong) {

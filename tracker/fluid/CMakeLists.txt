@@ -10,5 +10,6 @@ add_library(meniscus_fluid STATIC
   fluid_materials.cpp
   mic_pcg.cpp
   pressure_projection.cpp
-  fluid_solver.cpp)
+  fluid_solver.cpp
+  fluid_state.cpp)
 target_link_libraries(meniscus_fluid PUBLIC meniscus_tracker)

@@ -16,6 +16,11 @@
 #include "tracker/fluid/pressure_projection.hpp"
 #include "tracker/fluid/solid_fractions.hpp"
 
+namespace meniscus {
+class BinaryWriter;
+class BinaryReader;
+}  // namespace meniscus
+
 namespace meniscus::fluid {
 
 /// A rotational force field (the stirring of the paper's Fig. 15): acceleration
@@ -81,6 +86,13 @@ class FluidSolver {
   /// inputs (materials, solid fractions) are counted by memory_bytes_dense.
   size_t memory_bytes() const;
   size_t memory_bytes_dense(const tracker::CellMaterials& m) const;
+
+  /// The state between steps, for checkpoints (fluid_state.cpp): the stored blocks, the
+  /// velocity and the pressure (the next projection's warm start). The grid, densities,
+  /// solids and options are the scene's; the core blocks are found anew every step.
+  void save_state(BinaryWriter& out) const;
+  /// Throws std::runtime_error when the saved state does not fit this solver's grid.
+  void load_state(BinaryReader& in);
 
  private:
   void update_layout(const tracker::CellMaterials& materials);

@@ -11,6 +11,11 @@
 
 #include "tracker/surface_mesh.hpp"
 
+namespace meniscus {
+class BinaryWriter;
+class BinaryReader;
+}  // namespace meniscus
+
 namespace meniscus::fluid {
 
 class VolumeControl {
@@ -23,6 +28,9 @@ class VolumeControl {
   /// from each liquid's volume now, for a step of dt. The first volume seen of a liquid is its
   /// target.
   std::vector<double> targets(const std::map<tracker::MaterialId, double>& volumes, int material_count, double dt);
+  /// Targets and integrals, for checkpoints (fluid_state.cpp).
+  void save_state(BinaryWriter& out) const;
+  void load_state(BinaryReader& in);
 
  private:
   double kp_;
