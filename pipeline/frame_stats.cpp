@@ -25,6 +25,7 @@ std::string FrameStats::to_json_line() const {
   nlohmann::ordered_json mats = nlohmann::ordered_json::object();
   for (const auto& m : materials) {
     mats[m.name] = {{"triangles", m.triangles}, {"volume", m.volume}, {"area", m.area}};
+    if (m.particles > 0) mats[m.name]["particles"] = m.particles, mats[m.name]["particle_volume"] = m.particle_volume;
     if (m.volume_change) mats[m.name]["volume_change"] = object_of(m.volume_change->fields());
   }
   j["materials"] = mats;
@@ -32,6 +33,7 @@ std::string FrameStats::to_json_line() const {
   if (quality) j["quality"] = object_of(quality->fields());
   if (topology) j["topology"] = object_of(topology->fields());
   if (fluid) j["fluid"] = object_of(fluid->fields());
+  if (particles) j["particles"] = object_of(particles->fields());
   return j.dump();
 }
 

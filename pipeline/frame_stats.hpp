@@ -13,6 +13,7 @@
 
 #include "pipeline/frame_advance.hpp"
 #include "tracker/mesh_quality.hpp"
+#include "tracker/particles.hpp"
 #include "tracker/topology_pass.hpp"
 #include "tracker/volume_ledger.hpp"
 
@@ -23,6 +24,8 @@ struct MaterialStats {
   int triangles = 0;
   double volume = 0.0;
   double area = 0.0;  ///< area of the material's closed mesh
+  int particles = 0;  ///< §7 particles of the material, and their volume (not in `volume`)
+  double particle_volume = 0.0;
   /// The mesh volume's change over the step that led here, by stage (not for frame 0).
   std::optional<tracker::StageVolumes> volume_change;
 };
@@ -36,6 +39,7 @@ struct FrameStats {
   std::optional<FluidFrameStats> fluid;              ///< the fluid solver over the frame's substeps
   std::optional<tracker::MeshQualityStats> quality;  ///< the mesh quality pass that led to this frame
   std::optional<tracker::TopologyStats> topology;    ///< the topology pass that led to this frame
+  std::optional<tracker::ParticleStats> particles;   ///< particles made, absorbed and gone, when there are any
 
   std::string to_json_line() const;
 };

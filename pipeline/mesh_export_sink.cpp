@@ -1,6 +1,8 @@
 // The exports of a frame, each file written atomically, named by the scene's material names.
 #include "pipeline/mesh_export_sink.hpp"
 
+#include <map>
+
 #include <nlohmann/json.hpp>
 #include <set>
 
@@ -104,6 +106,24 @@ void MeshExportSink::write_solids(const Frame& frame) {
   }
 }
 
+// Each liquid's particles as mesh/<liquid>_particles_0000.ply; a file an earlier run left for a
+// liquid that has none in this frame goes, so that the folder shows this run.
+void MeshExportSink::write_particles(const Frame& frame) {
+  std::map<tracker::MaterialId, std::vector<tracker::Particle>> by_material;
+  for (const tracker::Particle& p : frame.surfaces.particles) by_material[p.material].push_back(p);
+  for (const MaterialDesc& m : scene_.materials) {
+    if (m.kind != MaterialKind::liquid) continue;
+    const auto path = dir_ / frame_file_name(m.name + "_particles_", frame.index, ".ply");
+    const auto it = by_material.find(m.id);
+    if (it != by_material.end()) {
+      write_file_atomic(path, encode_particle_ply(it->second, scene_.output.exports.up_axis));
+    } else {
+      std::error_code ec;
+      std::filesystem::remove(path, ec);
+    }
+  }
+}
+
 void MeshExportSink::write(const Frame& frame, FrameStats& stats) {
   Stopwatch watch;
   if (!solids_written_) write_solids(frame);
@@ -119,6 +139,7 @@ void MeshExportSink::write(const Frame& frame, FrameStats& stats) {
   if (ex.interface == InterfaceMode::interfaces) interfaces = interface_meshes(liquids, air_name_, solids_, reach);
   if (scene_.output.meshes) {
     for (const auto& m : liquids) write_file_atomic(dir_ / frame_file_name(m.name + "_", frame.index, ".ply"), encode_ply(m));
+    write_particles(frame);
     for (const auto& i : interfaces) {
       const auto& in = scene_.materials[i.inside];
       const std::string out_name = i.outside < 0 ? air_name_ : scene_.materials[i.outside].name;

@@ -22,6 +22,7 @@ class MeshExportSink final : public FrameSink {
 
  private:
   void write_solids(const Frame& frame);
+  void write_particles(const Frame& frame);
 
   const SceneDesc& scene_;
   std::filesystem::path dir_;

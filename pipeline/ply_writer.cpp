@@ -48,4 +48,19 @@ std::vector<std::uint8_t> encode_ply(const ExportMesh& mesh, const std::vector<s
   return out;
 }
 
+std::vector<std::uint8_t> encode_particle_ply(const std::vector<tracker::Particle>& particles, UpAxis up) {
+  std::string header = "ply\nformat binary_little_endian 1.0\ncomment meniscus particles\n";
+  header += "element vertex " + std::to_string(particles.size()) + "\n";
+  header += "property float x\nproperty float y\nproperty float z\nproperty float radius\n";
+  header += "property float vx\nproperty float vy\nproperty float vz\nend_header\n";
+  std::vector<std::uint8_t> out(header.begin(), header.end());
+  out.reserve(out.size() + particles.size() * 28);
+  for (const tracker::Particle& p : particles) {
+    put_vec(out, to_up_axis(p.position, up));
+    put(out, static_cast<float>(p.radius));
+    put_vec(out, to_up_axis(p.velocity, up));
+  }
+  return out;
+}
+
 }  // namespace meniscus::pipeline

@@ -8,10 +8,15 @@
 #include <vector>
 
 #include "pipeline/export_mesh.hpp"
+#include "tracker/particles.hpp"
 
 namespace meniscus::pipeline {
 
 /// `comments` become header comment lines (no line breaks in them).
 std::vector<std::uint8_t> encode_ply(const ExportMesh& mesh, const std::vector<std::string>& comments = {});
+
+/// One material's §7 particles as a point cloud: a vertex element of float x y z, radius and
+/// vx vy vz, no faces (positions and velocities turned to `up`).
+std::vector<std::uint8_t> encode_particle_ply(const std::vector<tracker::Particle>& particles, UpAxis up);
 
 }  // namespace meniscus::pipeline

@@ -1,7 +1,10 @@
 // Conversion of tracker meshes (double) to render meshes (float) with scene materials.
 #include "pipeline/render_bridge.hpp"
 
+#include <map>
+
 #include "base/check.hpp"
+#include "tracker/primitive_meshes.hpp"
 
 namespace meniscus::pipeline {
 namespace {
@@ -17,6 +20,26 @@ render::RenderMesh to_render_mesh(const tracker::MaterialMesh& m, int material) 
                            static_cast<std::uint32_t>(t[2])});
   }
   return r;
+}
+
+// §7 particles as small spheres (80 triangles each), one closed mesh per material.
+void add_particles(render::RenderScene& r, const SceneDesc& scene, const std::vector<tracker::Particle>& particles) {
+  if (particles.empty()) return;
+  static const tracker::SurfaceMesh unit = tracker::make_icosphere(Vec3::Zero(), 1.0, 0.6, tracker::kFirstLiquid);
+  std::map<tracker::MaterialId, render::RenderMesh> by_material;
+  for (const tracker::Particle& p : particles) {
+    render::RenderMesh& m = by_material[p.material];
+    const auto base = static_cast<std::uint32_t>(m.positions.size());
+    for (const Vec3& x : unit.positions()) m.positions.push_back((p.position + p.radius * x).cast<float>());
+    for (const tracker::Triangle& t : unit.triangles()) {
+      m.triangles.push_back({base + static_cast<std::uint32_t>(t.v[0]), base + static_cast<std::uint32_t>(t.v[1]),
+                             base + static_cast<std::uint32_t>(t.v[2])});
+    }
+  }
+  for (auto& [material, mesh] : by_material) {
+    mesh.material = scene_material_of(scene, material);
+    r.meshes.push_back(std::move(mesh));
+  }
 }
 
 }  // namespace
@@ -51,6 +74,7 @@ render::RenderScene to_render_scene(const SceneDesc& scene, const tracker::Frame
   for (const auto& m : frame.materials) {
     r.meshes.push_back(to_render_mesh(m, scene_material_of(scene, m.material)));
   }
+  add_particles(r, scene, frame.particles);
   r.camera = scene.camera;
   r.environment = scene.environment;
   return r;

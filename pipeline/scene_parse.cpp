@@ -406,6 +406,14 @@ void parse_tracker(ObjectReader& top, SceneDesc& scene) {
     to.remesh.max_volume_change = tr.number("max_volume_change", to.remesh.max_volume_change, {0.0, 1.0, false});
     tr.finish();
   }
+  ObjectReader pr = r.object("particles");
+  if (pr.valid()) {
+    auto& p = t.options.particles;
+    p.enabled = pr.boolean("enabled", p.enabled);
+    p.drag = pr.number("drag", p.drag, {0.0, 1e6, false});
+    p.max_volume = pr.number("max_volume", p.max_volume, {0.0, 1e6, false});
+    pr.finish();
+  }
   r.finish();
 }
 

@@ -25,6 +25,15 @@ tracker::SurfaceTracker make_tracker(const SceneDesc& scene, InitialSurfaces& in
   if (check) check_mesh(initial.liquids, "building the bodies");
   tracker::TrackerOptions options = scene.tracker.options;
   options.check = check;  // the tracker validates after each of its topology passes
+  // §7 particles: ballistic under the fluid's gravity, with buoyancy from the phases' densities.
+  auto& particles = options.particles;
+  particles.domain = scene.domain;
+  if (scene.velocity.type == VelocityType::fluid) {
+    particles.ballistic = true;
+    particles.absorb = true;
+    particles.gravity = scene.velocity.fluid.gravity;
+    particles.density = phase_densities(scene);
+  }
   return tracker::SurfaceTracker(std::move(initial.liquids), std::move(initial.rls), options);
 }
 
@@ -35,7 +44,13 @@ Simulation::Simulation(const SceneDesc& scene, InitialSurfaces initial, const Si
       check_(options.check),
       solids_(std::make_shared<const std::vector<SolidMesh>>(std::move(initial.solids))),
       tracker_(make_tracker(scene, initial, options.check)),
-      velocity_(scene, *solids_) {}
+      velocity_(scene, *solids_) {
+  // Particles bounce off the fluid's containers (velocity_ lives as long as the tracker).
+  if (const fluid::SolidFractions* walls = velocity_.solids()) {
+    tracker_.set_particle_solids([walls](const Vec3& x) { return walls->distance(x); },
+                                 [walls](const Vec3& x) { return walls->normal(x); });
+  }
+}
 
 void Simulation::step() {
   const double frame_dt = 1.0 / scene_.time.fps;
@@ -47,7 +62,8 @@ void Simulation::step() {
     topology_ = tracker_.resolve_topology(&velocity_.field(), time_);
     advance_.seconds.emplace_back("topology", watch.lap());
   }
-  tracker_.improve_and_convert();
+  tracker_.improve_and_convert(&velocity_.field(), time_);
+  particle_stats_ = tracker_.take_particle_stats();
   advance_.seconds.emplace_back("improve", watch.lap());
   volume_changes_ = tracker_.take_volume_changes();
   if (check_) check_mesh(tracker_.mesh(), "advection to frame " + std::to_string(frame_));
@@ -68,6 +84,7 @@ void Simulation::load_state(BinaryReader& in) {
   frame_ = frame;
   time_ = frame_ * (1.0 / scene_.time.fps);
   advance_ = {};
+  particle_stats_ = {};
   topology_.reset();
   volume_changes_.clear();
 }
@@ -89,23 +106,38 @@ FrameStats Simulation::stats_of(const tracker::FrameSurfaces& surfaces) const {
   st.frame = frame_;
   st.time = time_;
   st.substeps = advance_.substeps;
-  for (const auto& m : surfaces.materials) {
-    double area = 0;
-    for (const auto& t : m.triangles) {
-      area += 0.5 * (m.positions[t[1]] - m.positions[t[0]]).cross(m.positions[t[2]] - m.positions[t[0]]).norm();
+  // Every liquid with a mesh or particles, in id order.
+  std::map<tracker::MaterialId, const tracker::MaterialMesh*> liquids;
+  for (const auto& m : surfaces.materials) liquids[m.material] = &m;
+  for (const tracker::Particle& p : surfaces.particles) liquids.try_emplace(p.material, nullptr);
+  for (const auto& [id, mesh] : liquids) {
+    MaterialStats ms;
+    ms.name = scene_.materials[scene_material_of(scene_, id)].name;
+    if (mesh) {
+      ms.triangles = static_cast<int>(mesh->triangles.size());
+      ms.volume = tracker::enclosed_volume(mesh->positions, mesh->triangles);
+      for (const auto& t : mesh->triangles) {
+        const auto& x = mesh->positions;
+        ms.area += 0.5 * (x[t[1]] - x[t[0]]).cross(x[t[2]] - x[t[0]]).norm();
+      }
     }
-    st.materials.push_back({scene_.materials[scene_material_of(scene_, m.material)].name,
-                            static_cast<int>(m.triangles.size()), tracker::enclosed_volume(m.positions, m.triangles), area, {}});
+    for (const tracker::Particle& p : surfaces.particles) {
+      if (p.material != id) continue;
+      ++ms.particles;
+      ms.particle_volume += tracker::particle_volume(p);
+    }
     if (frame_ > 0) {
-      const auto it = volume_changes_.find(m.material);
-      st.materials.back().volume_change = it != volume_changes_.end() ? it->second : tracker::StageVolumes{};
+      const auto it = volume_changes_.find(id);
+      ms.volume_change = it != volume_changes_.end() ? it->second : tracker::StageVolumes{};
     }
+    st.materials.push_back(std::move(ms));
   }
   st.seconds = advance_.seconds;
   st.fluid = advance_.fluid;
   // Frame 0 is the initial state: no quality pass has run yet.
   if (frame_ > 0 && scene_.tracker.options.mesh_quality) st.quality = tracker_.last_quality();
   st.topology = topology_;
+  if (particle_stats_.any() || !surfaces.particles.empty()) st.particles = particle_stats_;
   return st;
 }
 

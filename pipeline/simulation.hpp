@@ -39,6 +39,8 @@ class Simulation {
   /// Starts at frame 0, the initial state. `scene` must outlive the simulation. Throws
   /// InvariantError when options.check finds a defect in the initial surfaces.
   Simulation(const SceneDesc& scene, InitialSurfaces initial, const SimulationOptions& options = {});
+  Simulation(const Simulation&) = delete;  // the tracker holds pointers into the velocity source
+  Simulation& operator=(const Simulation&) = delete;
 
   /// Advances one frame interval: the substeps, the topology pass, the quality pass, then the
   /// --check validation (InvariantError at the first defect).
@@ -70,6 +72,7 @@ class Simulation {
   FrameAdvance advance_;                            // what the last step's substeps did
   std::optional<tracker::TopologyStats> topology_;  // the last step's topology pass
   std::map<tracker::MaterialId, tracker::StageVolumes> volume_changes_;  // the last step's, per stage
+  tracker::ParticleStats particle_stats_;                                // the last step's
 };
 
 }  // namespace meniscus::pipeline

@@ -57,17 +57,6 @@ fluid::SolidSdf solid_sdf(const SceneDesc& scene, const std::vector<SolidMesh>& 
   };
 }
 
-std::vector<double> phase_densities(const SceneDesc& scene) {
-  std::vector<double> rho(tracker::kFirstLiquid, 0.0);
-  for (const MaterialDesc& m : scene.materials) {
-    if (m.kind == MaterialKind::solid) continue;
-    if (static_cast<size_t>(m.id) >= rho.size()) rho.resize(m.id + 1, 0.0);
-    rho[m.id] = m.density;
-  }
-  if (rho[tracker::kAir] <= 0) rho[tracker::kAir] = default_density(MaterialKind::air);
-  return rho;
-}
-
 }  // namespace
 
 std::unique_ptr<tracker::VelocityField> make_velocity_field(const SceneDesc& scene) {
@@ -85,6 +74,17 @@ std::unique_ptr<tracker::VelocityField> make_velocity_field(const SceneDesc& sce
       break;
   }
   return nullptr;
+}
+
+std::vector<double> phase_densities(const SceneDesc& scene) {
+  std::vector<double> rho(tracker::kFirstLiquid, 0.0);
+  for (const MaterialDesc& m : scene.materials) {
+    if (m.kind == MaterialKind::solid) continue;
+    if (static_cast<size_t>(m.id) >= rho.size()) rho.resize(m.id + 1, 0.0);
+    rho[m.id] = m.density;
+  }
+  if (rho[tracker::kAir] <= 0) rho[tracker::kAir] = default_density(MaterialKind::air);
+  return rho;
 }
 
 tracker::CellGrid fluid_grid(const SceneDesc& scene) {

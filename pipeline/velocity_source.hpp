@@ -31,6 +31,10 @@ class VelocitySource {
   FrameAdvance advance_frame(tracker::SurfaceTracker& tracker, double t, double dt_frame);
   /// The velocity now: the analytic field, or the solver's latest (for back-tracing).
   const tracker::VelocityField& field() const;
+  /// The fluid's containers (null without the solver or without solids).
+  const fluid::SolidFractions* solids() const {
+    return solver_ && solver_->solids().has_solids() ? &solver_->solids() : nullptr;
+  }
   /// The solver's and the volume control's state (nothing for an analytic field, which is a
   /// function of time alone), for checkpoints.
   void save_state(BinaryWriter& out) const;
@@ -47,5 +51,8 @@ class VelocitySource {
 /// The fluid grid of a scene: `fluid_resolution` cells (default half the scene's) along the
 /// domain's longest axis, at least 2 along every axis, starting at the domain's minimum.
 tracker::CellGrid fluid_grid(const SceneDesc& scene);
+
+/// Density per tracker material id (air at kAir; solids 0: they are not phases).
+std::vector<double> phase_densities(const SceneDesc& scene);
 
 }  // namespace meniscus::pipeline

@@ -36,6 +36,7 @@ add_library(meniscus_tracker STATIC
   pinch_vertices.cpp
   mesh_quality.cpp
   advect_mesh.cpp
+  particles.cpp
   surface_tracker.cpp
   tracker_state.cpp)
 target_include_directories(meniscus_tracker PUBLIC ${PROJECT_SOURCE_DIR})

@@ -56,7 +56,7 @@ bool is_cavity(const SurfaceMesh& mesh, const std::vector<int>& component, const
 
 }  // namespace
 
-int remove_debris(SurfaceMesh& mesh, double size) {
+int remove_debris(SurfaceMesh& mesh, double size, std::vector<RemovedPiece>* pieces, double convert_below) {
   const std::vector<int> component = vertex_components(mesh);
   std::vector<Aabb> box(mesh.vertex_count());
   std::vector<double> volume(mesh.vertex_count(), 0.0);  // Eq. 1 per component, about its root
@@ -75,11 +75,29 @@ int remove_debris(SurfaceMesh& mesh, double size) {
     if (box[c].empty()) continue;
     const bool small = (box[c].size().array() < size).all();
     const bool inside_out = volume[c] < 0 && !is_cavity(mesh, component, box, volume, material, c, c);
-    if (!small && !(std::abs(volume[c]) < size * size * size) && !inside_out) continue;
+    const bool tiny = volume[c] > 0 && volume[c] < convert_below;
+    if (!small && !(std::abs(volume[c]) < size * size * size) && !inside_out && !tiny) continue;
     debris[c] = 1;
     ++removed;
   }
-  if (removed > 0) mesh.remove_triangles([&](const Triangle& t) { return debris[component[t.v[0]]] != 0; });
+  if (removed == 0) return 0;
+  if (pieces) {
+    std::vector<Vec3> sum(mesh.vertex_count(), Vec3::Zero());
+    std::vector<int> count(mesh.vertex_count(), 0);
+    std::vector<char> seen(mesh.vertex_count(), 0);
+    for (const Triangle& t : mesh.triangles()) {
+      for (int v : t.v) {
+        if (seen[v] || !debris[component[v]]) continue;
+        seen[v] = 1;
+        sum[component[v]] += p[v];
+        ++count[component[v]];
+      }
+    }
+    for (int c = 0; c < mesh.vertex_count(); ++c) {
+      if (debris[c]) pieces->push_back({material[c], volume[c], sum[c] / std::max(1, count[c])});
+    }
+  }
+  mesh.remove_triangles([&](const Triangle& t) { return debris[component[t.v[0]]] != 0; });
   return removed;
 }
 

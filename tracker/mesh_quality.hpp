@@ -50,12 +50,22 @@ SurfaceMesh improved_mesh_quality(const SurfaceMesh& mesh, const MeshQualityOpti
 /// sheets of one material touch at a point) into one vertex per fan. Returns how many were added.
 int pinch_singular_vertices(SurfaceMesh& mesh);
 
+/// A closed piece that debris removal took out of S.
+struct RemovedPiece {
+  MaterialId material = kAir;
+  double volume = 0.0;  ///< Eq. 1; negative for a piece turned inside out
+  Vec3 centroid = Vec3::Zero();  ///< of its vertices
+};
+
 /// Removes connected components that fit in a box of edge `size` in every direction, or that
 /// enclose less than size^3 either way (a sheet squeezed flat, whose volume round-off may turn
 /// negative): debris below the grid's resolution that remeshing, pinching and converging flows
 /// can leave (§7 would make particles of them; those are not built yet), and components of
 /// negative volume that no positive component of their material encloses (bodies crushed
 /// inside out). Inner shells (bubbles) stay. Returns how many components went.
-int remove_debris(SurfaceMesh& mesh, double size);
+/// With `pieces`, what went is appended to it (the tracker makes particles of it), and so are
+/// the components of positive volume below `convert_below` (§7's tiny pieces, for particles).
+int remove_debris(SurfaceMesh& mesh, double size, std::vector<RemovedPiece>* pieces = nullptr,
+                  double convert_below = 0.0);
 
 }  // namespace meniscus::tracker

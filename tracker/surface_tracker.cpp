@@ -2,6 +2,7 @@
 #include "tracker/surface_tracker.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <map>
 
 #include "tracker/advect_mesh.hpp"
@@ -37,6 +38,10 @@ void SurfaceTracker::advance(const VelocityField& u, double t, double dt) {
   KeptSurface& kept = memory_.surface;
   const bool keep = options_.topology && !kept.has_positions;
   advect_mesh(mesh_, u, t, dt, keep ? &kept.positions : nullptr);
+  if (!particles_.empty()) {
+    advance_particles(particles_, u, t, dt, options_.particles, [this](const Vec3& x) { return pass_material_at(x); },
+                      particle_stats_);
+  }
   kept.has_positions = kept.has_positions || keep;
   ledger_.record(VolumeStage::advection, mesh_);
   if (rls_ && rls_->region_count() > 1) advect_rls(*rls_, u, t, dt, options_.rls_advection);
@@ -69,14 +74,31 @@ TopologyStats SurfaceTracker::resolve_topology(const VelocityField* u, double t)
   return out;
 }
 
-void SurfaceTracker::improve_and_convert() {
+MaterialId SurfaceTracker::pass_material_at(const Vec3& x) const {
+  const Srg* grid = memory_.grid.get();
+  if (!grid) return kAir;
+  const Srg::Stencil st = grid->locate(x);
+  const int best = static_cast<int>(std::max_element(st.weights.begin(), st.weights.end()) - st.weights.begin());
+  const int code = memory_.field[st.level][st.nodes[best]].code;
+  return code >= kFirstLiquid ? code : kAir;
+}
+
+void SurfaceTracker::improve_and_convert(const VelocityField* u, double t) {
+  const auto medium = [this](const Vec3& x) { return pass_material_at(x); };
+  // Particles that entered their own liquid since the last frame rejoin it (before this
+  // frame's debris is added, so that a new particle moves for a frame first).
+  if (!particles_.empty() && options_.particles.absorb) absorb_particles(particles_, medium, particle_stats_);
   if (options_.mesh_quality && mesh_.triangle_count() > 0) {
     SurfaceMesh improved = improved_mesh_quality(mesh_, options_.quality, last_quality_);
     if (options_.topology) memory_.surface.keep(std::move(mesh_));
     mesh_ = std::move(improved);
     ledger_.record(VolumeStage::quality, mesh_);
     last_quality_.pinches += pinch_singular_vertices(mesh_);
-    last_quality_.debris += remove_debris(mesh_, 0.5 * options_.quality.h);
+    std::vector<RemovedPiece> pieces;
+    const ParticleOptions& po = options_.particles;
+    last_quality_.debris += remove_debris(mesh_, 0.5 * options_.h, po.enabled ? &pieces : nullptr,
+                                          po.enabled ? po.max_volume * std::pow(options_.h, 3) : 0.0);
+    spawn_particles(particles_, pieces, u, t, particle_stats_);
     ledger_.record(VolumeStage::cleanup, mesh_);
   }
   if (!rls_ || rls_->region_count() <= 1) return;
@@ -84,14 +106,8 @@ void SurfaceTracker::improve_and_convert() {
   rearrange_regions(*rls_);
   // L_R (Eq. 5): the ether next to a region is filled by what S holds there, as the last
   // pass's field says at its nearest node; air where no pass ran.
-  const Srg* pass_grid = memory_.grid.get();
-  rls_->update_adjacent_materials([&](int level, int node) -> MaterialId {
-    if (!pass_grid) return kAir;
-    const Srg::Stencil st = pass_grid->locate(rls_->grid().node_position(level, node));
-    const int best = static_cast<int>(std::max_element(st.weights.begin(), st.weights.end()) - st.weights.begin());
-    const int code = memory_.field[st.level][st.nodes[best]].code;
-    return code >= kFirstLiquid ? code : kAir;
-  });
+  rls_->update_adjacent_materials(
+      [&](int level, int node) -> MaterialId { return pass_material_at(rls_->grid().node_position(level, node)); });
 }
 
 namespace {
@@ -134,11 +150,13 @@ FrameSurfaces SurfaceTracker::extract() const {
     out.materials.push_back(std::move(mesh));
   }
   if (rls_) out.rls_origin = rls_->grid().origin(), out.rls_h = rls_->grid().h();
+  out.particles = particles_;
   return out;
 }
 
 std::map<MaterialId, double> SurfaceTracker::liquid_volumes() const {
   std::map<MaterialId, double> v = material_volumes(mesh_);
+  for (const Particle& p : particles_) v[p.material] += particle_volume(p);
   if (!rls_ || rls_->region_count() <= 1) return v;
   for (const RegionMesh& r : contour_regions(*rls_)) {
     if (r.mesh.triangles.empty()) continue;

@@ -10,6 +10,7 @@
 
 #include "tracker/advect_rls.hpp"
 #include "tracker/mesh_quality.hpp"
+#include "tracker/particles.hpp"
 #include "tracker/regional_level_set.hpp"
 #include "tracker/surface_mesh.hpp"
 #include "tracker/topology_pass.hpp"
@@ -33,6 +34,7 @@ struct FrameSurfaces {
   std::vector<int> rls_first_vertex;
   Vec3 rls_origin = Vec3::Zero();
   double rls_h = 0.0;  ///< 0: no RLS
+  std::vector<Particle> particles;  ///< §7: liquid below the resolution, as spheres
 };
 
 struct TrackerOptions {
@@ -53,6 +55,8 @@ struct TrackerOptions {
   /// diagnostic of the velocity's divergence as the vertices see it; costs about half an
   /// advection).
   bool sample_flux = false;
+  /// §7: debris becomes particles, and how they move.
+  ParticleOptions particles;
 };
 
 class SurfaceTracker {
@@ -67,13 +71,15 @@ class SurfaceTracker {
   /// in advance()). `u` at time t back-traces node materials over the period (may be null).
   /// Returns the statistics of the passes since the previous call, summed.
   TopologyStats resolve_topology(const VelocityField* u = nullptr, double t = 0.0);
-  /// Per-frame events of §7 that run after the topology pass: mesh quality operations, RLS
-  /// redistancing and region rearrangement.
-  void improve_and_convert();
+  /// Per-frame events of §7 that run after the topology pass: mesh quality operations, debris
+  /// to particles (with u's velocity at time t, when given), particles back into their liquid,
+  /// RLS redistancing and region rearrangement.
+  void improve_and_convert(const VelocityField* u = nullptr, double t = 0.0);
   FrameSurfaces extract() const;
 
   /// Each liquid's volume as the frame's exports hold it: S, plus its regions (S+), less the
-  /// regions it surrounds alone (their cavities). Contours the regions, so it costs them.
+  /// regions it surrounds alone (their cavities), plus its particles. Contours the regions, so
+  /// it costs them.
   std::map<MaterialId, double> liquid_volumes() const;
   /// Fastest speed of u over mesh vertices and RLS interface nodes at time t (for CFL).
   double max_speed(const VelocityField& u, double t) const;
@@ -82,6 +88,16 @@ class SurfaceTracker {
   /// What the last quality pass did.
   const MeshQualityStats& last_quality() const { return last_quality_; }
   int topology_passes() const { return passes_; }
+  const std::vector<Particle>& particles() const { return particles_; }
+  /// Adds particles (scenes that seed them, tests).
+  void add_particles(const std::vector<Particle>& p) { particles_.insert(particles_.end(), p.begin(), p.end()); }
+  /// The containers particles bounce off (ParticleOptions::solid_distance, solid_normal).
+  void set_particle_solids(std::function<double(const Vec3&)> distance, std::function<Vec3(const Vec3&)> normal) {
+    options_.particles.solid_distance = std::move(distance);
+    options_.particles.solid_normal = std::move(normal);
+  }
+  /// What happened to particles since the last call.
+  ParticleStats take_particle_stats() { return std::exchange(particle_stats_, {}); }
   /// Each material's mesh volume change since the last call, by stage (S only: RLS regions
   /// are not in it).
   std::map<MaterialId, StageVolumes> take_volume_changes() { return ledger_.take(); }
@@ -99,11 +115,16 @@ class SurfaceTracker {
   TrackerOptions options_;
   MeshQualityStats last_quality_;
   void topology_pass(const VelocityField* u, double t);
+  /// The material around x as the last topology pass's field has it at the nearest node (air
+  /// where no pass has run or no liquid is).
+  MaterialId pass_material_at(const Vec3& x) const;
   TopologyMemory memory_;
   VolumeLedger ledger_;
   TopologyStats pending_;  // summed over the passes since resolve_topology() last returned
   double period_ = 0.0;    // time since the last pass
   int substeps_ = 0, passes_ = 0;
+  std::vector<Particle> particles_;
+  ParticleStats particle_stats_;
 };
 
 }  // namespace meniscus::tracker

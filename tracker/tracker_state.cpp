@@ -1,6 +1,7 @@
 // The tracker's state as bytes, for checkpoints (issue "Long runs"): S with its materials, the
 // RLS (its SRG by cell levels, from which the node order follows, its values and regions), the
-// last topology pass's memory (G_old, its field, S as that pass left it) and the counters.
+// last topology pass's memory (G_old, its field, S as that pass left it), the counters and the
+// particles.
 // Loading checks every size against the grids it belongs to, so a damaged file is an error.
 #include <array>
 #include <stdexcept>
@@ -158,6 +159,16 @@ void SurfaceTracker::save_state(BinaryWriter& out) const {
   out.put(period_);
   out.put(substeps_);
   out.put(passes_);
+  std::vector<Vec3> x, v;
+  std::vector<double> radius;
+  std::vector<MaterialId> material;
+  for (const Particle& p : particles_) {
+    x.push_back(p.position), v.push_back(p.velocity), radius.push_back(p.radius), material.push_back(p.material);
+  }
+  put_points(out, x);
+  put_points(out, v);
+  out.put_vector(radius);
+  out.put_vector(material);
 }
 
 void SurfaceTracker::load_state(BinaryReader& in) {
@@ -181,6 +192,12 @@ void SurfaceTracker::load_state(BinaryReader& in) {
   auto booked = in.get_map<MaterialId, StageVolumes>();
   const auto period = in.get<double>();
   const auto substeps = in.get<int>(), passes = in.get<int>();
+  const std::vector<Vec3> x = get_points(in), v = get_points(in);
+  const auto radius = in.get_vector<double>();
+  const auto material = in.get_vector<MaterialId>();
+  if (v.size() != x.size() || radius.size() != x.size() || material.size() != x.size()) fail("particle lists of different lengths");
+  std::vector<Particle> particles(x.size());
+  for (size_t i = 0; i < x.size(); ++i) particles[i] = {x[i], v[i], radius[i], material[i]};
   mesh_ = std::move(mesh);
   rls_ = std::move(rls);
   memory_ = std::move(memory);
@@ -189,6 +206,8 @@ void SurfaceTracker::load_state(BinaryReader& in) {
   substeps_ = substeps;
   passes_ = passes;
   pending_ = {};
+  particles_ = std::move(particles);
+  particle_stats_ = {};
 }
 
 }  // namespace meniscus::tracker

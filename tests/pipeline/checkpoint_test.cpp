@@ -8,9 +8,9 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cstdlib>
 #include <filesystem>
 #include <random>
-#include <regex>
 #include <set>
 #include <sstream>
 
@@ -82,9 +82,10 @@ std::map<std::string, std::string> folder_bytes(const fs::path& folder) {
   return files;
 }
 
+// N of "(simulated F frames, N substeps, ...", or -1.
 long reported_substeps(const std::string& output) {
-  std::smatch m;
-  return std::regex_search(output, m, std::regex("simulated \\d+ frames, (\\d+) substeps")) ? std::stol(m[1]) : -1;
+  const size_t at = output.find(" frames, ", output.find("(simulated "));
+  return at == std::string::npos ? -1 : std::atol(output.c_str() + at + 9);
 }
 
 TEST(Checkpoint, KilledAnywhereAndResumedWritesTheSameBytesAsOneRun) {

@@ -123,6 +123,49 @@ TEST(Cli, FramesOfAnyLengthGetOneShortError) {
   EXPECT_LT(huge.output.size(), 200u) << huge.output.substr(0, 300);
 }
 
+TEST(Cli, TinyPiecesBecomeParticlesThatAreCountedDrawnAndExported) {
+  testing::TempDir dir;
+  nlohmann::json j = testing::small_scene();
+  j["bodies"][1] = {{"shape", "sphere"}, {"center", {0.8, 0.5, 0.5}}, {"radius", 0.04}, {"material", "oil"}};
+  j["velocity"] = {{"type", "rotation"}, {"center", {0.5, 0.5, 0.5}}, {"axis", {0, 0, 1}}, {"period", 4}};
+  j["time"]["frames"] = 4;
+  const auto scene = dir.write("drop.json", j.dump());
+  const auto out = dir.path() / "out";
+  const Result r = run("run " + scene.string() + " -q -o " + out.string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  // Under (2.5 h)^3, the oil drop is a particle from frame 1 on: gone from S, kept in the stats.
+  const double body = 4.0 / 3.0 * M_PI * 0.04 * 0.04 * 0.04;
+  std::ifstream stats(out / "stats.jsonl");
+  std::vector<nlohmann::json> lines;
+  for (std::string line; std::getline(stats, line);) lines.push_back(nlohmann::json::parse(line));
+  ASSERT_EQ(lines.size(), 4u);
+  EXPECT_FALSE(lines[0]["materials"]["oil"].contains("particles"));
+  for (int f = 1; f < 4; ++f) {
+    const auto& oil = lines[f]["materials"]["oil"];
+    EXPECT_EQ(oil["triangles"], 0) << f;
+    EXPECT_EQ(oil["particles"], 1) << f;
+    EXPECT_NEAR(oil["particle_volume"].get<double>(), body, 0.2 * body) << f;
+  }
+  EXPECT_EQ(lines[1]["particles"]["spawned"], 1);
+  // A point cloud per frame with the particle's radius; none for frame 0, which has the mesh.
+  EXPECT_FALSE(std::filesystem::exists(out / "mesh" / "oil_particles_0000.ply"));
+  const std::string ply = file_bytes(out / "mesh" / "oil_particles_0003.ply");
+  EXPECT_NE(ply.find("property float radius"), std::string::npos);
+  EXPECT_NE(ply.find("element vertex 1\n"), std::string::npos);
+  EXPECT_EQ(ply.size() - (ply.find("end_header\n") + 11), 7 * sizeof(float)) << "x y z radius vx vy vz";
+  // Drawn: the preview has oil-coloured pixels where the particle is.
+  const std::string png = file_bytes(out / "preview" / "frame_0003.png");
+  const auto img = render::decode_png(std::vector<std::uint8_t>(png.begin(), png.end()));
+  int oil_pixels = 0;
+  for (int y = 0; y < img.height; ++y) {
+    for (int x = 0; x < img.width; ++x) {
+      const auto c = img.pixel(x, y);
+      oil_pixels += c[0] > 128 && c[1] > 80 && c[2] < 64;
+    }
+  }
+  EXPECT_GT(oil_pixels, 0);
+}
+
 TEST(Cli, RlsBodiesAppearInTheMeshOutput) {
   testing::TempDir dir;
   auto j = testing::small_scene();
