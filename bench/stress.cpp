@@ -235,7 +235,7 @@ int main(int argc, char** argv) {
     std::string first, lost_first;
     int pass = 0, lost_pass = -1;
     // Volumes from after the first pass on: it merges each dumbbell's two overlapping spheres,
-    // which the mesh volume counts twice before.
+    // which the mesh volume counts twice before. A liquid's volume counts its particles.
     std::map<MaterialId, double> v0;
     for (; pass < passes && !failed; ++pass) {
       for (int s = 0; s < 2; ++s, t += dt) tracker.advance(*u, t, dt);
@@ -243,7 +243,7 @@ int main(int argc, char** argv) {
       tracker.improve_and_convert();
       const auto stages = tracker.take_volume_changes();
       if (pass == 0) {
-        v0 = material_volumes(tracker.mesh());
+        v0 = tracker.liquid_volumes();
         if (spec.flow != 2) {
           for (const auto& [m, v] : v0) divergence_free_volume += v;
         }
@@ -275,7 +275,7 @@ int main(int argc, char** argv) {
       // In the divergence-free flows a valid mesh that has lost liquid is a failure too.
       std::string lost;
       if (spec.flow != 2) {
-        const auto now = material_volumes(tracker.mesh());
+        const auto now = tracker.liquid_volumes();
         for (const auto& [m, v] : v0) {
           const auto it = now.find(m);
           if ((it == now.end() ? 0.0 : it->second) < (1 - kLostFraction) * v) lost = "liquid_" + std::to_string(m - kFirstLiquid + 1);
@@ -290,7 +290,7 @@ int main(int argc, char** argv) {
       }
     }
     losses += lost_pass >= 0;
-    const auto v1 = material_volumes(tracker.mesh());
+    const auto v1 = tracker.liquid_volumes();
     for (const auto& [m, v] : v0) {
       const auto it = v1.find(m);
       const double change = ((it == v1.end() ? 0.0 : it->second) - v) / v;

@@ -204,7 +204,7 @@ class Body {
 
 // Which of an element's properties the mesh needs.
 struct Roles {
-  int x = -1, y = -1, z = -1, indices = -1;
+  int x = -1, y = -1, z = -1, radius = -1, indices = -1;
 };
 
 Roles roles_of(const Element& e) {
@@ -215,6 +215,7 @@ Roles roles_of(const Element& e) {
       if (p.name == "x") r.x = i;
       if (p.name == "y") r.y = i;
       if (p.name == "z") r.z = i;
+      if (p.name == "radius") r.radius = i;
     }
     if (e.name == "face" && p.list && (p.name == "vertex_indices" || p.name == "vertex_index")) r.indices = i;
   }
@@ -257,7 +258,9 @@ void read_face(Body& body, const Property& p, long long face, long long vertices
 
 }  // namespace
 
-PlyMesh read_ply(std::string_view bytes) {
+namespace {
+
+PlyMesh read_body(std::string_view bytes, bool need_faces) {
   const Header h = parse_header(bytes);
   Body body(bytes.substr(h.body), h.format);
   long long vertices = -1;
@@ -275,7 +278,7 @@ PlyMesh read_ply(std::string_view bytes) {
     faces |= e.name == "face";
   }
   if (vertices < 0) throw PlyError("no vertex element");
-  if (!faces) throw PlyError("no face element");
+  if (!faces && need_faces) throw PlyError("no face element");
   check_sizes(h, body);
   PlyMesh out;
   out.positions.reserve(static_cast<size_t>(vertices));
@@ -299,11 +302,17 @@ PlyMesh read_ply(std::string_view bytes) {
         if (k == r.x) p.x() = v;
         if (k == r.y) p.y() = v;
         if (k == r.z) p.z() = v;
+        if (k == r.radius) out.radius.push_back(v);
       }
       if (e.name == "vertex") out.positions.push_back(p);
     }
   }
   return out;
 }
+
+}  // namespace
+
+PlyMesh read_ply(std::string_view bytes) { return read_body(bytes, true); }
+PlyMesh read_ply_points(std::string_view bytes) { return read_body(bytes, false); }
 
 }  // namespace meniscus::pipeline

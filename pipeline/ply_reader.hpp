@@ -18,6 +18,7 @@ namespace meniscus::pipeline {
 struct PlyMesh {
   std::vector<Vec3> positions;
   std::vector<std::array<int, 3>> triangles;  ///< every index in range
+  std::vector<double> radius;                 ///< per vertex, when the vertex element has a `radius`
 };
 
 /// What is wrong with a PLY file, in one short line that names the line or the element.
@@ -28,5 +29,7 @@ class PlyError : public std::runtime_error {
 
 /// Parses a whole PLY file. Throws PlyError on anything malformed, out of range or truncated.
 PlyMesh read_ply(std::string_view bytes);
+/// A point cloud: a vertex element (x, y, z, and `radius` if there is one); faces are not needed.
+PlyMesh read_ply_points(std::string_view bytes);
 
 }  // namespace meniscus::pipeline

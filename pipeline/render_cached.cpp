@@ -34,6 +34,21 @@ UpAxis cached_up_axis(const fs::path& mesh_dir) {
   return j.value("up_axis", std::string("y")) == "z" ? UpAxis::z : UpAxis::y;
 }
 
+// The liquid's particles of a frame, when the run left any (their velocities are not drawn).
+void read_particles(const fs::path& file, tracker::MaterialId material, UpAxis up, std::vector<tracker::Particle>& out) {
+  if (!fs::exists(file)) return;
+  PlyMesh ply;
+  try {
+    ply = read_ply_points(read_bytes(file));
+  } catch (const PlyError& e) {
+    throw InputError(file.string() + ": " + e.what());
+  }
+  if (ply.radius.size() != ply.positions.size()) throw InputError(file.string() + ": expected a radius per particle");
+  for (size_t i = 0; i < ply.positions.size(); ++i) {
+    out.push_back({from_up_axis(ply.positions[i], up), Vec3::Zero(), ply.radius[i], material});
+  }
+}
+
 }  // namespace
 
 RunResult render_from_cache(const SceneDesc& scene, const RunOptions& opt) {
@@ -55,8 +70,9 @@ RunResult render_from_cache(const SceneDesc& scene, const RunOptions& opt) {
     frame.solids = solids;
     for (const auto& m : scene.materials) {
       if (m.kind != MaterialKind::liquid) continue;
+      read_particles(mesh_dir / frame_file_name(m.name + "_particles_", f, ".ply"), m.id, up, frame.surfaces.particles);
       const fs::path file = mesh_dir / frame_file_name(m.name + "_", f, ".ply");
-      if (!fs::exists(file)) continue;  // a liquid that had gone by this frame
+      if (!fs::exists(file)) continue;  // a liquid that had gone by this frame (or is all particles)
       PlyMesh ply;
       try {
         ply = read_ply(read_bytes(file));

@@ -164,6 +164,10 @@ TEST(Cli, TinyPiecesBecomeParticlesThatAreCountedDrawnAndExported) {
     }
   }
   EXPECT_GT(oil_pixels, 0);
+  // `render` draws them again from the cache: the same preview.
+  const Result again = run("render " + scene.string() + " -q -o " + out.string());
+  ASSERT_EQ(again.code, 0) << again.output;
+  EXPECT_TRUE(file_bytes(out / "preview" / "frame_0003.png") == png) << "the particle is drawn from mesh/ as in the run";
 }
 
 TEST(Cli, RlsBodiesAppearInTheMeshOutput) {
