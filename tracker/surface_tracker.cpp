@@ -10,6 +10,7 @@
 #include "tracker/mesh_validate.hpp"
 #include "tracker/mesh_quality.hpp"
 #include "tracker/redistance_rls.hpp"
+#include "tracker/region_coupling.hpp"
 #include "tracker/region_rearrange.hpp"
 #include "tracker/rls_contour.hpp"
 #include "tracker/voxelize.hpp"
@@ -102,12 +103,37 @@ void SurfaceTracker::improve_and_convert(const VelocityField* u, double t) {
     ledger_.record(VolumeStage::cleanup, mesh_);
   }
   if (!rls_ || rls_->region_count() <= 1) return;
+  // Before redistancing, which moves a region's interface by a fraction of h: the particle
+  // takes the volume the region had.
+  if (options_.particles.enabled && options_.particles.max_volume > 0) regions_to_particles(u, t);
   if (options_.rls_redistance) redistance_rls(*rls_);
   rearrange_regions(*rls_);
   // L_R (Eq. 5): the ether next to a region is filled by what S holds there, as the last
   // pass's field says at its nearest node; air where no pass ran.
   rls_->update_adjacent_materials(
       [&](int level, int node) -> MaterialId { return pass_material_at(rls_->grid().node_position(level, node)); });
+}
+
+// §7: isolated regions (only air around, as the last frame's L_R says) below the particle volume
+// become particles; a region inside another liquid is that liquid's cavity and stays.
+void SurfaceTracker::regions_to_particles(const VelocityField* u, double t) {
+  const double limit = options_.particles.max_volume * std::pow(options_.h, 3);
+  std::vector<RemovedPiece> pieces;
+  std::vector<int> codes;
+  for (const RegionMesh& r : contour_regions(*rls_)) {
+    if (r.mesh.triangles.empty()) continue;
+    const auto& around = rls_->region(r.code).adjacent;
+    if (std::any_of(around.begin(), around.end(), [](MaterialId m) { return m >= kFirstLiquid; })) continue;
+    const double volume = enclosed_volume(r.mesh.positions, r.mesh.triangles);
+    if (!(volume > 0 && volume < limit)) continue;
+    Vec3 centroid = Vec3::Zero();
+    for (const Vec3& x : r.mesh.positions) centroid += x;
+    pieces.push_back({r.mesh.material, volume, centroid / static_cast<double>(r.mesh.positions.size())});
+    codes.push_back(r.code);
+  }
+  if (codes.empty()) return;
+  remove_regions(*rls_, codes);
+  spawn_particles(particles_, pieces, u, t, particle_stats_);
 }
 
 namespace {

@@ -118,6 +118,7 @@ class SurfaceTracker {
   /// The material around x as the last topology pass's field has it at the nearest node (air
   /// where no pass has run or no liquid is).
   MaterialId pass_material_at(const Vec3& x) const;
+  void regions_to_particles(const VelocityField* u, double t);
   TopologyMemory memory_;
   VolumeLedger ledger_;
   TopologyStats pending_;  // summed over the passes since resolve_topology() last returned

@@ -7,6 +7,7 @@
 #include "base/binary_stream.hpp"
 #include "tracker/fluid/analytic_fields.hpp"
 #include "tracker/primitive_meshes.hpp"
+#include "tracker/regional_level_set.hpp"
 #include "tracker/surface_tracker.hpp"
 
 namespace meniscus::tracker {
@@ -127,6 +128,25 @@ TEST(Particles, AParticleInItsOwnLiquidRejoinsIt) {
   EXPECT_EQ(tracker.particles()[0].material, kFirstLiquid + 1);
   EXPECT_EQ(tracker.particles()[1].position, Vec3(0.9, 0.9, 0.9));
   EXPECT_EQ(tracker.take_particle_stats().absorbed, 1);
+}
+
+TEST(Particles, ATinyIsolatedRegionBecomesAParticle) {
+  const double h = 1.0 / 48;
+  Aabb box;
+  box.extend(Vec3::Zero());
+  box.extend(Vec3::Ones());
+  RegionalLevelSet rls(box, h);
+  const int tiny = rls.add_region(kFirstLiquid + 1), big = rls.add_region(kFirstLiquid + 2);
+  auto ball = [](Vec3 c, double r) { return [c, r](const Vec3& x) { return (x - c).norm() - r; }; };
+  rls.initialize({{tiny, ball({0.3, 0.5, 0.5}, 1.2 * h)}, {big, ball({0.7, 0.5, 0.5}, 0.15)}});
+  SurfaceTracker tracker(make_icosphere({0.5, 0.2, 0.5}, 0.1, 0.02, kFirstLiquid), std::move(rls), options_with_h(h));
+  const double before = tracker.liquid_volumes()[kFirstLiquid + 1];
+  tracker.improve_and_convert();
+  ASSERT_EQ(tracker.particles().size(), 1u) << "the tiny region, not the big one";
+  EXPECT_EQ(tracker.particles()[0].material, kFirstLiquid + 1);
+  EXPECT_LT((tracker.particles()[0].position - Vec3(0.3, 0.5, 0.5)).norm(), 0.5 * h);
+  EXPECT_NEAR(tracker.liquid_volumes()[kFirstLiquid + 1], before, 0.02 * before) << "its volume is the particle's";
+  EXPECT_GT(tracker.liquid_volumes()[kFirstLiquid + 2], 0.9 * 4.18879 * 0.15 * 0.15 * 0.15);
 }
 
 TEST(Particles, CheckpointStateCarriesThem) {
