@@ -10,6 +10,7 @@
 // the thin sheets that type-1 remeshing erases are not yet converted to RLS).
 //
 //   stress [--runs N] [--first K] [--passes P] [--seed S] [--res R] [--write DIR] [--losses-reported-only]
+//          [--no-particles]
 // Run k has seed S * 1000003 + k; --first K starts at run K (to replay one run of a report).
 #include <cmath>
 #include <cstdio>
@@ -184,7 +185,7 @@ int main(int argc, char** argv) {
   int runs = 100, first_run = 0, passes = 100, res = 32;
   std::uint64_t seed = 1;
   std::string write_dir;
-  bool losses_fail = true;
+  bool losses_fail = true, particles = true;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto next = [&]() -> std::string {
@@ -201,9 +202,10 @@ int main(int argc, char** argv) {
     else if (a == "--res") res = std::atoi(next().c_str());
     else if (a == "--write") write_dir = next();
     else if (a == "--losses-reported-only") losses_fail = false;
+    else if (a == "--no-particles") particles = false;
     else {
       std::fprintf(stderr, "usage: stress [--runs N] [--first K] [--passes P] [--seed S] [--res R] [--write DIR] "
-                   "[--losses-reported-only]\n");
+                   "[--losses-reported-only] [--no-particles]\n");
       return 2;
     }
   }
@@ -228,6 +230,7 @@ int main(int argc, char** argv) {
     const RunSpec spec = make_run(seed * 1000003ull + run, h);
     TrackerOptions opt;
     opt.h = h;
+    opt.particles.enabled = particles;  // off: debris is deleted and small pieces stay in S, as before particles
     SurfaceTracker tracker(surfaces_of(spec, h), std::nullopt, opt);
     const auto u = flow_of(spec);
     double t = 0;
