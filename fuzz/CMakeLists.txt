@@ -18,6 +18,7 @@ add_library(meniscus_fuzz_inputs STATIC
   ${src}/pipeline/json_reader.cpp
   ${src}/pipeline/memory_estimate.cpp
   ${src}/pipeline/scene_parse.cpp
+  ${src}/pipeline/simulation_keys.cpp
   ${src}/pipeline/mesh_io.cpp
   ${src}/pipeline/ply_reader.cpp
   ${src}/pipeline/ply_writer.cpp

@@ -21,9 +21,6 @@ std::vector<Vec3> vertex_normals(const std::vector<Vec3>& positions, const std::
   return n;
 }
 
-Vec3 to_up_axis(const Vec3& v, UpAxis up) { return up == UpAxis::z ? Vec3(v.x(), -v.z(), v.y()) : v; }
-Vec3 from_up_axis(const Vec3& v, UpAxis up) { return up == UpAxis::z ? Vec3(v.x(), v.z(), -v.y()) : v; }
-
 namespace {
 
 // Normals and velocities are taken in meniscus's frame, then everything is turned.

@@ -34,9 +34,9 @@ std::vector<Vec3> vertex_normals(const std::vector<Vec3>& positions, const std::
 
 /// A point or direction in meniscus's y-up frame as the export's up axis sees it: z-up turns
 /// (x, y, z) into (x, -z, y), as Blender's own glTF importer does.
-Vec3 to_up_axis(const Vec3& v, UpAxis up);
+inline Vec3 to_up_axis(const Vec3& v, UpAxis up) { return up == UpAxis::z ? Vec3(v.x(), -v.z(), v.y()) : v; }
 /// The inverse of to_up_axis.
-Vec3 from_up_axis(const Vec3& v, UpAxis up);
+inline Vec3 from_up_axis(const Vec3& v, UpAxis up) { return up == UpAxis::z ? Vec3(v.x(), v.z(), -v.y()) : v; }
 
 /// The frame's liquids as the scene's export settings ask: normals, the velocity of `u` at
 /// time t (when u is given and velocities are asked for), in the export's up axis.

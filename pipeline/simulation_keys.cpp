@@ -52,7 +52,12 @@ SimulationKeys simulation_keys(const nlohmann::json& scene, const std::filesyste
   for (size_t i = 0; i < bodies->size(); ++i) {
     const auto& b = (*bodies)[i];
     if (!b.is_object() || !b.contains("file") || !b["file"].is_string()) continue;
-    std::ifstream in(base_dir / b["file"].get<std::string>(), std::ios::binary);
+    // Only a regular file: a device such as /dev/zero would never end (loading it fails later,
+    // with its own error line).
+    const std::filesystem::path file = base_dir / b["file"].get<std::string>();
+    std::error_code ec;
+    if (!std::filesystem::is_regular_file(file, ec)) continue;
+    std::ifstream in(file, std::ios::binary);
     const std::string bytes{std::istreambuf_iterator<char>(in), {}};
     keys["/bodies/" + std::to_string(i) + "/file (contents)"] = std::to_string(fnv1a(bytes));
   }

@@ -170,6 +170,17 @@ TEST(Cli, TinyPiecesBecomeParticlesThatAreCountedDrawnAndExported) {
   EXPECT_TRUE(file_bytes(out / "preview" / "frame_0003.png") == png) << "the particle is drawn from mesh/ as in the run";
 }
 
+TEST(Cli, AMeshFileThatIsADeviceIsAnErrorNotAHang) {
+  testing::TempDir dir;
+  nlohmann::json j = testing::small_scene();
+  j["bodies"][1] = {{"shape", "mesh"}, {"file", "/dev/zero"}, {"material", "oil"}};
+  const auto scene = dir.write("zero.json", j.dump());
+  // `timeout` turns a hang into exit code 124 instead of the suite's 600 s limit.
+  const Result r = shell("timeout 60 " + std::string(MENISCUS_EXE) + " validate " + scene.string());
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("/dev/zero"), std::string::npos) << r.output;
+}
+
 TEST(Cli, RlsBodiesAppearInTheMeshOutput) {
   testing::TempDir dir;
   auto j = testing::small_scene();
