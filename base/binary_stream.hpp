@@ -9,10 +9,21 @@
 #include <span>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 #include <type_traits>
 #include <vector>
 
 namespace meniscus {
+
+/// 64-bit FNV-1a of bytes, optionally continuing from an earlier hash (checkpoint checksums,
+/// the simulation keys' hash).
+inline std::uint64_t fnv1a(std::span<const std::uint8_t> bytes, std::uint64_t h = 1469598103934665603ull) {
+  for (std::uint8_t c : bytes) h = (h ^ c) * 1099511628211ull;
+  return h;
+}
+inline std::uint64_t fnv1a(std::string_view text, std::uint64_t h = 1469598103934665603ull) {
+  return fnv1a(std::span<const std::uint8_t>(reinterpret_cast<const std::uint8_t*>(text.data()), text.size()), h);
+}
 
 class BinaryWriter {
  public:

@@ -27,12 +27,6 @@ constexpr std::uint32_t kVersion = 1;
 constexpr std::uint64_t kMaxHeader = 64ull << 20;
 constexpr std::string_view kPrefix = "checkpoint_", kExtension = ".bin";
 
-std::uint64_t fnv1a(std::span<const std::uint8_t> bytes) {
-  std::uint64_t h = 1469598103934665603ull;
-  for (std::uint8_t c : bytes) h = (h ^ c) * 1099511628211ull;
-  return h;
-}
-
 std::vector<std::uint8_t> encode(const SceneDesc& scene, const Simulation& simulation) {
   BinaryWriter header;
   header.put(simulation_hash(scene.simulation_keys));

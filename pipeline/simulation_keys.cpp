@@ -1,6 +1,8 @@
 // Simulation keys: the flattened scene less what only the renderers and writers read.
 #include "pipeline/simulation_keys.hpp"
 
+#include "base/binary_stream.hpp"
+
 #include <array>
 #include <fstream>
 #include <iterator>
@@ -9,11 +11,6 @@
 
 namespace meniscus::pipeline {
 namespace {
-
-std::uint64_t fnv1a(std::string_view bytes, std::uint64_t h = 1469598103934665603ull) {
-  for (unsigned char c : bytes) h = (h ^ c) * 1099511628211ull;
-  return h;
-}
 
 bool starts_with_key(std::string_view pointer, std::string_view prefix) {
   return pointer.substr(0, prefix.size()) == prefix && (pointer.size() == prefix.size() || pointer[prefix.size()] == '/');
