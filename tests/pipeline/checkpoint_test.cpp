@@ -53,6 +53,7 @@ nlohmann::json fluid_scene() {
 // Every file a run leaves under `out` is whole: previews decode, meshes parse, stats lines
 // parse, each checkpoint's header reads. Temporary files of a killed writer are allowed.
 void expect_whole(const fs::path& out) {
+  if (!fs::exists(out)) return;  // killed before it made its output folder: nothing written
   int checkpoints = 0;
   for (const auto& e : fs::recursive_directory_iterator(out)) {
     if (!e.is_regular_file()) continue;
