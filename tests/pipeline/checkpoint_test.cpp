@@ -83,6 +83,14 @@ std::map<std::string, std::string> folder_bytes(const fs::path& folder) {
   return files;
 }
 
+// How many files in `folder` were written at or after `since`.
+int written_since(const fs::path& folder, fs::file_time_type since) {
+  std::error_code e;
+  int n = 0;
+  for (const auto& f : fs::directory_iterator(folder, e)) n += f.last_write_time(e) >= since;
+  return n;
+}
+
 // N of "(simulated F frames, N substeps, ...", or -1.
 long reported_substeps(const std::string& output) {
   const size_t at = output.find(" frames, ", output.find("(simulated "));
@@ -97,19 +105,31 @@ TEST(Checkpoint, KilledAnywhereAndResumedWritesTheSameBytesAsOneRun) {
   ASSERT_EQ(whole.code, 0) << whole.output;
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
-  // kill -9 at 20 moments spread over the first third of a run's time (each resumed run starts
-  // from the last checkpoint, so it goes on only when it outlives a checkpoint).
+  // kill -9 20 times, each after the resumed run has written a random number of new previews
+  // (0 to 6; a checkpoint every 5 frames, so some kills outlive one and the run goes on) and a
+  // random part of a frame's time. Counting the run's own output, not the clock, keeps the kills
+  // inside the run however loaded the machine is.
   const fs::path out = dir.path() / "killed";
+  const double frame_seconds = seconds / fluid_scene()["time"]["frames"].get<int>();
   std::mt19937 rng(20261216);
-  std::uniform_real_distribution<double> moment(0.02 * seconds, 0.35 * seconds);
+  std::uniform_int_distribution<int> new_frames(0, 6);
+  std::uniform_real_distribution<double> part_of_frame(0.0, 1.0);
   int killed_running = 0;
   for (int i = 0; i < 20; ++i) {
+    const auto spawned = fs::file_time_type::clock::now();
     const pid_t pid = testing::spawn_meniscus({"run", scene.string(), "-q", "-o", out.string(), "--resume"});
     ASSERT_GT(pid, 0);
-    usleep(static_cast<useconds_t>(moment(rng) * 1e6));
-    kill(pid, SIGKILL);
+    const int wanted = new_frames(rng);
     int status = 0;
-    ASSERT_EQ(waitpid(pid, &status, 0), pid);
+    bool exited = false;
+    while (!(exited = waitpid(pid, &status, WNOHANG) == pid) && written_since(out / "preview", spawned) < wanted) {
+      usleep(2000);
+    }
+    if (!exited) {
+      usleep(static_cast<useconds_t>(part_of_frame(rng) * frame_seconds * 1e6));
+      kill(pid, SIGKILL);
+      ASSERT_EQ(waitpid(pid, &status, 0), pid);
+    }
     if (WIFSIGNALED(status)) ++killed_running;
     expect_whole(out);
   }
