@@ -2,7 +2,7 @@
 """Where each liquid's volume went in a run (issue "Liquids in containers behave ..."): reads a
 run's stats.jsonl and prints per frame the worst growth and the least kept of any material's
 volume against frame 0, and the mesh volume change of the frame by stage (advection, topology,
-quality, cleanup, and sampled_flux when the scene has "tracker": {"sample_flux": true}), as
+quality, cleanup, conversion (to and from the RLS), and sampled_flux when the scene has "tracker": {"sample_flux": true}), as
 percent of each material's initial volume, averaged over the materials; then the extremes.
 
   bench/volume_report.py OUT_DIR/stats.jsonl [--every N]
@@ -24,7 +24,7 @@ def main():
     if not rows:
         sys.exit("no frames in " + a.stats)
     v0 = {k: m["volume"] for k, m in rows[0]["materials"].items() if m["volume"] > 0}
-    stages = ["advection", "topology", "quality", "cleanup", "sampled_flux"]
+    stages = ["advection", "topology", "quality", "cleanup", "conversion", "sampled_flux"]
     print("%5s %9s %9s %s" % ("frame", "max_kept", "min_kept", " ".join("%12s" % s for s in stages)))
     worst, least = 1.0, 1.0
     for r in rows[1:]:

@@ -1,4 +1,4 @@
-// Checkpoint files. Layout, version 1 (little-endian, as the machine writes it):
+// Checkpoint files. Layout, version 2 (little-endian, as the machine writes it):
 //   "MNSCCKPT", u32 version, u64 header bytes,
 //   header: u64 simulation hash, i32 frame, u64 key count, per key: string pointer, string value,
 //   u64 state bytes, the state (Simulation::save_state), u64 FNV-1a of the state.
@@ -23,7 +23,7 @@ namespace fs = std::filesystem;
 namespace {
 
 constexpr std::array<char, 8> kMagic{'M', 'N', 'S', 'C', 'C', 'K', 'P', 'T'};
-constexpr std::uint32_t kVersion = 1;
+constexpr std::uint32_t kVersion = 2;  // 2: per-stage volumes carry "conversion"
 constexpr std::uint64_t kMaxHeader = 64ull << 20;
 constexpr std::string_view kPrefix = "checkpoint_", kExtension = ".bin";
 
@@ -153,7 +153,7 @@ void load_checkpoint(const CheckpointFile& file, Simulation& simulation) {
   try {
     BinaryReader r(bytes);
     if (r.get<std::array<char, 8>>() != kMagic || r.get<std::uint32_t>() != kVersion) {
-      throw std::runtime_error("not a version 1 checkpoint");
+      throw std::runtime_error("not a version " + std::to_string(kVersion) + " checkpoint");
     }
     const auto header = r.get<std::uint64_t>();
     if (header > r.left()) throw std::runtime_error("truncated");

@@ -34,6 +34,7 @@ std::string FrameStats::to_json_line() const {
   if (topology) j["topology"] = object_of(topology->fields());
   if (fluid) j["fluid"] = object_of(fluid->fields());
   if (particles) j["particles"] = object_of(particles->fields());
+  if (interconversion) j["interconversion"] = {{"to_rls", interconversion->to_rls}, {"to_mesh", interconversion->to_mesh}};
   return j.dump();
 }
 

@@ -13,6 +13,7 @@
 
 #include "pipeline/frame_advance.hpp"
 #include "tracker/mesh_quality.hpp"
+#include "tracker/mesh_to_rls.hpp"
 #include "tracker/particles.hpp"
 #include "tracker/topology_pass.hpp"
 #include "tracker/volume_ledger.hpp"
@@ -40,6 +41,7 @@ struct FrameStats {
   std::optional<tracker::MeshQualityStats> quality;  ///< the mesh quality pass that led to this frame
   std::optional<tracker::TopologyStats> topology;    ///< the topology pass that led to this frame
   std::optional<tracker::ParticleStats> particles;   ///< particles made, absorbed and gone, when there are any
+  std::optional<tracker::ConversionStats> interconversion;  ///< mesh/RLS conversions, when the scene has them on
 
   std::string to_json_line() const;
 };

@@ -126,6 +126,16 @@ std::string echo_value(const std::string& value) {
   return out.append(shown, 0, cut).append("...\" (").append(std::to_string(value.size())).append(" characters)");
 }
 
+std::string echo_path(const std::string& path) {
+  constexpr size_t kHead = 24, kTail = 40;
+  const std::string shown = printable(path);
+  if (shown.size() <= kHead + kTail + 3) return shown;
+  size_t head = kHead, tail = shown.size() - kTail;
+  while (head > 0 && (static_cast<unsigned char>(shown[head]) & 0xC0) == 0x80) --head;  // UTF-8 boundaries
+  while (tail < shown.size() && (static_cast<unsigned char>(shown[tail]) & 0xC0) == 0x80) ++tail;
+  return shown.substr(0, head) + "..." + shown.substr(tail);
+}
+
 std::string suggest(const std::string& word, const std::vector<std::string>& candidates) {
   std::string best;
   size_t best_d = std::max<size_t>(2, word.size() / 3) + 1;

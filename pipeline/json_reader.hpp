@@ -21,6 +21,9 @@ std::string suggest(const std::string& word, const std::vector<std::string>& can
 /// A value from the scene echoed in an error, quoted and cut to a short prefix ("abc...") so
 /// that no error line grows with the input.
 std::string echo_value(const std::string& value);
+/// A file path echoed in an error: its middle cut out ("start.../name.ext") when it is long,
+/// so that the line stays short and still names the file.
+std::string echo_path(const std::string& path);
 
 struct Range {
   double lo = -std::numeric_limits<double>::infinity();

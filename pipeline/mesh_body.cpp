@@ -1,4 +1,5 @@
 // Mesh-file bodies: load, place, orient outward, check closed and inside the domain.
+#include "pipeline/json_reader.hpp"
 #include "pipeline/mesh_body.hpp"
 
 #include <cmath>
@@ -34,14 +35,14 @@ std::optional<tracker::SurfaceMesh> load_body_mesh(const BodyDesc& d, const Mate
   // Orientation is fixed above, so only the topology decides.
   const std::string defect = report.first_defect();
   if (!defect.empty() && !defect.ends_with("is not positive")) {
-    diag.error(d.pointer + "/file", d.file.string() + ": expected a closed manifold mesh, found " + defect);
+    diag.error(d.pointer + "/file", echo_path(d.file.string()) + ": expected a closed manifold mesh, found " + defect);
     return std::nullopt;
   }
   // Closed but flat (a sheet folded onto itself: tests/regressions/ply_flat_mesh): no inside to
   // fill, and no orientation to fix.
   const double extent = bounds.size().maxCoeff();
   if (r && !(std::abs(r->volume) > 1e-9 * extent * extent * extent)) {
-    diag.error(d.pointer + "/file", d.file.string() + ": expected a mesh that encloses a volume, found a flat one");
+    diag.error(d.pointer + "/file", echo_path(d.file.string()) + ": expected a mesh that encloses a volume, found a flat one");
     return std::nullopt;
   }
   return mesh;

@@ -1,4 +1,5 @@
 // Body meshes in (PLY by pipeline/ply_reader, the rest by assimp) and PLY export of material meshes.
+#include "pipeline/json_reader.hpp"
 #include "pipeline/mesh_io.hpp"
 
 #include <assimp/Importer.hpp>
@@ -80,7 +81,7 @@ tracker::SurfaceMesh welded(const std::vector<Vec3>& positions, const std::vecto
 std::string file_bytes(const std::filesystem::path& file) {
   std::ifstream in(file, std::ios::binary);
   std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  if (!in && !in.eof()) throw InputError(file.string() + ": cannot read mesh file");
+  if (!in && !in.eof()) throw InputError(echo_path(file.string()) + ": cannot read mesh file");
   return bytes;
 }
 
@@ -119,10 +120,10 @@ void read_with_assimp(const std::filesystem::path& file, const Fail& fail, std::
 tracker::SurfaceMesh load_mesh_file(const std::filesystem::path& file, tracker::MaterialId m) {
   std::error_code ec;
   if (!std::filesystem::is_regular_file(file, ec)) {
-    throw InputError(file.string() + ": mesh file not found");
+    throw InputError(echo_path(file.string()) + ": mesh file not found");
   }
   const auto fail = [&](const std::string& reason) {
-    return InputError(file.string() + ": cannot load mesh: " + short_reason(reason));
+    return InputError(echo_path(file.string()) + ": cannot load mesh: " + short_reason(reason));
   };
   std::vector<Vec3> positions;
   std::vector<std::array<int, 3>> triangles;
@@ -145,7 +146,7 @@ tracker::SurfaceMesh load_mesh_file(const std::filesystem::path& file, tracker::
     read_with_assimp(file, fail, positions, triangles);
   }
   tracker::SurfaceMesh out = welded(positions, triangles, m, fail);
-  if (out.triangle_count() == 0) throw InputError(file.string() + ": mesh file has no triangles");
+  if (out.triangle_count() == 0) throw InputError(echo_path(file.string()) + ": mesh file has no triangles");
   return out;
 }
 

@@ -414,6 +414,16 @@ void parse_tracker(ObjectReader& top, SceneDesc& scene) {
     p.max_volume = pr.number("max_volume", p.max_volume, {0.0, 1e6, false});
     pr.finish();
   }
+  ObjectReader ir = r.object("interconversion");
+  if (ir.valid()) {
+    auto& c = t.options.interconversion;
+    c.enabled = ir.boolean("enabled", c.enabled);
+    c.max_volume = ir.number("max_volume", c.max_volume, {0.0, 1e9, false});
+    c.min_feature = ir.number("min_feature", c.min_feature, {0.0, 1e6, false});
+    c.max_area = ir.number("max_area", c.max_area, {0.0, 1e9, false});
+    c.wrapped_by_gas_to_mesh = ir.boolean("wrapped_by_gas_to_mesh", c.wrapped_by_gas_to_mesh);
+    ir.finish();
+  }
   r.finish();
 }
 
@@ -454,13 +464,13 @@ void parse_environment(ObjectReader& top, SceneDesc& scene, const std::filesyste
       const std::filesystem::path path = (base / *file).lexically_normal();
       std::ifstream in(path, std::ios::binary);
       if (!in || !std::filesystem::is_regular_file(path)) {
-        r.error("map", path.string() + ": environment map not found");
+        r.error("map", echo_path(path.string()) + ": environment map not found");
       } else {
         try {
           e.map = std::make_shared<const render::RadianceImage>(
               render::decode_hdr({std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()}));
         } catch (const std::exception& ex) {
-          r.error("map", path.string() + ": " + ex.what());
+          r.error("map", echo_path(path.string()) + ": " + ex.what());
         }
       }
     }

@@ -34,6 +34,8 @@ tracker::SurfaceTracker make_tracker(const SceneDesc& scene, InitialSurfaces& in
     particles.gravity = scene.velocity.fluid.gravity;
     particles.density = phase_densities(scene);
   }
+  options.rls_domain = scene.domain;  // where blocks that turn into RLS regions live
+  options.rls_band = scene.tracker.rls_band;
   return tracker::SurfaceTracker(std::move(initial.liquids), std::move(initial.rls), options);
 }
 
@@ -64,6 +66,7 @@ void Simulation::step() {
   }
   tracker_.improve_and_convert(&velocity_.field(), time_);
   particle_stats_ = tracker_.take_particle_stats();
+  conversions_ = tracker_.take_conversion_stats();
   advance_.seconds.emplace_back("improve", watch.lap());
   volume_changes_ = tracker_.take_volume_changes();
   if (check_) check_mesh(tracker_.mesh(), "advection to frame " + std::to_string(frame_));
@@ -85,6 +88,7 @@ void Simulation::load_state(BinaryReader& in) {
   time_ = frame_ * (1.0 / scene_.time.fps);
   advance_ = {};
   particle_stats_ = {};
+  conversions_ = {};
   topology_.reset();
   volume_changes_.clear();
 }
@@ -138,6 +142,7 @@ FrameStats Simulation::stats_of(const tracker::FrameSurfaces& surfaces) const {
   if (frame_ > 0 && scene_.tracker.options.mesh_quality) st.quality = tracker_.last_quality();
   st.topology = topology_;
   if (particle_stats_.any() || !surfaces.particles.empty()) st.particles = particle_stats_;
+  if (frame_ > 0 && scene_.tracker.options.interconversion.enabled) st.interconversion = conversions_;
   return st;
 }
 

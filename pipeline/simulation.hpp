@@ -73,6 +73,7 @@ class Simulation {
   std::optional<tracker::TopologyStats> topology_;  // the last step's topology pass
   std::map<tracker::MaterialId, tracker::StageVolumes> volume_changes_;  // the last step's, per stage
   tracker::ParticleStats particle_stats_;                                // the last step's
+  tracker::ConversionStats conversions_;                                 // the last step's
 };
 
 }  // namespace meniscus::pipeline

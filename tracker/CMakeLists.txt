@@ -14,6 +14,8 @@ add_library(meniscus_tracker STATIC
   rls_contour.cpp
   region_rearrange.cpp
   region_coupling.cpp
+  mesh_to_rls.cpp
+  rls_to_mesh.cpp
   point_triangle.cpp
   triangle_grid.cpp
   redistance_rls.cpp

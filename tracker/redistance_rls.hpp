@@ -1,6 +1,7 @@
 // Keeps the RLS distance d a distance inside the band (§3.3, §4): advection distorts it where
 // the flow stretches. Every h-level node gets the exact distance to the contoured interfaces
-// (the same marching-cubes surface that frames show); codes are not touched.
+// (the same marching-cubes surface that frames show), each region's interface then moved along
+// the distance so that it keeps the volume it had; codes are not touched.
 #pragma once
 
 #include "tracker/regional_level_set.hpp"

@@ -54,6 +54,52 @@ void fill_levels(const Srg& grid, const std::vector<ImplicitRegion>& shapes,
   }
 }
 
+// Marks the background cells that a triangle's band of half-width `reach` touches.
+void mark_band_cells(const Srg& grid, const MaterialMesh& mesh, double reach, std::vector<std::uint8_t>& seed) {
+  for (const auto& t : mesh.triangles) {
+    Aabb b;
+    for (int v : t) b.extend(mesh.positions[v]);
+    const Ijk lo = grid.cell_of(b.min - Vec3::Constant(reach)), hi = grid.cell_of(b.max + Vec3::Constant(reach));
+    for (int z = lo[2]; z <= hi[2]; ++z) {
+      for (int y = lo[1]; y <= hi[1]; ++y) {
+        for (int x = lo[0]; x <= hi[0]; ++x) seed[grid.cell_index({x, y, z})] = 1;
+      }
+    }
+  }
+}
+
+// A closed mesh's region on every node: `code` inside (by voxelization, §5.1), d lowered to the
+// exact distance to the mesh within `radius`; with `offset`, the interface moved that far out
+// (in, when negative) along the distance.
+void stamp_mesh(const Srg& grid, int code, const MaterialMesh& mesh, double radius, double offset,
+                RegionalLevelSet::LevelValues& values) {
+  SurfaceMesh s;
+  MaterialMesh labelled = mesh;
+  labelled.material = kFirstLiquid;
+  s.append(labelled);
+  const Voxelization vox = voxelize(s, grid);
+  const TriangleGrid bins(mesh.positions, mesh.triangles, 2 * grid.h());
+  for (int l = 0; l < Srg::kLevels; ++l) {
+    tbb::parallel_for(0, grid.node_count(l), [&](int i) {
+      RlsValue& v = values[l][i];
+      const bool inside = vox.states[l][i].kind == NodeState::Kind::inside;
+      const double d = bins.distance(grid.node_position(l, i), radius);
+      if (d >= radius) {  // far from the mesh: the offset does not reach here
+        if (inside) v.code = code;
+        v.d = std::min(v.d, static_cast<float>(radius));
+        return;
+      }
+      const double phi = (inside ? -d : d) - offset;
+      if (phi < 0) {
+        v.code = code;
+      } else if (inside) {
+        v.code = 0;
+      }
+      v.d = std::min(v.d, static_cast<float>(std::abs(phi)));
+    });
+  }
+}
+
 }  // namespace
 
 void RegionalLevelSet::initialize(const std::vector<ImplicitRegion>& shapes) { initialize(shapes, {}); }
@@ -66,18 +112,7 @@ void RegionalLevelSet::initialize(const std::vector<ImplicitRegion>& shapes, con
   fill_levels(grid_, shapes, values_);
   std::vector<std::uint8_t> seed = band_seed(grid_, values_, options_.band);
   const double H = grid_.spacing(0), reach = options_.band * grid_.h() + 0.5 * std::sqrt(3.0) * H;
-  for (const auto& m : meshes) {
-    for (const auto& t : m.mesh.triangles) {  // cells that a triangle's band touches
-      Aabb b;
-      for (int v : t) b.extend(m.mesh.positions[v]);
-      const Ijk lo = grid_.cell_of(b.min - Vec3::Constant(reach)), hi = grid_.cell_of(b.max + Vec3::Constant(reach));
-      for (int z = lo[2]; z <= hi[2]; ++z) {
-        for (int y = lo[1]; y <= hi[1]; ++y) {
-          for (int x = lo[0]; x <= hi[0]; ++x) seed[grid_.cell_index({x, y, z})] = 1;
-        }
-      }
-    }
-  }
+  for (const auto& m : meshes) mark_band_cells(grid_, m.mesh, reach, seed);
   grid_.refine(dilate(grid_, seed, 0));
   fill_levels(grid_, shapes, values_);
   // Mesh distances are exact within `radius`, beyond the band test's reach (so the band found
@@ -88,21 +123,28 @@ void RegionalLevelSet::initialize(const std::vector<ImplicitRegion>& shapes, con
       for (RlsValue& v : level) v.d = std::min(v.d, static_cast<float>(radius));
     }
   }
-  for (const auto& m : meshes) {
-    SurfaceMesh s;
-    MaterialMesh labelled = m.mesh;
-    labelled.material = kFirstLiquid;
-    s.append(labelled);
-    const Voxelization vox = voxelize(s, grid_);
-    const TriangleGrid bins(m.mesh.positions, m.mesh.triangles, 2 * grid_.h());
-    for (int l = 0; l < Srg::kLevels; ++l) {
-      tbb::parallel_for(0, grid_.node_count(l), [&](int i) {
-        RlsValue& v = values_[l][i];
-        if (vox.states[l][i].kind == NodeState::Kind::inside) v.code = m.code;
-        v.d = std::min(v.d, static_cast<float>(bins.distance(grid_.node_position(l, i), radius)));
-      });
-    }
+  for (const auto& m : meshes) stamp_mesh(grid_, m.code, m.mesh, radius, 0.0, values_);
+}
+
+int RegionalLevelSet::add_mesh_region(MaterialId material, const MaterialMesh& mesh, double offset) {
+  const int code = add_region(material);
+  const double H = grid_.spacing(0), reach = options_.band * grid_.h() + 0.5 * std::sqrt(3.0) * H;
+  std::vector<std::uint8_t> seed(grid_.cell_count(), 0);
+  mark_band_cells(grid_, mesh, reach, seed);
+  std::vector<std::uint8_t> levels = dilate(grid_, seed, 0);
+  for (int c = 0; c < grid_.cell_count(); ++c) levels[c] = std::max(levels[c], grid_.cell_levels()[c]);
+  // The old field on the refined grid: nodes it had keep their values, new ones interpolate it.
+  Srg grid = grid_;
+  grid.refine(levels);
+  LevelValues values;
+  for (int l = 0; l < Srg::kLevels; ++l) {
+    values[l].resize(grid.node_count(l));
+    tbb::parallel_for(0, grid.node_count(l), [&](int i) { values[l][i] = sample(grid.node_position(l, i)); });
   }
+  stamp_mesh(grid, code, mesh, reach + H, offset, values);
+  restrict_to_coarse(grid, values);
+  assign(std::move(grid), std::move(values));
+  return code;
 }
 
 RlsValue RegionalLevelSet::sample(const Srg& grid, const LevelValues& values, const Vec3& x) {

@@ -56,6 +56,12 @@ class RegionalLevelSet {
   /// by voxelization (§5.1), d the exact distance to the nearest mesh within the band.
   void initialize(const std::vector<ImplicitRegion>& shapes, const std::vector<MeshRegion>& meshes);
 
+  /// Adds a region of material m inside the closed outward `mesh` (mesh -> RLS, §7): the grid
+  /// is refined around it, its nodes take the new code and d the distance to the mesh (the
+  /// paper initialises d_R from d_S). `offset` moves the region's interface that far outward
+  /// from the mesh (inward when negative), less than the band. Returns the code.
+  int add_mesh_region(MaterialId m, const MaterialMesh& mesh, double offset = 0.0);
+
   const Srg& grid() const { return grid_; }
   const LevelValues& values() const { return values_; }
   /// Replaces grid and values together (advection builds both for G_new).

@@ -13,6 +13,7 @@
 #include "tracker/region_coupling.hpp"
 #include "tracker/region_rearrange.hpp"
 #include "tracker/rls_contour.hpp"
+#include "tracker/rls_to_mesh.hpp"
 #include "tracker/voxelize.hpp"
 #include "tracker/volume_ledger.hpp"
 
@@ -102,6 +103,16 @@ void SurfaceTracker::improve_and_convert(const VelocityField* u, double t) {
     spawn_particles(particles_, pieces, u, t, particle_stats_);
     ledger_.record(VolumeStage::cleanup, mesh_);
   }
+  update_regions(u, t);
+  // Last of the frame (after redistancing and L_R): a new region starts from the exact
+  // distances to the mesh it was, and with the liquid it was trapped in as its ether.
+  if (options_.interconversion.enabled && options_.topology) blocks_to_regions();
+}
+
+// The RLS events of §7: small regions to particles, redistancing, rearrangement, L_R, and
+// regions back to mesh.
+void SurfaceTracker::update_regions(const VelocityField* u, double t) {
+  const auto medium = [this](const Vec3& x) { return pass_material_at(x); };
   if (!rls_ || rls_->region_count() <= 1) return;
   // Before redistancing, which moves a region's interface by a fraction of h: the particle
   // takes the volume the region had.
@@ -112,6 +123,26 @@ void SurfaceTracker::improve_and_convert(const VelocityField* u, double t) {
   // pass's field says at its nearest node; air where no pass ran.
   rls_->update_adjacent_materials(
       [&](int level, int node) -> MaterialId { return pass_material_at(rls_->grid().node_position(level, node)); });
+  if (options_.interconversion.enabled) {
+    const auto converted = regions_to_mesh(*rls_, mesh_, options_.h, options_.interconversion, medium);
+    ledger_.record(VolumeStage::conversion, mesh_);
+    conversions_.to_mesh += static_cast<int>(converted.size());
+  }
+}
+
+// §3.2: small smooth blocks trapped in a liquid, and small air pockets, leave S for the RLS
+// (made here if the scene had none). The region's ether is the liquid it was trapped in.
+void SurfaceTracker::blocks_to_regions() {
+  const std::vector<LiquidBlock> blocks = find_rls_blocks(mesh_, options_.h, options_.interconversion);
+  if (blocks.empty()) return;
+  if (!rls_) rls_.emplace(options_.rls_domain, options_.h, options_.rls_band);
+  remove_blocks(mesh_, blocks);
+  for (const LiquidBlock& b : blocks) {
+    const int code = rls_->add_mesh_region(b.mesh.material, b.mesh, volume_matching_offset(*rls_, b.mesh));
+    rls_->region(code).adjacent = {b.around};
+  }
+  ledger_.record(VolumeStage::conversion, mesh_);
+  conversions_.to_rls += static_cast<int>(blocks.size());
 }
 
 // §7: isolated regions (only air around, as the last frame's L_R says) below the particle volume

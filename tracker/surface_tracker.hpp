@@ -10,6 +10,7 @@
 
 #include "tracker/advect_rls.hpp"
 #include "tracker/mesh_quality.hpp"
+#include "tracker/mesh_to_rls.hpp"
 #include "tracker/particles.hpp"
 #include "tracker/regional_level_set.hpp"
 #include "tracker/surface_mesh.hpp"
@@ -57,6 +58,11 @@ struct TrackerOptions {
   bool sample_flux = false;
   /// §7: debris becomes particles, and how they move.
   ParticleOptions particles;
+  /// §3.2, §7: mesh/RLS interconversion, once per frame after the quality pass.
+  InterconversionOptions interconversion;
+  /// Where an RLS is made when the first block converts and the tracker has none.
+  Aabb rls_domain;
+  RlsBandOptions rls_band;
 };
 
 class SurfaceTracker {
@@ -96,6 +102,8 @@ class SurfaceTracker {
     options_.particles.solid_distance = std::move(distance);
     options_.particles.solid_normal = std::move(normal);
   }
+  /// What interconversion did since the last call.
+  ConversionStats take_conversion_stats() { return std::exchange(conversions_, {}); }
   /// What happened to particles since the last call.
   ParticleStats take_particle_stats() { return std::exchange(particle_stats_, {}); }
   /// Each material's mesh volume change since the last call, by stage (S only: RLS regions
@@ -119,6 +127,8 @@ class SurfaceTracker {
   /// where no pass has run or no liquid is).
   MaterialId pass_material_at(const Vec3& x) const;
   void regions_to_particles(const VelocityField* u, double t);
+  void update_regions(const VelocityField* u, double t);
+  void blocks_to_regions();
   TopologyMemory memory_;
   VolumeLedger ledger_;
   TopologyStats pending_;  // summed over the passes since resolve_topology() last returned
@@ -126,6 +136,7 @@ class SurfaceTracker {
   int substeps_ = 0, passes_ = 0;
   std::vector<Particle> particles_;
   ParticleStats particle_stats_;
+  ConversionStats conversions_;
 };
 
 }  // namespace meniscus::tracker

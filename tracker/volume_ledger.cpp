@@ -22,7 +22,7 @@ std::map<MaterialId, double> material_volumes(const SurfaceMesh& mesh) {
 
 std::vector<std::pair<std::string, double>> StageVolumes::fields() const {
   return {{"advection", advection}, {"topology", topology}, {"quality", quality}, {"cleanup", cleanup},
-          {"sampled_flux", sampled_flux}};
+          {"conversion", conversion}, {"sampled_flux", sampled_flux}};
 }
 
 void VolumeLedger::record(VolumeStage stage, const SurfaceMesh& now) {
@@ -34,6 +34,7 @@ void VolumeLedger::record(VolumeStage stage, const SurfaceMesh& now) {
       case VolumeStage::topology: s.topology += change; break;
       case VolumeStage::quality: s.quality += change; break;
       case VolumeStage::cleanup: s.cleanup += change; break;
+      case VolumeStage::conversion: s.conversion += change; break;
     }
   };
   for (const auto& [m, v] : volumes) {

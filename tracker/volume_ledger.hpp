@@ -16,16 +16,18 @@ namespace meniscus::tracker {
 /// Enclosed volume of every material's part of S (materials with triangles), in one sweep.
 std::map<MaterialId, double> material_volumes(const SurfaceMesh& mesh);
 
-enum class VolumeStage { advection, topology, quality, cleanup };
+enum class VolumeStage { advection, topology, quality, cleanup, conversion };
 
 /// Volume changes by stage, in the units of the volumes.
 struct StageVolumes {
   double advection = 0, topology = 0, quality = 0, cleanup = 0;
+  /// Handed to the RLS (negative) or taken back from it (positive), §7: not lost.
+  double conversion = 0;
   /// What advection would have changed had it moved S exactly with the velocity it samples:
   /// the flux dt * sum(u . n A) through the material's triangles (the divergence of the
   /// sampled field inside), only when the tracker's sample_flux is on. Not part of total().
   double sampled_flux = 0;
-  double total() const { return advection + topology + quality + cleanup; }
+  double total() const { return advection + topology + quality + cleanup + conversion; }
   std::vector<std::pair<std::string, double>> fields() const;
 };
 

@@ -62,10 +62,10 @@ TEST(StatsLog, KeepsFramesThatThisRunDoesNotWrite) {
   const auto p = dir.path() / "stats.jsonl";
   {
     StatsLog log(p);
-    for (int f = 0; f < 3; ++f) log.record({f, f / 24.0, 1, {{"water", 10, 0.5, 0.0, 0, 0.0, {}}}, {{"advect", 0.1}}, {}, {}, {}, {}});
+    for (int f = 0; f < 3; ++f) log.record({f, f / 24.0, 1, {{"water", 10, 0.5, 0.0, 0, 0.0, {}}}, {{"advect", 0.1}}, {}, {}, {}, {}, {}});
   }
   StatsLog again(p);
-  again.record({1, 1 / 24.0, 2, {{"water", 12, 0.25, 0.0, 0, 0.0, {}}}, {}, {}, {}, {}, {}});
+  again.record({1, 1 / 24.0, 2, {{"water", 12, 0.25, 0.0, 0, 0.0, {}}}, {}, {}, {}, {}, {}, {}});
   const std::string text = slurp(p);
   EXPECT_EQ(std::count(text.begin(), text.end(), '\n'), 3);
   std::istringstream lines(text);
@@ -76,7 +76,7 @@ TEST(StatsLog, KeepsFramesThatThisRunDoesNotWrite) {
   EXPECT_EQ(nlohmann::json::parse(l2)["materials"]["water"]["volume"], 0.5);
   // The scene got shorter: the lines beyond its last frame go.
   StatsLog shorter(p, 2);
-  shorter.record({0, 0.0, 1, {{"water", 9, 0.5, 0.0, 0, 0.0, {}}}, {}, {}, {}, {}, {}});
+  shorter.record({0, 0.0, 1, {{"water", 9, 0.5, 0.0, 0, 0.0, {}}}, {}, {}, {}, {}, {}, {}});
   const std::string cut = slurp(p);
   EXPECT_EQ(std::count(cut.begin(), cut.end(), '\n'), 2) << cut;
 }

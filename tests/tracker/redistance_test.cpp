@@ -41,5 +41,28 @@ TEST(Redistance, DistortedDistanceBecomesADistance) {
   EXPECT_NEAR(volume(), v0, 2e-3 * v0);
 }
 
+// Redistancing against the contour cuts chords: without the volume step a drop of radius 5 h
+// lost about 1.2% each time (so a drop kept as RLS for 100 frames would lose most of itself).
+TEST(Redistance, RepeatedRedistancingKeepsEachRegionsVolume) {
+  const double h = 1.0 / 40;
+  RegionalLevelSet rls(testing::unit_box(), h);
+  const int small = rls.add_region(kFirstLiquid), big = rls.add_region(kFirstLiquid + 1);
+  rls.initialize({{small, [&](const Vec3& x) { return (x - Vec3(0.3, 0.5, 0.5)).norm() - 5 * h; }},
+                  {big, [&](const Vec3& x) { return (x - Vec3(0.65, 0.5, 0.5)).norm() - 0.2; }}});
+  auto volumes = [&] {
+    std::vector<double> v;
+    for (const auto& r : contour_regions(rls)) {
+      if (r.code > 0) v.push_back(enclosed_volume(r.mesh.positions, r.mesh.triangles));
+    }
+    return v;
+  };
+  const std::vector<double> v0 = volumes();
+  ASSERT_EQ(v0.size(), 2u);
+  for (int i = 0; i < 8; ++i) redistance_rls(rls);
+  const std::vector<double> v = volumes();
+  EXPECT_NEAR(v[0], v0[0], 1e-3 * v0[0]) << "the drop of radius 5 h";
+  EXPECT_NEAR(v[1], v0[1], 1e-3 * v0[1]) << "the ball of radius 0.2";
+}
+
 }  // namespace
 }  // namespace meniscus::tracker

@@ -1,0 +1,60 @@
+// Regions back to mesh (§7): condition 1 by contour area, condition 2 by wrapping material.
+#include "tracker/rls_to_mesh.hpp"
+
+#include <map>
+
+#include "tracker/region_coupling.hpp"
+#include "tracker/rls_contour.hpp"
+
+namespace meniscus::tracker {
+
+MaterialId wrapping_material(const MaterialMesh& contour, double h,
+                             const std::function<MaterialId(const Vec3&)>& ether_material) {
+  std::map<MaterialId, double> area;
+  const auto& p = contour.positions;
+  for (const auto& t : contour.triangles) {
+    const Vec3 n = (p[t[1]] - p[t[0]]).cross(p[t[2]] - p[t[0]]);
+    const double a = 0.5 * n.norm();
+    if (a == 0) continue;
+    // Half a cell out of the centroid: past the contour, inside whatever the region touches.
+    const Vec3 out = (p[t[0]] + p[t[1]] + p[t[2]]) / 3.0 + 0.5 * h * n / (2 * a);
+    area[ether_material(out)] += a;
+  }
+  MaterialId best = kAir;
+  double most = -1;
+  for (const auto& [m, a] : area) {
+    if (a > most) best = m, most = a;
+  }
+  return best;
+}
+
+std::vector<int> regions_to_mesh(RegionalLevelSet& rls, SurfaceMesh& mesh, double h,
+                                 const InterconversionOptions& options,
+                                 const std::function<MaterialId(const Vec3&)>& ether_material) {
+  std::vector<int> converted;
+  if (!options.enabled || rls.region_count() <= 1) return converted;
+  for (const RegionMesh& r : contour_regions(rls)) {
+    if (r.mesh.triangles.empty()) continue;
+    double area = 0;
+    const auto& p = r.mesh.positions;
+    for (const auto& t : r.mesh.triangles) area += 0.5 * (p[t[1]] - p[t[0]]).cross(p[t[2]] - p[t[0]]).norm();
+    const MaterialId wrap = wrapping_material(r.mesh, h, ether_material);
+    const bool large = area > options.max_area * h * h;
+    const bool unwrapped = options.wrapped_by_gas_to_mesh && wrap < kFirstLiquid;
+    if (!large && !unwrapped) continue;
+    // The region's own liquid as a closed mesh (none for air), and its cavity in the liquid
+    // that wraps it (none for a gas or solid), coincident with it.
+    if (r.mesh.material >= kFirstLiquid) mesh.append(r.mesh);
+    if (wrap >= kFirstLiquid && wrap != r.mesh.material) {
+      MaterialMesh cavity = r.mesh;
+      cavity.material = wrap;
+      for (auto& t : cavity.triangles) std::swap(t[1], t[2]);
+      mesh.append(cavity);
+    }
+    converted.push_back(r.code);
+  }
+  if (!converted.empty()) remove_regions(rls, converted);
+  return converted;
+}
+
+}  // namespace meniscus::tracker

@@ -1,0 +1,24 @@
+// RLS -> mesh (paper §7): after region rearrangement, a region whose isosurface area has grown
+// past a threshold (condition 1), or whose wrapping material is a gas or a solid (condition 2),
+// is contoured and joins S; where a liquid wraps it, that liquid gets the coincident cavity copy.
+#pragma once
+
+#include <functional>
+#include <vector>
+
+#include "tracker/mesh_to_rls.hpp"
+#include "tracker/regional_level_set.hpp"
+
+namespace meniscus::tracker {
+
+/// The wrapping material of a region (§6.2): of what lies just outside its contour, the
+/// material with the largest contact area. `ether_material(x)` says what fills the ether at x.
+MaterialId wrapping_material(const MaterialMesh& contour, double h,
+                             const std::function<MaterialId(const Vec3&)>& ether_material);
+
+/// Converts the regions §7 gives back to S; returns their codes, ascending.
+std::vector<int> regions_to_mesh(RegionalLevelSet& rls, SurfaceMesh& mesh, double h,
+                                 const InterconversionOptions& options,
+                                 const std::function<MaterialId(const Vec3&)>& ether_material);
+
+}  // namespace meniscus::tracker
