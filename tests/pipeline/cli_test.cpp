@@ -123,6 +123,32 @@ TEST(Cli, FramesOfAnyLengthGetOneShortError) {
   EXPECT_LT(huge.output.size(), 200u) << huge.output.substr(0, 300);
 }
 
+// §3.2 / §7 in a fluid scene: oil drops trapped in water become RLS regions at the first frame
+// and rise as regions; the stats count the conversion, book it as handed over, and the oil's
+// volume (mesh plus regions) does not jump.
+TEST(Cli, TrappedOilDropsRiseAsRegionsWithoutLosingVolume) {
+  testing::TempDir dir;
+  nlohmann::json j = nlohmann::json::parse(file_bytes(std::filesystem::path(MENISCUS_SOURCE_DIR) / "scenes/oil_droplets.json"));
+  j["time"]["frames"] = 4;
+  j["output"] = {{"image_size", {48, 54}}};
+  const auto scene = dir.write("drops.json", j.dump());
+  const auto out = dir.path() / "out";
+  const Result r = run("run " + scene.string() + " --check -q -o " + out.string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  std::ifstream stats(out / "stats.jsonl");
+  std::vector<nlohmann::json> lines;
+  for (std::string line; std::getline(stats, line);) lines.push_back(nlohmann::json::parse(line));
+  ASSERT_EQ(lines.size(), 4u);
+  EXPECT_FALSE(lines[0].contains("interconversion"));
+  EXPECT_EQ(lines[1]["interconversion"]["to_rls"], 3) << lines[1].dump();
+  const double oil0 = lines[0]["materials"]["oil"]["volume"].get<double>();
+  EXPECT_LT(lines[1]["materials"]["oil"]["volume_change"]["conversion"].get<double>(), -0.9 * oil0)
+      << "S handed the drops over";
+  for (size_t f = 1; f < lines.size(); ++f) {
+    EXPECT_NEAR(lines[f]["materials"]["oil"]["volume"].get<double>(), oil0, 0.01 * oil0) << "frame " << f;
+  }
+}
+
 TEST(Cli, TinyPiecesBecomeParticlesThatAreCountedDrawnAndExported) {
   testing::TempDir dir;
   nlohmann::json j = testing::small_scene();
