@@ -422,6 +422,7 @@ void parse_tracker(ObjectReader& top, SceneDesc& scene) {
     c.min_feature = ir.number("min_feature", c.min_feature, {0.0, 1e6, false});
     c.max_area = ir.number("max_area", c.max_area, {0.0, 1e9, false});
     c.wrapped_by_gas_to_mesh = ir.boolean("wrapped_by_gas_to_mesh", c.wrapped_by_gas_to_mesh);
+    c.near = ir.number("near", c.near, {0.0, 1e3, false});
     ir.finish();
   }
   r.finish();

@@ -9,6 +9,8 @@
 
 #include "tracker/contact_twins.hpp"
 #include "tracker/mesh_connectivity.hpp"
+#include "tracker/point_triangle.hpp"
+#include "tracker/triangle_grid.hpp"
 #include "tracker/rls_contour.hpp"
 
 namespace meniscus::tracker {
@@ -112,6 +114,22 @@ int twin_component(const SurfaceMesh& mesh, const std::vector<int>& tris, const 
   return found;
 }
 
+// Whether a triangle of S outside the candidate blocks (`candidate` labels) lies within
+// `radius` of the block's mesh.
+bool near_rest_of_s(const SurfaceMesh& mesh, const TriangleGrid& bins, const std::vector<int>& label,
+                    const std::set<int>& candidate, const LiquidBlock& b, double radius) {
+  for (const Vec3& x : b.mesh.positions) {
+    for (int t : bins.near(x, radius)) {
+      const auto& v = mesh.triangles()[t].v;
+      if (candidate.count(label[v[0]])) continue;
+      if (point_triangle_distance(x, mesh.positions()[v[0]], mesh.positions()[v[1]], mesh.positions()[v[2]]) < radius) {
+        return true;
+      }
+    }
+  }
+  return false;
+}
+
 bool has_twin(const SurfaceMesh& mesh, const std::vector<int>& tris, const ContactTwins& twins) {
   for (int t : tris) {
     for (int v : mesh.triangles()[t].v) {
@@ -155,6 +173,10 @@ std::vector<LiquidBlock> find_rls_blocks(const SurfaceMesh& mesh, double h, cons
   const std::map<int, Component> comps = components_of(mesh, label);
   const double max_volume = options.max_volume * h * h * h;
   const ContactTwins twins(mesh.positions(), mesh.vertex_materials());
+  std::vector<std::array<int, 3>> corners;
+  for (const Triangle& t : mesh.triangles()) corners.push_back(t.v);
+  const double clearance = 1.5 * options.near * h;
+  const TriangleGrid bins(mesh.positions(), corners, std::max(2 * h, clearance));
   std::set<int> taken;
   for (const auto& [key, c] : comps) {
     if (!(std::abs(c.volume) < max_volume) || c.volume == 0 || taken.count(key)) continue;
@@ -182,6 +204,11 @@ std::vector<LiquidBlock> find_rls_blocks(const SurfaceMesh& mesh, double h, cons
     if (!(b.feature > options.min_feature * h)) continue;
     taken.insert(b.components.begin(), b.components.end());
     blocks.push_back(std::move(b));
+  }
+  // Only blocks clear of what stays in S: one that a surface or a mesh body is about to meet
+  // would turn straight back (regions_to_mesh converts regions near S).
+  if (clearance > 0) {
+    std::erase_if(blocks, [&](const LiquidBlock& b) { return near_rest_of_s(mesh, bins, label, taken, b, clearance); });
   }
   return blocks;
 }

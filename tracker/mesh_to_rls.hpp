@@ -23,6 +23,13 @@ struct InterconversionOptions {
   double max_area = 970.0;
   /// RLS -> mesh (§7 condition 2) when the region's wrapping material is a gas or a solid.
   bool wrapped_by_gas_to_mesh = true;
+  /// RLS -> mesh when a region comes within near h of S: type-1 remeshing then merges it on the
+  /// contact cells only, where the 2h type-2 contouring of the coupling would redo all of it
+  /// (about -6% of a drop of radius 4h). A block converts to RLS only farther than 1.5 near
+  /// from the rest of S, so a drop does not turn back and forth. 0: off, the default: in
+  /// scenes/oil_droplets.json the mesh merge at the surface lost more (oil at least 90.7% of
+  /// its volume, against 94.3% with the region contoured in by the coupling).
+  double near = 0.0;
 };
 
 /// What interconversion did (stats.jsonl's "interconversion").

@@ -5,6 +5,7 @@
 
 #include "tracker/region_coupling.hpp"
 #include "tracker/rls_contour.hpp"
+#include "tracker/triangle_grid.hpp"
 
 namespace meniscus::tracker {
 
@@ -33,6 +34,17 @@ std::vector<int> regions_to_mesh(RegionalLevelSet& rls, SurfaceMesh& mesh, doubl
                                  const std::function<MaterialId(const Vec3&)>& ether_material) {
   std::vector<int> converted;
   if (!options.enabled || rls.region_count() <= 1) return converted;
+  std::vector<std::array<int, 3>> corners;
+  for (const Triangle& t : mesh.triangles()) corners.push_back(t.v);
+  const double near = options.near * h;
+  const TriangleGrid bins(mesh.positions(), corners, std::max(2 * h, near));
+  auto close_to_s = [&](const MaterialMesh& m) {
+    if (near <= 0 || corners.empty()) return false;
+    for (const Vec3& x : m.positions) {
+      if (bins.distance(x, near) < near) return true;
+    }
+    return false;
+  };
   for (const RegionMesh& r : contour_regions(rls)) {
     if (r.mesh.triangles.empty()) continue;
     double area = 0;
@@ -41,7 +53,7 @@ std::vector<int> regions_to_mesh(RegionalLevelSet& rls, SurfaceMesh& mesh, doubl
     const MaterialId wrap = wrapping_material(r.mesh, h, ether_material);
     const bool large = area > options.max_area * h * h;
     const bool unwrapped = options.wrapped_by_gas_to_mesh && wrap < kFirstLiquid;
-    if (!large && !unwrapped) continue;
+    if (!large && !unwrapped && !close_to_s(r.mesh)) continue;
     // The region's own liquid as a closed mesh (none for air), and its cavity in the liquid
     // that wraps it (none for a gas or solid), coincident with it.
     if (r.mesh.material >= kFirstLiquid) mesh.append(r.mesh);

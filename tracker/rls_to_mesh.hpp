@@ -16,7 +16,8 @@ namespace meniscus::tracker {
 MaterialId wrapping_material(const MaterialMesh& contour, double h,
                              const std::function<MaterialId(const Vec3&)>& ether_material);
 
-/// Converts the regions §7 gives back to S; returns their codes, ascending.
+/// Converts the regions §7 gives back to S (and those within options.near h of S); returns
+/// their codes, ascending.
 std::vector<int> regions_to_mesh(RegionalLevelSet& rls, SurfaceMesh& mesh, double h,
                                  const InterconversionOptions& options,
                                  const std::function<MaterialId(const Vec3&)>& ether_material);

@@ -81,6 +81,26 @@ TEST(Interconversion, FindsTrappedDropsAndPocketsButNotLargeOrExposedOnes) {
   EXPECT_TRUE(find_rls_blocks(tank_with_drop(kOil, {0.5, 0.45, 0.5}, 0.1), kH, o).empty());
 }
 
+TEST(Interconversion, WithNearSetABlockBesideTheRestOfSStaysMeshAndARegionBesideSBecomesMesh) {
+  InterconversionOptions o;
+  o.enabled = true;
+  o.near = 6;
+  // 3 h from the tank's floor: within 1.5 near of what stays in S.
+  const SurfaceMesh low = tank_with_drop(kOil, {0.5, 0.15 + 0.1 + 3 * kH, 0.5}, 0.1);
+  EXPECT_TRUE(find_rls_blocks(low, kH, o).empty());
+  EXPECT_EQ(find_rls_blocks(tank_with_drop(kOil, {0.5, 0.45, 0.5}, 0.1), kH, o).size(), 1u) << "10 h clear";
+  o.near = 0;
+  EXPECT_EQ(find_rls_blocks(low, kH, o).size(), 1u);
+
+  RegionalLevelSet rls(unit_box(), kH);
+  rls.initialize({{rls.add_region(kOil), [](const Vec3& x) { return (x - Vec3(0.5, 0.15 + 0.1 + 3 * kH, 0.5)).norm() - 0.1; }}});
+  SurfaceMesh tank = make_box({0.15, 0.15, 0.15}, {0.85, 0.75, 0.85}, kH, kWater);
+  const auto water = [](const Vec3&) { return kWater; };
+  o.near = 6;
+  EXPECT_EQ(regions_to_mesh(rls, tank, kH, o, water), std::vector<int>{1}) << "4 h from the floor";
+  EXPECT_FALSE(tank.material_mesh(kOil).triangles.empty());
+}
+
 // Every exported material mesh closed and manifold.
 void expect_closed_exports(const SurfaceTracker& t) {
   for (const MaterialMesh& m : t.extract().materials) {
