@@ -3,6 +3,8 @@
 // mesh again.
 #include <gtest/gtest.h>
 
+#include "test_util.hpp"
+
 #include <cmath>
 
 #include "tracker/mesh_validate.hpp"
@@ -18,12 +20,7 @@ namespace {
 constexpr double kH = 1.0 / 48;
 constexpr MaterialId kWater = kFirstLiquid, kOil = kFirstLiquid + 1;
 
-Aabb unit_box() {
-  Aabb b;
-  b.extend(Vec3::Zero());
-  b.extend(Vec3::Ones());
-  return b;
-}
+using testing::unit_box;
 
 TrackerOptions converting() {
   TrackerOptions o;

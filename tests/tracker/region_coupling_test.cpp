@@ -3,6 +3,8 @@
 // overlap the liquid around them.
 #include <gtest/gtest.h>
 
+#include "test_util.hpp"
+
 #include <cmath>
 #include <numbers>
 
@@ -17,12 +19,7 @@ namespace {
 constexpr double kH = 1.0 / 48;
 constexpr MaterialId kWater = kFirstLiquid, kOil = kFirstLiquid + 1;
 
-Aabb unit_box() {
-  Aabb b;
-  b.extend(Vec3::Zero());
-  b.extend(Vec3::Ones());
-  return b;
-}
+using testing::unit_box;
 
 double sphere_volume(double r) { return 4.0 / 3.0 * std::numbers::pi * r * r * r; }
 
