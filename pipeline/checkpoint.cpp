@@ -23,7 +23,7 @@ namespace fs = std::filesystem;
 namespace {
 
 constexpr std::array<char, 8> kMagic{'M', 'N', 'S', 'C', 'C', 'K', 'P', 'T'};
-constexpr std::uint32_t kVersion = 2;  // 2: per-stage volumes carry "conversion"
+constexpr std::uint32_t kVersion = 2;  // 2: per-stage volumes carry "conversion", regions their wrapping
 constexpr std::uint64_t kMaxHeader = 64ull << 20;
 constexpr std::string_view kPrefix = "checkpoint_", kExtension = ".bin";
 

@@ -425,6 +425,12 @@ void parse_tracker(ObjectReader& top, SceneDesc& scene) {
     c.near = ir.number("near", c.near, {0.0, 1e3, false});
     ir.finish();
   }
+  ObjectReader wr = r.object("wrapping");
+  if (wr.valid()) {
+    t.options.wrapping = wr.boolean("enabled", true);
+    t.options.wrap_lifetime = wr.number("lifetime", 0.0, {0.0, 1e6, false});
+    wr.finish();
+  }
   r.finish();
 }
 

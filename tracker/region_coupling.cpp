@@ -140,7 +140,11 @@ void apply_region_materials(MaterialField& field, const RegionalLevelSet& rls, c
   for (int l = 0; l < Srg::kLevels; ++l) {
     for (size_t i = 0; i < field[l].size(); ++i) {
       const RlsValue& r = nodes.value[l][i];
-      if (coupled(r.code)) field[l][i] = {rls.region(r.code).material, r.d};
+      // Wrapping mode (§6.2): a wrapped region's nodes are inside its wrapping liquid, so the
+      // remeshing builds that liquid's film around the region instead of opening it.
+      if (!coupled(r.code)) continue;
+      const RegionInfo& info = rls.region(r.code);
+      field[l][i] = {info.wrapping >= kFirstLiquid ? info.wrapping : info.material, r.d};
     }
   }
   for (const Ijk& c : coupling.cells) {

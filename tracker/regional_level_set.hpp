@@ -17,6 +17,10 @@ namespace meniscus::tracker {
 struct RegionInfo {
   MaterialId material = kAir;          ///< M_R(k)
   std::vector<MaterialId> adjacent;    ///< L_R(k), ascending
+  /// §6.2 wrapping mode: the liquid whose film wraps the region when it meets S (kAir: none,
+  /// the coupling contours the region into S and it ruptures).
+  MaterialId wrapping = kAir;
+  double wrapped_time = 0.0;  ///< scene time the region has spent coupled to S while wrapped
 };
 
 /// A region given by a signed distance function: negative inside, |value| ~ distance.

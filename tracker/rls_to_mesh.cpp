@@ -10,7 +10,7 @@
 namespace meniscus::tracker {
 
 MaterialId wrapping_material(const MaterialMesh& contour, double h,
-                             const std::function<MaterialId(const Vec3&)>& ether_material) {
+                             const std::function<MaterialId(const Vec3&)>& ether_material, bool liquid_only) {
   std::map<MaterialId, double> area;
   const auto& p = contour.positions;
   for (const auto& t : contour.triangles) {
@@ -24,6 +24,7 @@ MaterialId wrapping_material(const MaterialMesh& contour, double h,
   MaterialId best = kAir;
   double most = -1;
   for (const auto& [m, a] : area) {
+    if (liquid_only && (m < kFirstLiquid || m == contour.material)) continue;
     if (a > most) best = m, most = a;
   }
   return best;
@@ -46,7 +47,7 @@ std::vector<int> regions_to_mesh(RegionalLevelSet& rls, SurfaceMesh& mesh, doubl
     return false;
   };
   for (const RegionMesh& r : contour_regions(rls)) {
-    if (r.mesh.triangles.empty()) continue;
+    if (r.mesh.triangles.empty() || rls.region(r.code).wrapping >= kFirstLiquid) continue;  // a film keeps it
     double area = 0;
     const auto& p = r.mesh.positions;
     for (const auto& t : r.mesh.triangles) area += 0.5 * (p[t[1]] - p[t[0]]).cross(p[t[2]] - p[t[0]]).norm();

@@ -13,8 +13,10 @@ namespace meniscus::tracker {
 
 /// The wrapping material of a region (§6.2): of what lies just outside its contour, the
 /// material with the largest contact area. `ether_material(x)` says what fills the ether at x.
+/// With `liquid_only`, the liquid other than the region's own with the largest contact (kAir
+/// when none touches it): the film that the wrapping mode keeps around a bubble.
 MaterialId wrapping_material(const MaterialMesh& contour, double h,
-                             const std::function<MaterialId(const Vec3&)>& ether_material);
+                             const std::function<MaterialId(const Vec3&)>& ether_material, bool liquid_only = false);
 
 /// Converts the regions §7 gives back to S (and those within options.near h of S); returns
 /// their codes, ascending.

@@ -59,6 +59,10 @@ void SurfaceTracker::topology_pass(const VelocityField* u, double t) {
   if (u) back_trace = [u, t, period](const Vec3& x) { return Vec3(x - period * u->at(x, t)); };
   const TopologyStats s = tracker::resolve_topology(mesh_, options_.h, options_.topology_options,
                                                     back_trace, memory_, rls_ ? &*rls_ : nullptr);
+  for (int code : memory_.coupled_regions) {  // the film's age (§6.2)
+    RegionInfo& r = rls_->region(code);
+    if (r.wrapping >= kFirstLiquid) r.wrapped_time += period;
+  }
   pending_ += s;
   ledger_.record(VolumeStage::topology, mesh_);
   period_ = 0.0;
@@ -123,10 +127,21 @@ void SurfaceTracker::update_regions(const VelocityField* u, double t) {
   // pass's field says at its nearest node; air where no pass ran.
   rls_->update_adjacent_materials(
       [&](int level, int node) -> MaterialId { return pass_material_at(rls_->grid().node_position(level, node)); });
+  if (options_.wrapping) choose_wrapping();
   if (options_.interconversion.enabled) {
     const auto converted = regions_to_mesh(*rls_, mesh_, options_.h, options_.interconversion, medium);
     ledger_.record(VolumeStage::conversion, mesh_);
     conversions_.to_mesh += static_cast<int>(converted.size());
+  }
+}
+
+// §6.2: each region's film is the liquid with most contact, until its lifetime is over.
+void SurfaceTracker::choose_wrapping() {
+  const auto medium = [this](const Vec3& x) { return pass_material_at(x); };
+  for (const RegionMesh& r : contour_regions(*rls_)) {
+    RegionInfo& info = rls_->region(r.code);
+    const bool alive = options_.wrap_lifetime <= 0 || info.wrapped_time < options_.wrap_lifetime;
+    info.wrapping = alive && !r.mesh.triangles.empty() ? wrapping_material(r.mesh, options_.h, medium, true) : kAir;
   }
 }
 
@@ -171,9 +186,12 @@ namespace {
 
 // S+ (§6.1): a region inside one liquid of S is a cavity of that liquid's export, so no two
 // materials' exported volumes overlap; the liquid, or air where there is none. (A region that
-// meets S is contoured into S by the pass, so it has one ether material or none.)
+// meets S is contoured into S by the pass, so it has one ether material or none; a wrapped
+// region is a cavity of its film's liquid.)
 MaterialId cavity_of(const RegionalLevelSet& rls, const RegionMesh& r) {
-  const auto& around = rls.region(r.code).adjacent;
+  const RegionInfo& info = rls.region(r.code);
+  if (info.wrapping >= kFirstLiquid && info.wrapping != r.mesh.material) return info.wrapping;  // its film's liquid (§6.2)
+  const auto& around = info.adjacent;
   return around.size() == 1 && around[0] >= kFirstLiquid && around[0] != r.mesh.material ? around[0] : kAir;
 }
 

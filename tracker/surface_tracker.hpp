@@ -60,6 +60,11 @@ struct TrackerOptions {
   ParticleOptions particles;
   /// §3.2, §7: mesh/RLS interconversion, once per frame after the quality pass.
   InterconversionOptions interconversion;
+  /// §6.2 wrapping mode: a region that meets S keeps a film of the liquid that wraps it (the
+  /// liquid with most contact) instead of being contoured into S; after `wrap_lifetime` seconds
+  /// coupled to S (0: never) its wrapping is switched off and it ruptures at the next pass.
+  bool wrapping = false;
+  double wrap_lifetime = 0.0;
   /// Where an RLS is made when the first block converts and the tracker has none.
   Aabb rls_domain;
   RlsBandOptions rls_band;
@@ -129,6 +134,7 @@ class SurfaceTracker {
   void regions_to_particles(const VelocityField* u, double t);
   void update_regions(const VelocityField* u, double t);
   void blocks_to_regions();
+  void choose_wrapping();
   TopologyMemory memory_;
   VolumeLedger ledger_;
   TopologyStats pending_;  // summed over the passes since resolve_topology() last returned

@@ -240,11 +240,17 @@ TopologyStats resolve_topology(SurfaceMesh& mesh, double h, const TopologyOption
     contoured = stats.remesh.cells > 0 && !stats.remesh.reverted && !stats.remesh.skipped && !stats.remesh.refused;
     remesh_necks(mesh, *grid, vox, field, necks, limited, *bins, stats);
   }
-  // Contoured into S: the regions leave the RLS, unless S was left as it was.
+  // Contoured into S: the regions leave the RLS, unless S was left as it was; wrapped regions
+  // (§6.2) stay inside the film S now has around them.
   if (!coupling.regions.empty() && contoured) {
-    remove_regions(*rls, coupling.regions);
-    stats.absorbed_regions = static_cast<int>(coupling.regions.size());
+    std::vector<int> absorbed;
+    for (int code : coupling.regions) {
+      if (rls->region(code).wrapping < kFirstLiquid) absorbed.push_back(code);
+    }
+    remove_regions(*rls, absorbed);
+    stats.absorbed_regions = static_cast<int>(absorbed.size());
   }
+  memory.coupled_regions = coupling.regions;
   stats.remesh_seconds = clock.lap();
   if (stats.remesh.cells > 0) mesh.remove_unused_vertices();
   stats.bookkeeping_seconds += clock.lap();

@@ -70,6 +70,7 @@ struct TopologyMemory {
   std::unique_ptr<Srg> grid;
   MaterialField field;
   KeptSurface surface;
+  std::vector<int> coupled_regions;  ///< the regions the last pass coupled to S (§5.3), ascending
 };
 
 /// Runs one pass on S with finest spacing h (the mesh level is 2h). `back_trace` maps a node

@@ -112,6 +112,8 @@ void put_rls(BinaryWriter& out, const RegionalLevelSet& rls) {
   for (const RegionInfo& r : rls.regions()) {
     out.put(r.material);
     out.put_vector(r.adjacent);
+    out.put(r.wrapping);
+    out.put(r.wrapped_time);
   }
 }
 
@@ -130,6 +132,8 @@ RegionalLevelSet get_rls(BinaryReader& in) {
     const int code = k == 0 ? 0 : rls.add_region(material);
     rls.region(code).material = material;
     rls.region(code).adjacent = in.get_vector<MaterialId>();
+    rls.region(code).wrapping = in.get<MaterialId>();
+    rls.region(code).wrapped_time = in.get<double>();
   }
   for (const auto& level : values) {
     for (const RlsValue& v : level) {

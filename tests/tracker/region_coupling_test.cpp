@@ -3,15 +3,16 @@
 // overlap the liquid around them.
 #include <gtest/gtest.h>
 
-#include "test_util.hpp"
-
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
+#include "test_util.hpp"
 #include "tracker/mesh_overlap.hpp"
 #include "tracker/mesh_validate.hpp"
 #include "tracker/primitive_meshes.hpp"
 #include "tracker/surface_tracker.hpp"
+#include "tracker/winding_number.hpp"
 
 namespace meniscus::tracker {
 namespace {
@@ -94,6 +95,74 @@ TEST(RegionCoupling, OilDropThroughTheWaterSurfaceBecomesOilMeshAgainstWaterAndA
   const MeshOverlap ov = measure_overlap(tracker.mesh(), unit_box(), kH, kH / 10);
   EXPECT_EQ(ov.deep, 0);
   EXPECT_LT(ov.volume, 1e-3 * oil);
+}
+
+// An upward current in a column around x = z = 0.5 that dies out above y = 0.5: it lifts an
+// RLS bubble into the surface of the pool, which stays where it is.
+struct ColumnLift final : VelocityField {
+  Vec3 at(const Vec3& x, double) const override {
+    const double r = std::hypot(x.x() - 0.5, x.z() - 0.5) / 0.2, w = r < 1 ? (1 - r) * (1 - r) : 0.0;
+    const double s = std::clamp((0.62 - x.y()) / 0.12, 0.0, 1.0);
+    return Vec3(0, 0.4 * w * s, 0);
+  }
+};
+
+struct BubbleRun {
+  bool region_left = false;
+  double region_top = 0;  ///< the highest node of the bubble
+  /// At that node: the winding number of S's water, and of the exported water (S+ with the
+  /// bubble's cavity).
+  double s_water = 0, exported_water = 0;
+  MeshReport report;
+};
+
+// An air bubble (r = 0.08) below the pool's surface, lifted into it for 14 frames.
+BubbleRun lift_bubble(bool wrapping, double lifetime) {
+  int code = 0;
+  TrackerOptions o = options();
+  o.wrapping = wrapping;
+  o.wrap_lifetime = lifetime;
+  SurfaceTracker t(pool(0.51), one_drop(kAir, {0.5, 0.36, 0.5}, 0.08, &code), o);
+  const ColumnLift lift;
+  const double dt = 1.0 / 24;
+  for (int f = 0; f < 14; ++f) {
+    t.advance(lift, f * dt, dt);
+    t.resolve_topology(&lift, (f + 1) * dt);
+    t.improve_and_convert(&lift, (f + 1) * dt);
+  }
+  BubbleRun run;
+  run.region_left = has_code(*t.rls(), code);
+  run.report = validate(t.mesh());
+  const Srg& g = t.rls()->grid();
+  Vec3 top = Vec3::Zero();
+  for (int i = 0; i < g.node_count(Srg::kFinest); ++i) {
+    if (t.rls()->values()[Srg::kFinest][i].code == code && g.node_position(Srg::kFinest, i).y() > top.y()) {
+      top = g.node_position(Srg::kFinest, i);
+    }
+  }
+  run.region_top = top.y();
+  const MaterialMesh s_water = t.mesh().material_mesh(kWater);
+  run.s_water = winding_number(s_water.positions, s_water.triangles, top);
+  for (const MaterialMesh& m : t.extract().materials) {
+    if (m.material == kWater) run.exported_water = winding_number(m.positions, m.triangles, top);
+  }
+  return run;
+}
+
+TEST(RegionCoupling, InWrappingModeABubbleAtTheSurfaceKeepsAWaterFilmUntilItsLifetime) {
+  const BubbleRun wrapped = lift_bubble(true, 0.0);
+  ASSERT_TRUE(wrapped.region_left) << "the bubble persists";
+  EXPECT_TRUE(wrapped.report.ok()) << wrapped.report.first_defect();
+  EXPECT_GT(wrapped.region_top, 0.51 + kH) << "it stands above the pool's surface";
+  EXPECT_GT(wrapped.s_water, 0.5) << "S's water wraps it: a film over the bubble";
+  EXPECT_LT(wrapped.exported_water, 0.5) << "and the export has the bubble as a cavity of the water";
+
+  const BubbleRun open = lift_bubble(false, 0.0);
+  EXPECT_FALSE(open.region_left) << "without wrapping it is contoured into S: it ruptures";
+  EXPECT_TRUE(open.report.ok()) << open.report.first_defect();
+
+  const BubbleRun aged = lift_bubble(true, 0.1);
+  EXPECT_FALSE(aged.region_left) << "a film older than its lifetime ruptures";
 }
 
 TEST(RegionCoupling, RegionsAwayFromSStayAndTakeTheirEtherFromS) {
