@@ -129,8 +129,8 @@ const MaterialDesc* parse_body_material(ObjectReader& r, const SceneDesc& scene,
     if (shape == "layer") {
       r.error("representation", "\"rls\" is for bodies inside the domain (sphere, box, slotted_sphere, "
                                 "mesh); a layer body needs \"mesh\"");
-    } else if (body_material && body_material->kind != MaterialKind::liquid) {
-      r.error("representation", "\"rls\" regions are liquids; material " + echo_value(body_material->name) + " is not");
+    } else if (body_material && body_material->kind != MaterialKind::liquid && body_material->kind != MaterialKind::air) {
+      r.error("representation", "\"rls\" regions are liquids or air (bubbles); material " + echo_value(body_material->name) + " is not");
     }
   }
   return body_material;

@@ -215,7 +215,7 @@ FrameSurfaces SurfaceTracker::extract() const {
   if (rls_ && rls_->region_count() > 1) {
     for (const RegionMesh& r : contour_regions(*rls_)) {
       if (r.mesh.triangles.empty()) continue;
-      append(r.mesh.material, r.mesh, false);
+      if (r.mesh.material >= kFirstLiquid) append(r.mesh.material, r.mesh, false);  // a bubble is only a cavity
       if (const MaterialId around = cavity_of(*rls_, r); around != kAir) append(around, r.mesh, true);
     }
   }
@@ -236,7 +236,7 @@ std::map<MaterialId, double> SurfaceTracker::liquid_volumes() const {
   for (const RegionMesh& r : contour_regions(*rls_)) {
     if (r.mesh.triangles.empty()) continue;
     const double volume = enclosed_volume(r.mesh.positions, r.mesh.triangles);
-    v[r.mesh.material] += volume;
+    if (r.mesh.material >= kFirstLiquid) v[r.mesh.material] += volume;
     if (const MaterialId around = cavity_of(*rls_, r); around != kAir) v[around] -= volume;
   }
   return v;

@@ -158,6 +158,8 @@ TEST(Interconversion, AnAirPocketBecomesABubbleRegion) {
   EXPECT_EQ(t.mesh().triangle_count(), make_box({0.15, 0.15, 0.15}, {0.85, 0.75, 0.85}, kH, kWater).triangle_count())
       << "only the tank is left in S";
   EXPECT_NEAR(t.liquid_volumes().at(kWater), water, 0.005 * water) << "the bubble is the water's cavity";
+  EXPECT_EQ(t.liquid_volumes().count(kAir), 0u);
+  for (const MaterialMesh& m : t.extract().materials) EXPECT_NE(m.material, kAir) << "air is not exported";
   expect_closed_exports(t);
 }
 
