@@ -27,7 +27,8 @@ void remove_if(std::vector<Particle>& particles, Pred gone, int& count, double& 
 
 std::vector<std::pair<std::string, double>> ParticleStats::fields() const {
   return {{"spawned", spawned}, {"absorbed", absorbed}, {"left", left},
-          {"spawned_volume", spawned_volume}, {"absorbed_volume", absorbed_volume}, {"left_volume", left_volume}};
+          {"spawned_volume", spawned_volume}, {"absorbed_volume", absorbed_volume}, {"left_volume", left_volume},
+          {"film_droplets", film_droplets}};
 }
 
 void spawn_particles(std::vector<Particle>& particles, const std::vector<RemovedPiece>& pieces,

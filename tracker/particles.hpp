@@ -50,6 +50,7 @@ struct ParticleOptions {
 struct ParticleStats {
   int spawned = 0, absorbed = 0, left = 0;
   double spawned_volume = 0, absorbed_volume = 0, left_volume = 0;
+  int film_droplets = 0;  ///< of the spawned, droplets of ruptured films (§6.2, §7)
   std::vector<std::pair<std::string, double>> fields() const;
   bool any() const { return spawned || absorbed || left; }
 };

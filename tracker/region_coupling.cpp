@@ -147,11 +147,22 @@ void apply_region_materials(MaterialField& field, const RegionalLevelSet& rls, c
       field[l][i] = {info.wrapping >= kFirstLiquid ? info.wrapping : info.material, r.d};
     }
   }
+  // A film that ruptures (its region was wrapped and is no longer, §6.2) goes with the region:
+  // an ether node of the film's liquid lying between the region's interface and S's within two
+  // mesh cells is part of the film, and turns to air with it.
+  bool rupturing = false;
+  for (int code : regions) rupturing = rupturing || (rls.region(code).film >= kFirstLiquid && rls.region(code).wrapping < kFirstLiquid);
+  const double film = 2 * grid.spacing(kMeshLevel);
   for (const Ijk& c : coupling.cells) {
     for (int k = 0; k < 8; ++k) {
       const int n = grid.find_node(kMeshLevel, corner(c, k));
       const RlsValue& r = nodes.value[kMeshLevel][n];
-      if (!coupled(r.code) && r.d < field[kMeshLevel][n].d) field[kMeshLevel][n].d = r.d;
+      RlsValue& f = field[kMeshLevel][n];
+      if (rupturing && r.code == 0 && f.code >= kFirstLiquid && r.d + f.d < film) {
+        f = {kAir, f.d};
+        continue;
+      }
+      if (!coupled(r.code) && r.d < f.d) f.d = r.d;
     }
   }
 }

@@ -21,6 +21,7 @@ struct RegionInfo {
   /// the coupling contours the region into S and it ruptures).
   MaterialId wrapping = kAir;
   double wrapped_time = 0.0;  ///< scene time the region has spent coupled to S while wrapped
+  MaterialId film = kAir;     ///< the last liquid that wrapped it (its droplets' when it ruptures)
 };
 
 /// A region given by a signed distance function: negative inside, |value| ~ distance.

@@ -14,6 +14,7 @@
 #include "tracker/region_rearrange.hpp"
 #include "tracker/rls_contour.hpp"
 #include "tracker/rls_to_mesh.hpp"
+#include "tracker/triangle_grid.hpp"
 #include "tracker/voxelize.hpp"
 #include "tracker/volume_ledger.hpp"
 
@@ -57,12 +58,14 @@ void SurfaceTracker::topology_pass(const VelocityField* u, double t) {
   const double period = period_;
   std::function<Vec3(const Vec3&)> back_trace;
   if (u) back_trace = [u, t, period](const Vec3& x) { return Vec3(x - period * u->at(x, t)); };
+  const std::vector<FilmCap> caps = rupturing_films();
   const TopologyStats s = tracker::resolve_topology(mesh_, options_.h, options_.topology_options,
                                                     back_trace, memory_, rls_ ? &*rls_ : nullptr);
   for (int code : memory_.coupled_regions) {  // the film's age (§6.2)
     RegionInfo& r = rls_->region(code);
     if (r.wrapping >= kFirstLiquid) r.wrapped_time += period;
   }
+  if (!caps.empty()) film_droplets(caps, u, t);
   pending_ += s;
   ledger_.record(VolumeStage::topology, mesh_);
   period_ = 0.0;
@@ -135,6 +138,58 @@ void SurfaceTracker::update_regions(const VelocityField* u, double t) {
   }
 }
 
+// The regions whose film the next pass ruptures (wrapped once, no longer): the vertices of
+// their contours that the film covers, S's surface within a mesh cell outside them (where the
+// region sits in the bulk of the liquid, S is far).
+std::vector<SurfaceTracker::FilmCap> SurfaceTracker::rupturing_films() const {
+  std::vector<FilmCap> caps;
+  if (!rls_ || !options_.particles.enabled) return caps;
+  bool any = false;
+  for (const RegionInfo& r : rls_->regions()) any = any || (r.wrapping < kFirstLiquid && r.wrapped_time > 0);
+  if (!any) return caps;
+  std::vector<std::array<int, 3>> corners;
+  for (const Triangle& tri : mesh_.triangles()) corners.push_back(tri.v);
+  const double film = 2 * options_.h;
+  const TriangleGrid bins(mesh_.positions(), corners, film);
+  for (const RegionMesh& r : contour_regions(*rls_)) {
+    const RegionInfo& info = rls_->region(r.code);
+    if (!(info.wrapping < kFirstLiquid && info.wrapped_time > 0) || r.mesh.triangles.empty()) continue;
+    const auto& p = r.mesh.positions;
+    std::vector<Vec3> normal(p.size(), Vec3::Zero());
+    for (const auto& t : r.mesh.triangles) {
+      const Vec3 n = (p[t[1]] - p[t[0]]).cross(p[t[2]] - p[t[0]]);
+      for (int v : t) normal[v] += n;
+    }
+    FilmCap cap{r.code, info.film, {}};
+    for (size_t v = 0; v < p.size(); ++v) {
+      if (normal[v].squaredNorm() == 0) continue;
+      const Vec3 out = p[v] + options_.h * normal[v].normalized();
+      if (bins.distance(out, film) < film) cap.positions.push_back(p[v]);
+    }
+    caps.push_back(std::move(cap));
+  }
+  return caps;
+}
+
+// §7: a ruptured film's droplets, at the places on the region's contour that no surface of S is
+// near any more (the cap that the pass removed), one per contour vertex, of radius h/4: the
+// film is an interface without thickness here, so its droplets are a token of it.
+void SurfaceTracker::film_droplets(const std::vector<FilmCap>& caps, const VelocityField* u, double t) {
+  std::vector<std::array<int, 3>> corners;
+  for (const Triangle& tri : mesh_.triangles()) corners.push_back(tri.v);
+  const TriangleGrid bins(mesh_.positions(), corners, 2 * options_.h);
+  const double radius = 0.25 * options_.h, volume = 4.0 / 3.0 * M_PI * radius * radius * radius;
+  std::vector<RemovedPiece> drops;
+  for (const FilmCap& cap : caps) {
+    if (std::binary_search(memory_.coupled_regions.begin(), memory_.coupled_regions.end(), cap.code) == false) continue;
+    for (const Vec3& x : cap.positions) {
+      if (bins.distance(x, options_.h) >= options_.h) drops.push_back({cap.liquid, volume, x});
+    }
+  }
+  particle_stats_.film_droplets += static_cast<int>(drops.size());
+  spawn_particles(particles_, drops, u, t, particle_stats_);
+}
+
 // §6.2: each region's film is the liquid with most contact, until its lifetime is over.
 void SurfaceTracker::choose_wrapping() {
   const auto medium = [this](const Vec3& x) { return pass_material_at(x); };
@@ -142,6 +197,7 @@ void SurfaceTracker::choose_wrapping() {
     RegionInfo& info = rls_->region(r.code);
     const bool alive = options_.wrap_lifetime <= 0 || info.wrapped_time < options_.wrap_lifetime;
     info.wrapping = alive && !r.mesh.triangles.empty() ? wrapping_material(r.mesh, options_.h, medium, true) : kAir;
+    if (info.wrapping >= kFirstLiquid) info.film = info.wrapping;
   }
 }
 

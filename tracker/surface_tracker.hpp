@@ -135,6 +135,13 @@ class SurfaceTracker {
   void update_regions(const VelocityField* u, double t);
   void blocks_to_regions();
   void choose_wrapping();
+  struct FilmCap {
+    int code;
+    MaterialId liquid;
+    std::vector<Vec3> positions;
+  };
+  std::vector<FilmCap> rupturing_films() const;
+  void film_droplets(const std::vector<FilmCap>& caps, const VelocityField* u, double t);
   TopologyMemory memory_;
   VolumeLedger ledger_;
   TopologyStats pending_;  // summed over the passes since resolve_topology() last returned

@@ -114,6 +114,7 @@ void put_rls(BinaryWriter& out, const RegionalLevelSet& rls) {
     out.put_vector(r.adjacent);
     out.put(r.wrapping);
     out.put(r.wrapped_time);
+    out.put(r.film);
   }
 }
 
@@ -134,6 +135,7 @@ RegionalLevelSet get_rls(BinaryReader& in) {
     rls.region(code).adjacent = in.get_vector<MaterialId>();
     rls.region(code).wrapping = in.get<MaterialId>();
     rls.region(code).wrapped_time = in.get<double>();
+    rls.region(code).film = in.get<MaterialId>();
   }
   for (const auto& level : values) {
     for (const RlsValue& v : level) {

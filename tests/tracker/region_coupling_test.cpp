@@ -114,6 +114,8 @@ struct BubbleRun {
   /// bubble's cavity).
   double s_water = 0, exported_water = 0;
   MeshReport report;
+  int film_droplets = 0;
+  double droplets_above = 0;  ///< the share of the particles above the pool's first surface
 };
 
 // An air bubble (r = 0.08) below the pool's surface, lifted into it for 14 frames.
@@ -125,12 +127,18 @@ BubbleRun lift_bubble(bool wrapping, double lifetime) {
   SurfaceTracker t(pool(0.51), one_drop(kAir, {0.5, 0.36, 0.5}, 0.08, &code), o);
   const ColumnLift lift;
   const double dt = 1.0 / 24;
+  BubbleRun run;
   for (int f = 0; f < 14; ++f) {
     t.advance(lift, f * dt, dt);
     t.resolve_topology(&lift, (f + 1) * dt);
     t.improve_and_convert(&lift, (f + 1) * dt);
+    run.film_droplets += t.take_particle_stats().film_droplets;
   }
-  BubbleRun run;
+  for (const Particle& p : t.particles()) {
+    EXPECT_EQ(p.material, kWater);
+    run.droplets_above += p.position.y() > 0.51;
+  }
+  if (!t.particles().empty()) run.droplets_above /= static_cast<double>(t.particles().size());
   run.region_left = has_code(*t.rls(), code);
   run.report = validate(t.mesh());
   const Srg& g = t.rls()->grid();
@@ -161,8 +169,13 @@ TEST(RegionCoupling, InWrappingModeABubbleAtTheSurfaceKeepsAWaterFilmUntilItsLif
   EXPECT_FALSE(open.region_left) << "without wrapping it is contoured into S: it ruptures";
   EXPECT_TRUE(open.report.ok()) << open.report.first_defect();
 
+  EXPECT_EQ(wrapped.film_droplets, 0);
+  EXPECT_EQ(open.film_droplets, 0) << "no film had formed";
+
   const BubbleRun aged = lift_bubble(true, 0.1);
   EXPECT_FALSE(aged.region_left) << "a film older than its lifetime ruptures";
+  EXPECT_GT(aged.film_droplets, 10) << "and sheds droplets where the cap was";
+  EXPECT_GT(aged.droplets_above, 0.8) << "most of them above the pool's surface, on the cap";
 }
 
 TEST(RegionCoupling, RegionsAwayFromSStayAndTakeTheirEtherFromS) {
