@@ -120,10 +120,7 @@ FrameStats Simulation::stats_of(const tracker::FrameSurfaces& surfaces) const {
     if (mesh) {
       ms.triangles = static_cast<int>(mesh->triangles.size());
       ms.volume = tracker::enclosed_volume(mesh->positions, mesh->triangles);
-      for (const auto& t : mesh->triangles) {
-        const auto& x = mesh->positions;
-        ms.area += 0.5 * (x[t[1]] - x[t[0]]).cross(x[t[2]] - x[t[0]]).norm();
-      }
+      ms.area = tracker::surface_area(mesh->positions, mesh->triangles);
     }
     for (const tracker::Particle& p : surfaces.particles) {
       if (p.material != id) continue;

@@ -19,9 +19,7 @@ MeshOverlap measure_overlap(const SurfaceMesh& mesh, const Aabb& domain, double 
   for (auto& l : levels) l = l ? Srg::kFinest : 0;  // sample at h/2 near S only
   g.refine(levels);
   const Voxelization vox = voxelize(mesh, g);
-  std::vector<std::array<int, 3>> tris;
-  tris.reserve(mesh.triangle_count());
-  for (const Triangle& t : mesh.triangles()) tris.push_back(t.v);
+  const std::vector<std::array<int, 3>> tris = triangle_corners(mesh);
   const TriangleGrid bins(mesh.positions(), tris, h);
   for (int i = 0; i < g.node_count(Srg::kFinest); ++i) {
     if (vox.states[Srg::kFinest][i].kind != NodeState::Kind::intra_intersecting) continue;

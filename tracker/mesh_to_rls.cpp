@@ -173,8 +173,7 @@ std::vector<LiquidBlock> find_rls_blocks(const SurfaceMesh& mesh, double h, cons
   const std::map<int, Component> comps = components_of(mesh, label);
   const double max_volume = options.max_volume * h * h * h;
   const ContactTwins twins(mesh.positions(), mesh.vertex_materials());
-  std::vector<std::array<int, 3>> corners;
-  for (const Triangle& t : mesh.triangles()) corners.push_back(t.v);
+  const std::vector<std::array<int, 3>> corners = triangle_corners(mesh);
   const double clearance = 1.5 * options.near * h;
   const TriangleGrid bins(mesh.positions(), corners, std::max(2 * h, clearance));
   std::set<int> taken;
@@ -229,10 +228,7 @@ double volume_matching_offset(const RegionalLevelSet& like, const MaterialMesh& 
     const std::vector<RegionMesh> contour = contour_regions(trial);
     if (contour.empty() || contour[0].mesh.triangles.empty()) return 0.0;
     const MaterialMesh& c = contour[0].mesh;
-    double area = 0;
-    for (const auto& t : c.triangles) {
-      area += 0.5 * (c.positions[t[1]] - c.positions[t[0]]).cross(c.positions[t[2]] - c.positions[t[0]]).norm();
-    }
+    const double area = surface_area(c.positions, c.triangles);
     const double error = target - enclosed_volume(c.positions, c.triangles);
     if (std::abs(error) < 1e-4 * target || area <= 0) break;
     offset += error / area;

@@ -23,9 +23,8 @@ std::map<int, RegionSize> sizes(const std::vector<RegionMesh>& contours) {
   std::map<int, RegionSize> out;
   for (const RegionMesh& r : contours) {
     RegionSize& s = out[r.code];
-    const auto& p = r.mesh.positions;
-    s.volume = enclosed_volume(p, r.mesh.triangles);
-    for (const auto& t : r.mesh.triangles) s.area += 0.5 * (p[t[1]] - p[t[0]]).cross(p[t[2]] - p[t[0]]).norm();
+    s.volume = enclosed_volume(r.mesh.positions, r.mesh.triangles);
+    s.area = surface_area(r.mesh.positions, r.mesh.triangles);
   }
   return out;
 }

@@ -30,13 +30,12 @@ MaterialId wrapping_material(const MaterialMesh& contour, double h,
   return best;
 }
 
-std::vector<int> regions_to_mesh(RegionalLevelSet& rls, SurfaceMesh& mesh, double h,
-                                 const InterconversionOptions& options,
+std::vector<int> regions_to_mesh(RegionalLevelSet& rls, std::span<const RegionMesh> contours, SurfaceMesh& mesh,
+                                 double h, const InterconversionOptions& options,
                                  const std::function<MaterialId(const Vec3&)>& ether_material) {
   std::vector<int> converted;
   if (!options.enabled || rls.region_count() <= 1) return converted;
-  std::vector<std::array<int, 3>> corners;
-  for (const Triangle& t : mesh.triangles()) corners.push_back(t.v);
+  const std::vector<std::array<int, 3>> corners = triangle_corners(mesh);
   const double near = options.near * h;
   const TriangleGrid bins(mesh.positions(), corners, std::max(2 * h, near));
   auto close_to_s = [&](const MaterialMesh& m) {
@@ -46,11 +45,9 @@ std::vector<int> regions_to_mesh(RegionalLevelSet& rls, SurfaceMesh& mesh, doubl
     }
     return false;
   };
-  for (const RegionMesh& r : contour_regions(rls)) {
+  for (const RegionMesh& r : contours) {
     if (r.mesh.triangles.empty() || rls.region(r.code).wrapping >= kFirstLiquid) continue;  // a film keeps it
-    double area = 0;
-    const auto& p = r.mesh.positions;
-    for (const auto& t : r.mesh.triangles) area += 0.5 * (p[t[1]] - p[t[0]]).cross(p[t[2]] - p[t[0]]).norm();
+    const double area = surface_area(r.mesh.positions, r.mesh.triangles);
     const MaterialId wrap = wrapping_material(r.mesh, h, ether_material);
     const bool large = area > options.max_area * h * h;
     const bool unwrapped = options.wrapped_by_gas_to_mesh && wrap < kFirstLiquid;

@@ -4,10 +4,12 @@
 #pragma once
 
 #include <functional>
+#include <span>
 #include <vector>
 
 #include "tracker/mesh_to_rls.hpp"
 #include "tracker/regional_level_set.hpp"
+#include "tracker/rls_contour.hpp"
 
 namespace meniscus::tracker {
 
@@ -19,9 +21,9 @@ MaterialId wrapping_material(const MaterialMesh& contour, double h,
                              const std::function<MaterialId(const Vec3&)>& ether_material, bool liquid_only = false);
 
 /// Converts the regions §7 gives back to S (and those within options.near h of S); returns
-/// their codes, ascending.
-std::vector<int> regions_to_mesh(RegionalLevelSet& rls, SurfaceMesh& mesh, double h,
-                                 const InterconversionOptions& options,
+/// their codes, ascending. `contours` are the regions' contours (contour_regions(rls)).
+std::vector<int> regions_to_mesh(RegionalLevelSet& rls, std::span<const RegionMesh> contours, SurfaceMesh& mesh,
+                                 double h, const InterconversionOptions& options,
                                  const std::function<MaterialId(const Vec3&)>& ether_material);
 
 }  // namespace meniscus::tracker

@@ -155,4 +155,17 @@ double enclosed_volume(std::span<const Vec3> positions, std::span<const std::arr
   return v / 6.0;
 }
 
+double surface_area(std::span<const Vec3> positions, std::span<const std::array<int, 3>> tris) {
+  double a = 0.0;
+  for (const auto& t : tris) a += (positions[t[1]] - positions[t[0]]).cross(positions[t[2]] - positions[t[0]]).norm();
+  return 0.5 * a;
+}
+
+std::vector<std::array<int, 3>> triangle_corners(const SurfaceMesh& mesh) {
+  std::vector<std::array<int, 3>> corners;
+  corners.reserve(mesh.triangle_count());
+  for (const Triangle& t : mesh.triangles()) corners.push_back(t.v);
+  return corners;
+}
+
 }  // namespace meniscus::tracker

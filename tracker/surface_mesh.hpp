@@ -90,5 +90,9 @@ class SurfaceMesh {
 
 /// Signed enclosed volume of a set of triangles (paper Eq. 1).
 double enclosed_volume(std::span<const Vec3> positions, std::span<const std::array<int, 3>> tris);
+/// Total area of a set of triangles.
+double surface_area(std::span<const Vec3> positions, std::span<const std::array<int, 3>> tris);
+/// The corner indices of every triangle of S, in order (for TriangleGrid, enclosed_volume).
+std::vector<std::array<int, 3>> triangle_corners(const SurfaceMesh& mesh);
 
 }  // namespace meniscus::tracker

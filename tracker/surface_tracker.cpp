@@ -130,9 +130,11 @@ void SurfaceTracker::update_regions(const VelocityField* u, double t) {
   // pass's field says at its nearest node; air where no pass ran.
   rls_->update_adjacent_materials(
       [&](int level, int node) -> MaterialId { return pass_material_at(rls_->grid().node_position(level, node)); });
-  if (options_.wrapping) choose_wrapping();
+  if (!options_.wrapping && !options_.interconversion.enabled) return;
+  const std::vector<RegionMesh> contours = contour_regions(*rls_);  // the regions as they now stand
+  if (options_.wrapping) choose_wrapping(contours);
   if (options_.interconversion.enabled) {
-    const auto converted = regions_to_mesh(*rls_, mesh_, options_.h, options_.interconversion, medium);
+    const auto converted = regions_to_mesh(*rls_, contours, mesh_, options_.h, options_.interconversion, medium);
     ledger_.record(VolumeStage::conversion, mesh_);
     conversions_.to_mesh += static_cast<int>(converted.size());
   }
@@ -147,8 +149,7 @@ std::vector<SurfaceTracker::FilmCap> SurfaceTracker::rupturing_films() const {
   bool any = false;
   for (const RegionInfo& r : rls_->regions()) any = any || (r.wrapping < kFirstLiquid && r.wrapped_time > 0);
   if (!any) return caps;
-  std::vector<std::array<int, 3>> corners;
-  for (const Triangle& tri : mesh_.triangles()) corners.push_back(tri.v);
+  const std::vector<std::array<int, 3>> corners = triangle_corners(mesh_);
   const double film = 2 * options_.h;
   const TriangleGrid bins(mesh_.positions(), corners, film);
   for (const RegionMesh& r : contour_regions(*rls_)) {
@@ -175,8 +176,7 @@ std::vector<SurfaceTracker::FilmCap> SurfaceTracker::rupturing_films() const {
 // near any more (the cap that the pass removed), one per contour vertex, of radius h/4: the
 // film is an interface without thickness here, so its droplets are a token of it.
 void SurfaceTracker::film_droplets(const std::vector<FilmCap>& caps, const VelocityField* u, double t) {
-  std::vector<std::array<int, 3>> corners;
-  for (const Triangle& tri : mesh_.triangles()) corners.push_back(tri.v);
+  const std::vector<std::array<int, 3>> corners = triangle_corners(mesh_);
   const TriangleGrid bins(mesh_.positions(), corners, 2 * options_.h);
   const double radius = 0.25 * options_.h, volume = 4.0 / 3.0 * M_PI * radius * radius * radius;
   std::vector<RemovedPiece> drops;
@@ -191,9 +191,9 @@ void SurfaceTracker::film_droplets(const std::vector<FilmCap>& caps, const Veloc
 }
 
 // §6.2: each region's film is the liquid with most contact, until its lifetime is over.
-void SurfaceTracker::choose_wrapping() {
+void SurfaceTracker::choose_wrapping(std::span<const RegionMesh> contours) {
   const auto medium = [this](const Vec3& x) { return pass_material_at(x); };
-  for (const RegionMesh& r : contour_regions(*rls_)) {
+  for (const RegionMesh& r : contours) {
     RegionInfo& info = rls_->region(r.code);
     const bool alive = options_.wrap_lifetime <= 0 || info.wrapped_time < options_.wrap_lifetime;
     info.wrapping = alive && !r.mesh.triangles.empty() ? wrapping_material(r.mesh, options_.h, medium, true) : kAir;

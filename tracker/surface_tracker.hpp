@@ -6,6 +6,7 @@
 
 #include <map>
 #include <optional>
+#include <span>
 #include <vector>
 
 #include "tracker/advect_rls.hpp"
@@ -24,6 +25,7 @@ class BinaryReader;
 }  // namespace meniscus
 
 namespace meniscus::tracker {
+struct RegionMesh;
 
 /// What one frame hands to renderers and exporters: one closed mesh per material present,
 /// S with the contoured RLS regions (S+) appended.
@@ -134,7 +136,7 @@ class SurfaceTracker {
   void regions_to_particles(const VelocityField* u, double t);
   void update_regions(const VelocityField* u, double t);
   void blocks_to_regions();
-  void choose_wrapping();
+  void choose_wrapping(std::span<const RegionMesh> contours);
   struct FilmCap {
     int code;
     MaterialId liquid;
