@@ -55,18 +55,23 @@ std::vector<std::array<double, 2>> bulb_silhouette(const BodyDesc& d, double gro
 
 constexpr double kPi = 3.14159265358979;
 
+// The vertices of a body's face at the perturbation's height move up by its wave; two touching
+// bodies with the same wave keep coincident faces.
+void perturb_face(tracker::SurfaceMesh& mesh, const BodyDesc& d, const Aabb& dom) {
+  if (d.perturb_amplitude == 0) return;
+  const double k = 2 * kPi / d.perturb_wavelength, tol = 1e-9 * dom.size().maxCoeff();
+  for (Vec3& x : mesh.mutable_positions()) {
+    if (std::abs(x.y() - d.perturb_height) > tol) continue;
+    x.y() += d.perturb_amplitude * std::cos(k * (x.x() - dom.min.x())) * std::cos(k * (x.z() - dom.min.z()));
+  }
+}
+
 // A box, or a layer across the domain up to its height, with its top optionally waved.
 void box_body(Body& b, const BodyDesc& d, const Aabb& dom, double edge) {
   const Vec3 lo = d.shape == BodyShape::box ? d.min : dom.min;
   const Vec3 hi = d.shape == BodyShape::box ? d.max : Vec3(dom.max.x(), d.height, dom.max.z());
   b.mesh = tracker::make_box(lo, hi, edge, b.material->id);
-  if (d.perturb_amplitude != 0) {
-    const double k = 2 * kPi / d.perturb_wavelength, tol = 1e-9 * dom.size().maxCoeff();
-    for (Vec3& x : b.mesh.mutable_positions()) {
-      if (std::abs(x.y() - d.perturb_height) > tol) continue;
-      x.y() += d.perturb_amplitude * std::cos(k * (x.x() - dom.min.x())) * std::cos(k * (x.z() - dom.min.z()));
-    }
-  }
+  perturb_face(b.mesh, d, dom);
   b.inside = [lo, hi](const Vec3& p) { return (p.array() > lo.array()).all() && (p.array() < hi.array()).all(); };
 }
 
@@ -81,10 +86,17 @@ void lathe_body(Body& b, const BodyDesc& d, const Aabb& dom, double edge) {
   const MaterialId id = b.material->id;
   const double r = d.radius, h = d.height, w = d.wall, bt = d.base;
   switch (d.shape) {
-    case BodyShape::cylinder:
-      b.mesh = tracker::make_lathe(d.center, {{0, 0}, {r, 0}, {r, h}, {0, h}}, segments_for(r), id);
+    case BodyShape::cylinder: {
+      // A waved cap needs rings inside it to carry the wave (a plain cap is one fan).
+      const int rings = d.perturb_amplitude != 0 ? std::max(1, static_cast<int>(std::ceil(r / edge))) : 1;
+      std::vector<std::array<double, 2>> profile;
+      for (int i = 0; i <= rings; ++i) profile.push_back({r * i / rings, 0});
+      for (int i = rings; i >= 0; --i) profile.push_back({r * i / rings, h});
+      b.mesh = tracker::make_lathe(d.center, profile, segments_for(r), id);
+      perturb_face(b.mesh, d, dom);
       b.inside = [sdf = body_sdf(d, dom)](const Vec3& p) { return sdf(p) < 0; };
       break;
+    }
     case BodyShape::glass:
       b.mesh = tracker::make_lathe(d.center, {{0, 0}, {r, 0}, {r, h}, {r - w, h}, {r - w, bt}, {0, bt}},
                                    segments_for(r), id);

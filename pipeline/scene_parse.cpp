@@ -155,6 +155,16 @@ Aabb parse_round_body(ObjectReader& r, const std::string& shape, BodyDesc& b) {
   return bounds;
 }
 
+// The optional wave on a body's face at one height (box, layer, cylinder).
+void parse_perturb(ObjectReader& r, BodyDesc& b) {
+  ObjectReader p = r.object("perturb");
+  if (!p.valid()) return;
+  b.perturb_height = p.required_number("height").value_or(0.0);
+  b.perturb_amplitude = p.required_number("amplitude").value_or(0.0);
+  b.perturb_wavelength = p.required_number("wavelength", positive()).value_or(1.0);
+  p.finish();
+}
+
 Aabb parse_box_body(ObjectReader& r, const std::string& shape, const Aabb& domain, BodyDesc& b) {
   Aabb bounds;
   if (shape == "box") {
@@ -178,13 +188,7 @@ Aabb parse_box_body(ObjectReader& r, const std::string& shape, const Aabb& domai
       b.height = *y;
     }
   }
-  ObjectReader p = r.object("perturb");
-  if (p.valid()) {
-    b.perturb_height = p.required_number("height").value_or(0.0);
-    b.perturb_amplitude = p.required_number("amplitude").value_or(0.0);
-    b.perturb_wavelength = p.required_number("wavelength", positive()).value_or(1.0);
-    p.finish();
-  }
+  parse_perturb(r, b);
   return bounds;
 }
 
@@ -197,6 +201,8 @@ Aabb parse_lathe_body(ObjectReader& r, const std::string& shape, BodyDesc& b) {
     b.wall = r.required_number("wall", positive()).value_or(0.0);
     b.base = r.required_number("base", positive()).value_or(0.0);
     if (b.radius > 0 && (b.wall >= b.radius || b.base >= b.height)) r.error("wall", "expected wall < radius and base < height");
+  } else {
+    parse_perturb(r, b);
   }
   Aabb bounds;
   if (b.radius > 0 && b.height > 0) {

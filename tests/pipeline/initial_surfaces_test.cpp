@@ -2,7 +2,10 @@
 // nested; partial overlaps are reported; mesh files are loaded, checked and placed.
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <map>
 #include <numbers>
+#include <set>
 
 #include "pipeline/body_shapes.hpp"
 #include "pipeline/initial_surfaces.hpp"
@@ -120,6 +123,41 @@ TEST(InitialSurfaces, SlottedSphereMeshIsContouredClosed) {
   // Sphere minus the slot's part inside it: about 4/3 pi r^3 - 0.1 * 0.25 * 2 * 0.27.
   const double expected = sphere_volume(0.3) - 0.1 * 0.25 * 2 * 0.27;
   EXPECT_NEAR(rep.materials[0].volume, expected, 0.03 * expected);
+}
+
+// A layered drink set to turn over: two cylinders share a waved contact, which both copies
+// carry the same (vertices at the same places), and the wave moves liquid from one to the other.
+TEST(InitialSurfaces, PerturbedCylindersShareTheirWavedContact) {
+  const SceneDesc scene = scene_with(json::parse(R"([
+    {"shape": "cylinder", "center": [0.5, 0.2, 0.5], "radius": 0.2, "height": 0.2, "material": "water",
+     "perturb": {"height": 0.4, "amplitude": 0.02, "wavelength": 0.5}},
+    {"shape": "cylinder", "center": [0.5, 0.4, 0.5], "radius": 0.2, "height": 0.2, "material": "oil",
+     "perturb": {"height": 0.4, "amplitude": 0.02, "wavelength": 0.5}}])"));
+  const InitialSurfaces s = build_initial_surfaces(scene);
+  const auto rep = tracker::validate(s.liquids);
+  ASSERT_TRUE(rep.ok()) << rep.first_defect();
+  ASSERT_EQ(rep.materials.size(), 2u);
+  // The same pair without the wave: the wave only moves liquid across the contact.
+  const SceneDesc flat = scene_with(json::parse(R"([
+    {"shape": "cylinder", "center": [0.5, 0.2, 0.5], "radius": 0.2, "height": 0.2, "material": "water"},
+    {"shape": "cylinder", "center": [0.5, 0.4, 0.5], "radius": 0.2, "height": 0.2, "material": "oil"}])"));
+  const auto flat_rep = tracker::validate(build_initial_surfaces(flat).liquids);
+  ASSERT_EQ(flat_rep.materials.size(), 2u);
+  const double cylinder = flat_rep.materials[0].volume;
+  EXPECT_NEAR(cylinder, std::numbers::pi * 0.2 * 0.2 * 0.2, 0.01 * cylinder);
+  EXPECT_NEAR(rep.materials[0].volume + rep.materials[1].volume, 2 * cylinder, 1e-4 * cylinder);
+  EXPECT_GT(std::abs(rep.materials[0].volume - cylinder), 1e-3 * cylinder) << "the wave moved nothing";
+  std::map<std::array<double, 3>, std::set<tracker::MaterialId>> at;
+  double lo = 1, hi = 0;
+  for (int v = 0; v < s.liquids.vertex_count(); ++v) {
+    const Vec3& p = s.liquids.positions()[v];
+    if (std::abs(p.y() - 0.4) > 0.03 || std::hypot(p.x() - 0.5, p.z() - 0.5) > 0.19) continue;
+    at[{p.x(), p.y(), p.z()}].insert(s.liquids.vertex_materials()[v]);
+    lo = std::min(lo, p.y()), hi = std::max(hi, p.y());
+  }
+  EXPECT_GT(hi - lo, 0.03) << "the cap is not waved";
+  ASSERT_GT(at.size(), 20u) << "no rings inside the cap";
+  for (const auto& [p, materials] : at) EXPECT_EQ(materials.size(), 2u) << "a contact vertex without its copy";
 }
 
 TEST(InitialSurfaces, SolidsStandApart) {
