@@ -71,8 +71,8 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
 // rigid rotation about the z axis through (50, 50), one turn in 628 time units.
 void zalesak(bool quick) {
   std::printf("\nZalesak's slotted sphere, one revolution (628 time units), CFL 1 at the sphere's speed\n");
-  std::printf("%-10s %-10s %8s %10s %12s %12s %10s\n", "resolution", "scheme", "steps", "volume %", "band nodes",
-              "SRG MB", "dense MB");
+  std::printf("%-10s %-10s %8s %10s %12s %12s %10s %10s\n", "resolution", "scheme", "steps", "volume %", "band nodes",
+              "SRG MB", "dense MB", "dense/SRG");
   auto sdf = [](const Vec3& x) {
     const double s = (x - Vec3(50, 75, 50)).norm() - 15.0;
     const double slot = std::max(std::abs(x.x() - 50) - 2.5, x.y() - (60.0 + 12.5));
@@ -96,8 +96,8 @@ void zalesak(bool quick) {
       }
       const double v1 = volume(rls, k);
       const double dense = std::pow(res + 1.0, 3) * sizeof(tracker::RlsValue) / 1048576.0;
-      std::printf("%-10d %-10s %8d %10.2f %12d %12.1f %10.1f\n", res, name(scheme), steps, 100.0 * v1 / v0,
-                  band_nodes(rls), peak / 1048576.0, dense);
+      std::printf("%-10d %-10s %8d %10.2f %12d %12.1f %10.1f %10.1f\n", res, name(scheme), steps, 100.0 * v1 / v0,
+                  band_nodes(rls), peak / 1048576.0, dense, dense * 1048576.0 / peak);
       std::fflush(stdout);
       write_preview(rls, "out/bench/zalesak_" + std::to_string(res) + "_" + name(scheme) + ".png",
                     Vec3(50, 75, 140), Vec3(50, 72, 50));
@@ -189,7 +189,8 @@ void regions(bool quick) {
 // Time per BFECC step of a sphere (r = 0.3) in a rigid rotation, against resolution.
 void scaling(bool quick) {
   std::printf("\nBFECC step cost against resolution (sphere r = 0.3, rotation, 3 steps)\n");
-  std::printf("%-10s %12s %12s %14s %12s\n", "resolution", "band nodes", "s/step", "ns/band node", "SRG MB");
+  std::printf("%-10s %12s %12s %14s %12s %10s %12s\n", "resolution", "band nodes", "s/step", "ns/band node", "SRG MB",
+              "dense MB", "dense/SRG");
   const fluid::RotationField u(Vec3(0.5, 0.5, 0.5), Vec3(0, 1, 0), 4.0);
   for (int res : quick ? std::vector<int>{64, 128} : std::vector<int>{64, 128, 256}) {
     tracker::RegionalLevelSet rls(box(0, 1), 1.0 / res);
@@ -200,8 +201,9 @@ void scaling(bool quick) {
     const int steps = 3;
     for (int i = 0; i < steps; ++i) tracker::advect_rls(rls, u, (i + 1) * 0.5 / res, 0.5 / res, {RlsScheme::bfecc});
     const double s = seconds_since(t0) / steps;
-    std::printf("%-10d %12d %12.3f %14.1f %12.1f\n", res, band_nodes(rls), s, 1e9 * s / band_nodes(rls),
-                rls.memory_bytes() / 1048576.0);
+    const double dense = std::pow(res + 1.0, 3) * sizeof(tracker::RlsValue);
+    std::printf("%-10d %12d %12.3f %14.1f %12.1f %10.1f %12.1f\n", res, band_nodes(rls), s, 1e9 * s / band_nodes(rls),
+                rls.memory_bytes() / 1048576.0, dense / 1048576.0, dense / rls.memory_bytes());
     std::fflush(stdout);
   }
 }

@@ -90,17 +90,16 @@ void advect_rls(RegionalLevelSet& rls, const VelocityField& u, double t, double 
   const Srg& old_grid = rls.grid();
   const LevelValues& phi = rls.values();
 
-  // G_new: the band around the current interfaces, grown by as many background cells as the
-  // fastest band point moves in one step.
+  // G_new: the band around the interfaces where they can be after the step, at most as far
+  // as the fastest band point moves.
   double umax = 0.0;
   for (int i = 0; i < old_grid.node_count(Srg::kFinest); ++i) {
     if (phi[Srg::kFinest][i].d < rls.options().band * old_grid.h()) {
       umax = std::max(umax, u.at(old_grid.node_position(Srg::kFinest, i), t).norm());
     }
   }
-  const int margin = static_cast<int>(std::ceil(umax * std::abs(dt) / old_grid.spacing(0)));
   Srg new_grid = old_grid;
-  new_grid.refine(RegionalLevelSet::band_levels(old_grid, phi, rls.options().band, margin));
+  new_grid.refine(RegionalLevelSet::band_levels(old_grid, phi, rls.options().band, umax * std::abs(dt)));
 
   auto back = [&](const Vec3& x) { return rk3_step(u, x, t + dt, -dt); };
   auto fore = [&](const Vec3& x) { return rk3_step(u, x, t, dt); };

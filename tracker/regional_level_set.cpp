@@ -4,7 +4,9 @@
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <limits>
 
 #include "base/check.hpp"
 #include "tracker/triangle_grid.hpp"
@@ -100,6 +102,61 @@ void stamp_mesh(const Srg& grid, int code, const MaterialMesh& mesh, double radi
   }
 }
 
+// Whether background cell c may hold a point within `reach` of an interface (or its nodes
+// carry different codes). Every point of a cell lies within half a diagonal of one of its
+// nodes at its level, so a cell at the finest level is tested on all its nodes (the band is as
+// thin as its cells allow) and a background cell on its corners. A cell between the two (the
+// ring around the band) is tested as a finest cell would be, on its nodes' distances
+// interpolated at the finest nodes' places: with its own, coarser rule a ring cell would join
+// the band on one step and leave it on the next. Trilinear interpolation of a distance
+// underestimates it at ridges, so this errs on the side of the band. Only the cell's own nodes
+// are read: no pass over fine nodes of unrefined space.
+bool may_reach_interface(const Srg& grid, const RegionalLevelSet::LevelValues& values, int c, double reach) {
+  const Ijk cc = grid.cell_coord(c);
+  const int l = grid.cell_level(c), k = 1 << l, m = k + 1;
+  constexpr int kMost = (1 << Srg::kFinest) + 1;
+  std::array<float, kMost * kMost * kMost> d;
+  int code = -1;
+  float lo = std::numeric_limits<float>::max();
+  for (int z = 0; z <= k; ++z) {
+    for (int y = 0; y <= k; ++y) {
+      for (int x = 0; x <= k; ++x) {
+        const RlsValue v = values[l][grid.find_node(l, {cc[0] * k + x, cc[1] * k + y, cc[2] * k + z})];
+        if (code >= 0 && v.code != code) return true;
+        code = v.code;
+        d[(z * m + y) * m + x] = v.d;
+        lo = std::min(lo, v.d);
+      }
+    }
+  }
+  const double half_diagonal = 0.5 * std::sqrt(3.0);
+  if (lo >= reach + half_diagonal * grid.spacing(l)) return false;
+  if (l == 0 || l == Srg::kFinest) return true;
+  const int s = 1 << (Srg::kFinest - l);  // finest nodes per edge of a level-l cell
+  const double limit = reach + half_diagonal * grid.h();
+  for (int z = 0; z <= k * s; ++z) {
+    for (int y = 0; y <= k * s; ++y) {
+      for (int x = 0; x <= k * s; ++x) {
+        const int f[3] = {x, y, z};
+        int b[3];
+        double t[3];
+        for (int a = 0; a < 3; ++a) {
+          b[a] = std::min(f[a] / s, k - 1);
+          t[a] = double(f[a] - b[a] * s) / s;
+        }
+        double sum = 0;
+        for (int corner = 0; corner < 8; ++corner) {
+          const int dx = corner & 1, dy = corner >> 1 & 1, dz = corner >> 2 & 1;
+          sum += (dx ? t[0] : 1 - t[0]) * (dy ? t[1] : 1 - t[1]) * (dz ? t[2] : 1 - t[2]) *
+                 d[((b[2] + dz) * m + b[1] + dy) * m + b[0] + dx];
+        }
+        if (sum < limit) return true;
+      }
+    }
+  }
+  return false;
+}
+
 }  // namespace
 
 void RegionalLevelSet::initialize(const std::vector<ImplicitRegion>& shapes) { initialize(shapes, {}); }
@@ -107,13 +164,16 @@ void RegionalLevelSet::initialize(const std::vector<ImplicitRegion>& shapes) { i
 void RegionalLevelSet::initialize(const std::vector<ImplicitRegion>& shapes, const std::vector<MeshRegion>& meshes) {
   for (const auto& s : shapes) MENISCUS_CHECK(s.code > 0 && s.code < region_count(), "unknown region code");
   for (const auto& m : meshes) MENISCUS_CHECK(m.code > 0 && m.code < region_count(), "unknown region code");
-  // Coarse values first, to find the band; then refine and evaluate every level exactly.
+  // Coarse values first, to find the band; then refine and evaluate every level exactly, and
+  // once more from the fine values, which thin the band to the cells that need it.
   grid_.refine(std::vector<std::uint8_t>(grid_.cell_count(), 0));
-  fill_levels(grid_, shapes, values_);
-  std::vector<std::uint8_t> seed = band_seed(grid_, values_, options_.band);
   const double H = grid_.spacing(0), reach = options_.band * grid_.h() + 0.5 * std::sqrt(3.0) * H;
-  for (const auto& m : meshes) mark_band_cells(grid_, m.mesh, reach, seed);
-  grid_.refine(dilate(grid_, seed, 0));
+  for (int round = 0; round < 2; ++round) {
+    fill_levels(grid_, shapes, values_);
+    std::vector<std::uint8_t> seed = band_seed(grid_, values_, options_.band, 0.0);
+    for (const auto& m : meshes) mark_band_cells(grid_, m.mesh, reach, seed);
+    grid_.refine(dilate(grid_, seed, 0));
+  }
   fill_levels(grid_, shapes, values_);
   // Mesh distances are exact within `radius`, beyond the band test's reach (so the band found
   // from these values is the true one); farther they are only "at least radius".
@@ -157,32 +217,15 @@ RlsValue RegionalLevelSet::sample(const Srg& grid, const LevelValues& values, co
 RlsValue RegionalLevelSet::sample(const Vec3& x) const { return sample(grid_, values_, x); }
 
 std::vector<std::uint8_t> RegionalLevelSet::band_levels(const Srg& grid, const LevelValues& values,
-                                                        double band_h, int margin) {
-  return dilate(grid, band_seed(grid, values, band_h), margin);
+                                                        double band_h, double travel) {
+  return dilate(grid, band_seed(grid, values, band_h, travel), 0);
 }
 
-std::vector<std::uint8_t> RegionalLevelSet::band_seed(const Srg& grid, const LevelValues& values, double band_h) {
-  // A background cell is in the band when one of its corner nodes at its finest level lies
-  // within the band or its corners carry different codes. Sampling only the cell's own nodes
-  // keeps this local: no pass over fine nodes of unrefined space.
-  // Every point of a cube lies within half its diagonal of some corner, so a cell holds a
-  // point of the band only if a corner is within band + half diagonal.
-  const double H = grid.spacing(0), reach = band_h * grid.h() + 0.5 * std::sqrt(3.0) * H;
+std::vector<std::uint8_t> RegionalLevelSet::band_seed(const Srg& grid, const LevelValues& values, double band_h,
+                                                      double travel) {
+  const double reach = band_h * grid.h() + travel;
   std::vector<std::uint8_t> seed(grid.cell_count(), 0);
-  tbb::parallel_for(0, grid.cell_count(), [&](int c) {
-    const Ijk cc = grid.cell_coord(c);
-    const int l = grid.cell_level(c), k = 1 << l;
-    int code = -1;
-    bool mixed = false, near = false;
-    for (int corner = 0; corner < 8; ++corner) {
-      const Ijk ijk = {(cc[0] + (corner & 1)) * k, (cc[1] + (corner >> 1 & 1)) * k, (cc[2] + (corner >> 2 & 1)) * k};
-      const RlsValue v = values[l][grid.find_node(l, ijk)];
-      if (code >= 0 && v.code != code) mixed = true;
-      code = v.code;
-      if (v.d < reach) near = true;
-    }
-    seed[c] = mixed || near;
-  });
+  tbb::parallel_for(0, grid.cell_count(), [&](int c) { seed[c] = may_reach_interface(grid, values, c, reach); });
   return seed;
 }
 

@@ -77,13 +77,15 @@ class RegionalLevelSet {
   RlsValue sample(const Vec3& x) const;
   static RlsValue sample(const Srg& grid, const LevelValues& values, const Vec3& x);
 
-  /// Background-cell refinement for a band around the interfaces of `values` on `grid`,
-  /// grown by `margin` cells: level 2 in the band, level 1 one cell further out.
+  /// Background-cell refinement for the band of half-width band_h (in h) around the
+  /// interfaces of `values` on `grid` once they have moved up to `travel` (scene units):
+  /// level 2 in the band, level 1 one cell further out.
   static std::vector<std::uint8_t> band_levels(const Srg& grid, const LevelValues& values,
-                                               double band_h, int margin);
+                                               double band_h, double travel);
 
-  /// Background cells in the band (interface nearby), and their dilation into levels.
-  static std::vector<std::uint8_t> band_seed(const Srg& grid, const LevelValues& values, double band_h);
+  /// Background cells in that band, and their dilation into levels.
+  static std::vector<std::uint8_t> band_seed(const Srg& grid, const LevelValues& values, double band_h,
+                                             double travel);
   static std::vector<std::uint8_t> dilate(const Srg& grid, const std::vector<std::uint8_t>& seed, int margin);
 
   /// Copies each finer node's value onto the coincident coarser nodes, so that every level

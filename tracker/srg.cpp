@@ -8,6 +8,18 @@
 
 namespace meniscus::tracker {
 
+namespace {
+
+// Set bits of a word, inline (std::popcount is a library call on the x86-64 baseline).
+int bit_count(std::uint64_t x) {
+  x -= (x >> 1) & 0x5555555555555555ULL;
+  x = (x & 0x3333333333333333ULL) + ((x >> 2) & 0x3333333333333333ULL);
+  x = (x + (x >> 4)) & 0x0f0f0f0f0f0f0f0fULL;
+  return static_cast<int>((x * 0x0101010101010101ULL) >> 56);
+}
+
+}  // namespace
+
 Srg::Srg(const Aabb& domain, double h) : h_(h), origin_(domain.min) {
   MENISCUS_CHECK(h > 0 && !domain.empty(), "SRG needs a domain and a positive spacing");
   const double H = spacing(0);
@@ -36,38 +48,55 @@ void Srg::refine(const std::vector<std::uint8_t>& level) {
   if (level == cell_level_ && built_) return;  // the band did not move: keep the tables
   cell_level_ = level;
   built_ = true;
-  // Level 0 is every lattice node in (z, y, x) order and needs no table.
-  // Refined levels: the nodes of every cell refined at least that far, deduplicated by key;
-  // sorting the packed keys gives (z, y, x) order, so numbering is deterministic.
+  // Level 0 is every lattice node in (z, y, x) order and needs no table. A refined level's
+  // cells take slots in cell order and own the nodes at their lower corner; a node on a
+  // refined cell's upper face belongs to the cell above it, or to the rim when that cell is
+  // coarser (or outside the lattice).
   for (int l = 1; l < kLevels; ++l) {
-    const int n = 1 << l, m = n + 1;  // refined cells per background cell edge, nodes per edge
-    std::vector<int> refined;
+    const int n = 1 << l;
+    const size_t words = (size_t(cell_count()) + 63) / 64;
+    refined_[l].assign(words, 0);
+    rank_[l].assign(words, 0);
+    slot_cell_[l].clear();
     for (int c = 0; c < cell_count(); ++c) {
-      if (cell_level_[c] >= l) refined.push_back(c);
+      if (c % 64 == 0) rank_[l][c / 64] = static_cast<int>(slot_cell_[l].size());
+      if (cell_level_[c] < l) continue;
+      refined_[l][c / 64] |= std::uint64_t{1} << (c % 64);
+      slot_cell_[l].push_back(c);
     }
-    std::vector<std::uint64_t> keys;
-    keys.reserve(refined.size() * m * m * m);
-    for (int c : refined) {
+    slot_cell_[l].shrink_to_fit();
+    std::vector<std::uint64_t>& rim = rim_[l];
+    rim.clear();
+    for (int c : slot_cell_[l]) {
       const Ijk cc = cell_coord(c);
       for (int k = 0; k <= n; ++k) {
         for (int j = 0; j <= n; ++j) {
-          for (int i = 0; i <= n; ++i) keys.push_back(pack({cc[0] * n + i, cc[1] * n + j, cc[2] * n + k}));
+          for (int i = 0; i <= n; ++i) {
+            if (i < n && j < n && k < n) continue;
+            const Ijk ijk = {cc[0] * n + i, cc[1] * n + j, cc[2] * n + k};
+            if (owner_slot(l, ijk) < 0) rim.push_back(pack(ijk));
+          }
         }
       }
     }
-    std::vector<std::uint64_t>& unique = keys_[l];
-    unique = keys;
-    std::sort(unique.begin(), unique.end());
-    unique.erase(std::unique(unique.begin(), unique.end()), unique.end());
-    unique.shrink_to_fit();
-    NodeHash index;
-    index.reserve(unique.size());
-    for (size_t i = 0; i < unique.size(); ++i) index.insert(unique[i], static_cast<int>(i));
-    cell_slot_[l].reserve(refined.size());
-    cell_nodes_[l].resize(keys.size());
-    for (size_t s = 0; s < refined.size(); ++s) cell_slot_[l].insert(std::uint64_t(refined[s]), static_cast<int>(s));
-    for (size_t i = 0; i < keys.size(); ++i) cell_nodes_[l][i] = index.find(keys[i]);
+    std::sort(rim.begin(), rim.end());
+    rim.erase(std::unique(rim.begin(), rim.end()), rim.end());
+    rim.shrink_to_fit();
   }
+}
+
+int Srg::owner_slot(int level, const Ijk& ijk) const {
+  int cell = 0;
+  for (int a = 2; a >= 0; --a) {
+    const int c = ijk[a] >> level;
+    if (c >= cells_[a]) return -1;
+    cell = cell * cells_[a] + c;
+  }
+  // Rank in the bit set of refined cells: the slots before this cell's word, plus the
+  // refined cells before it within the word.
+  const std::uint64_t word = refined_[level][cell >> 6], bit = std::uint64_t{1} << (cell & 63);
+  if (!(word & bit)) return -1;
+  return rank_[level][cell >> 6] + bit_count(word & (bit - 1));
 }
 
 int Srg::find_node(int level, const Ijk& ijk) const {
@@ -77,27 +106,20 @@ int Srg::find_node(int level, const Ijk& ijk) const {
     }
     return (ijk[2] * (cells_[1] + 1) + ijk[1]) * (cells_[0] + 1) + ijk[0];
   }
-  // The node lies in up to eight cells (on faces and corners); any refined one knows it.
+  if (ijk[0] < 0 || ijk[1] < 0 || ijk[2] < 0) return -1;
+  const int slot = owner_slot(level, ijk);
+  if (slot >= 0) {
+    const int m = (1 << level) - 1;
+    return (slot << (3 * level)) | ((ijk[2] & m) << (2 * level)) | ((ijk[1] & m) << level) | (ijk[0] & m);
+  }
   const int n = 1 << level;
-  Ijk c, r;
   for (int a = 0; a < 3; ++a) {
-    if (ijk[a] < 0 || ijk[a] > cells_[a] * n) return -1;
-    c[a] = std::min(ijk[a] / n, cells_[a] - 1);
-    r[a] = ijk[a] - c[a] * n;
+    if (ijk[a] > cells_[a] * n) return -1;
   }
-  for (int alt = 0; alt < 8; ++alt) {
-    Ijk cc = c, rr = r;
-    bool ok = true;
-    for (int a = 0; a < 3 && ok; ++a) {
-      if (!(alt >> a & 1)) continue;
-      ok = rr[a] == 0 && cc[a] > 0;  // step into the neighbour that shares this face
-      --cc[a];
-      rr[a] = n;
-    }
-    if (!ok || cell_level_[cell_index(cc)] < level) continue;
-    return cell_node(level, cell_index(cc), rr[0], rr[1], rr[2]);
-  }
-  return -1;
+  const auto& rim = rim_[level];
+  const auto it = std::lower_bound(rim.begin(), rim.end(), pack(ijk));
+  if (it == rim.end() || *it != pack(ijk)) return -1;
+  return static_cast<int>(owned_count(level) + (it - rim.begin()));
 }
 
 int Srg::coarser_twin(int fine_level, int index, int coarse_level) const {
@@ -121,11 +143,16 @@ Srg::Stencil Srg::locate(const Vec3& x) const {
     base[a] = std::clamp(static_cast<int>(std::clamp(fl, -1.0, 1e9)), c[a] * n, c[a] * n + n - 1);
     frac[a] = std::clamp(std::isfinite(local[a]) ? local[a] - base[a] : 0.0, 0.0, 1.0);
   }
-  const int cell = cell_index(c);
+  // Corners inside the cell's own block are found from its slot; those on its upper faces
+  // belong to a neighbour or the rim.
+  const int slot = s.level == 0 ? -1 : owner_slot(s.level, {c[0] * n, c[1] * n, c[2] * n});
   for (int corner = 0; corner < 8; ++corner) {
     const int dx = corner & 1, dy = (corner >> 1) & 1, dz = (corner >> 2) & 1;
     const Ijk q = {base[0] + dx, base[1] + dy, base[2] + dz};
-    s.nodes[corner] = s.level == 0 ? find_node(0, q) : cell_node(s.level, cell, q[0] - c[0] * n, q[1] - c[1] * n, q[2] - c[2] * n);
+    const int i = q[0] - c[0] * n, j = q[1] - c[1] * n, k = q[2] - c[2] * n;
+    s.nodes[corner] = slot >= 0 && i < n && j < n && k < n
+                          ? (slot << (3 * s.level)) | (k << (2 * s.level)) | (j << s.level) | i
+                          : find_node(s.level, q);
     MENISCUS_DCHECK(s.nodes[corner] >= 0, "refined cell without its nodes");
     s.weights[corner] = (dx ? frac[0] : 1 - frac[0]) * (dy ? frac[1] : 1 - frac[1]) * (dz ? frac[2] : 1 - frac[2]);
   }
@@ -134,8 +161,9 @@ Srg::Stencil Srg::locate(const Vec3& x) const {
 
 size_t Srg::memory_bytes() const {
   size_t b = cell_level_.capacity();
-  for (int l = 0; l < kLevels; ++l) {
-    b += keys_[l].capacity() * sizeof(std::uint64_t) + cell_slot_[l].memory_bytes() + cell_nodes_[l].capacity() * sizeof(int);
+  for (int l = 1; l < kLevels; ++l) {
+    b += (rank_[l].capacity() + slot_cell_[l].capacity()) * sizeof(int) +
+         (refined_[l].capacity() + rim_[l].capacity()) * sizeof(std::uint64_t);
   }
   return b;
 }

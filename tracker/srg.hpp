@@ -1,14 +1,15 @@
 // The spectrally refined grid G of paper §3.1, §3.3 and §4: a dense background lattice of
-// cells of edge 4h plus hash tables of the nodes of refined cells, at two refined levels:
-// 2h, where meshes are voxelized and tested, and h, where RLS isosurfaces pass (ratio 2).
-// The grid holds only shape; fields keep their values in per-level arrays indexed by it.
+// cells of edge 4h plus the nodes of refined cells, at two refined levels: 2h, where meshes
+// are voxelized and tested, and h, where RLS isosurfaces pass (ratio 2). The grid holds only
+// shape; fields keep their values in per-level arrays indexed by it. Refined cells own blocks
+// of nodes, so finding a node is one array read and some arithmetic (a binary search on the
+// rim of the refined region), and the grid's tables cost a small fraction of the values.
 #pragma once
 
 #include <array>
 #include <cstdint>
 #include <vector>
 
-#include "base/node_hash.hpp"
 #include "base/vec.hpp"
 
 namespace meniscus::tracker {
@@ -42,16 +43,24 @@ class Srg {
   /// Background cell containing x (clamped to the lattice).
   Ijk cell_of(const Vec3& x) const;
 
-  /// Nodes of a level, numbered densely in (z, y, x) order of their coordinates.
+  /// Nodes of a level, numbered densely: level 0 in (z, y, x) order; a refined level l by
+  /// blocks, each refined cell owning the (2^l)^3 nodes at its lower corner (slot order, then
+  /// local (z, y, x)), then the rim: nodes on the upper faces of the refined region, whose
+  /// owning cell is coarser, in (z, y, x) order.
   int node_count(int level) const {
-    return level == 0 ? (cells_[0] + 1) * (cells_[1] + 1) * (cells_[2] + 1) : static_cast<int>(keys_[level].size());
+    return level == 0 ? (cells_[0] + 1) * (cells_[1] + 1) * (cells_[2] + 1)
+                      : static_cast<int>(owned_count(level) + rim_[level].size());
   }
   Ijk node_coord(int level, int index) const {
     if (level == 0) {
       const int nx = cells_[0] + 1, ny = cells_[1] + 1;
       return {index % nx, (index / nx) % ny, index / (nx * ny)};
     }
-    return unpack(keys_[level][index]);
+    const size_t owned = owned_count(level);
+    if (size_t(index) >= owned) return unpack(rim_[level][index - owned]);
+    const int shift = 3 * level, n = 1 << level, local = index & ((1 << shift) - 1);
+    const Ijk c = cell_coord(slot_cell_[level][index >> shift]);
+    return {c[0] * n + (local & (n - 1)), c[1] * n + ((local >> level) & (n - 1)), c[2] * n + (local >> (2 * level))};
   }
   Vec3 node_position(int level, int index) const { return position(level, node_coord(level, index)); }
   Vec3 position(int level, const Ijk& ijk) const {
@@ -81,24 +90,24 @@ class Srg {
   static Ijk unpack(std::uint64_t key) {
     return {int(key & 0x1fffff), int((key >> 21) & 0x1fffff), int(key >> 42)};
   }
-  /// Node of `level` at local coordinates (i, j, k) of refined background cell `cell`, or -1.
-  int cell_node(int level, int cell, int i, int j, int k) const {
-    const int slot = cell_slot_[level].find(std::uint64_t(cell));
-    if (slot < 0) return -1;
-    const int n = (1 << level) + 1;
-    return cell_nodes_[level][(size_t(slot) * n + k) * n * n + size_t(j) * n + i];
-  }
+  size_t owned_count(int level) const { return slot_cell_[level].size() << (3 * level); }
+  /// Slot of the refined cell that owns node `ijk` (non-negative coordinates) of a refined
+  /// level as its lower-corner block, or -1 (a rim node, or none).
+  int owner_slot(int level, const Ijk& ijk) const;
 
   double h_ = 0.0;
   Vec3 origin_ = Vec3::Zero();
   Ijk cells_{0, 0, 0};
   std::vector<std::uint8_t> cell_level_;
   bool built_ = false;
-  std::array<std::vector<std::uint64_t>, kLevels> keys_;  // packed coordinates of refined-level nodes
-  // Refined levels: a hash table from background cell to its slot, and per slot the indices
-  // of the cell's (2^l + 1)^3 nodes, so a lookup costs one hash probe for all of a cell's nodes.
-  std::array<NodeHash, kLevels> cell_slot_;
-  std::array<std::vector<int>, kLevels> cell_nodes_;
+  // Refined levels, by blocks: no per-node keys or index tables, so a node costs its values
+  // alone (paper §4: the SRG's point is memory). A refined cell's slot is its rank in the bit
+  // set of refined cells (a bit per cell, a count per 64 cells); per slot its cell; and the
+  // packed coordinates of the rim nodes, sorted.
+  std::array<std::vector<std::uint64_t>, kLevels> refined_;
+  std::array<std::vector<int>, kLevels> rank_;
+  std::array<std::vector<int>, kLevels> slot_cell_;
+  std::array<std::vector<std::uint64_t>, kLevels> rim_;
 };
 
 }  // namespace meniscus::tracker

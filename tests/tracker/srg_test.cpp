@@ -5,6 +5,7 @@
 #include "test_util.hpp"
 
 #include <cmath>
+#include <cstdio>
 #include <random>
 #include <tuple>
 
@@ -90,11 +91,36 @@ TEST(Srg, AbsentFineNodesFallBackToTheCoarseLevel) {
   const int fine = g.find_node(2, {8, 8, 8});
   EXPECT_EQ(g.coarser_twin(2, fine, 0), g.find_node(0, {2, 2, 2}));
   EXPECT_EQ(g.coarser_twin(2, g.find_node(2, {9, 8, 8}), 1), -1);
-  // Node numbering is deterministic: (z, y, x) order.
-  for (int i = 1; i < g.node_count(2); ++i) {
-    const Ijk a = g.node_coord(2, i - 1), b = g.node_coord(2, i);
-    EXPECT_LT(std::tie(a[2], a[1], a[0]), std::tie(b[2], b[1], b[0]));
+  // Node numbering: the cell's block of 4^3 at its lower corner in (z, y, x) order, then the
+  // rim (its upper faces) in (z, y, x) order; every index is found back from its coordinates.
+  for (int i = 0; i < g.node_count(2); ++i) {
+    const Ijk c = g.node_coord(2, i);
+    EXPECT_EQ(g.find_node(2, c), i);
+    if (i < 64) {
+      EXPECT_EQ(c, (Ijk{8 + i % 4, 8 + i / 4 % 4, 8 + i / 16}));
+    } else {
+      EXPECT_TRUE(c[0] == 12 || c[1] == 12 || c[2] == 12);
+    }
+    if (i > 64) {
+      const Ijk a = g.node_coord(2, i - 1);
+      EXPECT_LT(std::tie(a[2], a[1], a[0]), std::tie(c[2], c[1], c[0]));
+    }
   }
+}
+
+// Two refined cells side by side share the face between them: the upper cell's block holds
+// it, and only the nodes of the pair's upper faces are rim nodes.
+TEST(Srg, NeighbouringBlocksShareTheirFace) {
+  Srg g(unit_box(), 1.0 / 32);
+  std::vector<std::uint8_t> level(g.cell_count(), 0);
+  level[g.cell_index({2, 2, 2})] = 2;
+  level[g.cell_index({3, 2, 2})] = 2;
+  g.refine(level);
+  EXPECT_EQ(g.node_count(2), 9 * 5 * 5);
+  EXPECT_EQ(g.find_node(2, {12, 9, 9}), 64 + (1 * 16 + 1 * 4 + 0)) << "on the second cell's lower face";
+  for (int i = 0; i < g.node_count(2); ++i) EXPECT_EQ(g.find_node(2, g.node_coord(2, i)), i);
+  EXPECT_EQ(g.find_node(2, {17, 8, 8}), -1);
+  EXPECT_EQ(g.find_node(2, {7, 8, 8}), -1);
 }
 
 TEST(Srg, UsesFarLessMemoryThanADenseGrid) {
@@ -107,6 +133,7 @@ TEST(Srg, UsesFarLessMemoryThanADenseGrid) {
     const double ratio = dense / rls.memory_bytes();
     EXPECT_GT(ratio, 1.5 * previous) << n;
     previous = ratio;
+    std::printf("resolution %d: dense / SRG = %.2f\n", n, ratio);
     if (n == 256) {
       EXPECT_GT(ratio, 3.5);
     }
