@@ -2,14 +2,18 @@
 """A two-layer cocktail turning over in a glass (issue "Liquids in containers behave ...",
 part 2): runs scenes/cocktail_turnover.json (grenadine over curacao, tracker 80, fluid 40,
 48 frames = 2 s) and prints per frame each liquid's volume drift from frame 0 and the area of
-the liquids' free surface (their surface against the air, as the exporter's "interfaces" mode
-writes it, which counts the thin air gap at the glass wall too) against frame 0. "still" marks
-the frames before the light liquid reaches the top (none of its surface against the air above
-the initial top less 3 h): the free-surface area must stay within 2% there (spikes at the
-contact line would grow it), and every liquid's drift within 0.5% over the run.
+the free surface at the top: the liquids' surface against the air (as the exporter's
+"interfaces" mode writes it) above the initial top less 2 h, triangles clipped at that height,
+so the top disc and the top of the thin air gap at the glass wall, where a crown of spikes at
+the contact line would grow it. "still" marks the frames before the light liquid reaches the
+top (none of its surface against the air above the initial top less 3 h): the area must stay
+within 2% of frame 0's there, and every liquid's drift within 0.5% over the run. The whole
+liquid-air area (the wall gap's full height too, which grows as the layers mix along the wall)
+is printed beside it.
 
   bench/cocktail_turnover.py [--exe build/pipeline/meniscus] [--threads N] [--work DIR]
 """
+
 import argparse, json, math, os, struct, subprocess, sys, tempfile
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
@@ -48,16 +52,34 @@ def area(a, b, c):
     return 0.5 * math.sqrt(sum(t * t for t in x))
 
 
-def free_surface(out, liquids, frame):
-    """The area of the liquids' surface against the air in one frame (the exporter's
-    interfaces, each liquid's <liquid>__air file), and the highest point of each liquid's."""
-    total, top = 0.0, {}
+def area_above(p, y):
+    """The area of the part of triangle p (three points) above the height y."""
+    poly = []
+    for i in range(3):
+        a, b = p[i], p[(i + 1) % 3]
+        if a[1] >= y:
+            poly.append(a)
+        if (a[1] >= y) != (b[1] >= y):
+            t = (y - a[1]) / (b[1] - a[1])
+            poly.append(tuple(a[k] + t * (b[k] - a[k]) for k in range(3)))
+    return sum(area(poly[0], poly[k], poly[k + 1]) for k in range(1, len(poly) - 1))
+
+
+def free_surface(out, liquids, frame, cut):
+    """The liquids' surface against the air in one frame (the exporter's interfaces, each
+    liquid's <liquid>__air file): its area above the height cut, its whole area, and the
+    highest point of each liquid's."""
+    above, total, top = 0.0, 0.0, {}
     for n in liquids:
         path = os.path.join(out, "mesh", "interfaces", "%s__air_%04d.ply" % (n, frame))
         v, t = read_ply(path) if os.path.exists(path) else ([], [])
-        total += sum(area(*(v[i] for i in tri)) for tri in t)
+        for tri in t:
+            p = [v[i] for i in tri]
+            total += area(*p)
+            if max(q[1] for q in p) > cut:
+                above += area_above(p, cut)
         top[n] = max((p[1] for p in v), default=-1e30)
-    return total, top
+    return above, total, top
 
 
 def main():
@@ -82,23 +104,25 @@ def main():
     h = (scene["domain"]["max"][0] - scene["domain"]["min"][0]) / scene["resolution"]
     top0 = max(b["center"][1] + b["height"] for b in scene["bodies"] if b["material"] in liquids)
     v0 = {n: rows[0]["materials"][n]["volume"] for n in liquids}
-    a0 = None
+    a0 = t0 = None
     worst_drift, worst_still_area, still_frames = 0.0, 0.0, 0
-    print("%5s %6s %10s %s" % ("frame", "still", "free", " ".join("%12s" % n for n in liquids)))
+    print("%5s %6s %10s %10s %s" % ("frame", "still", "top", "all air", " ".join("%12s" % n for n in liquids)))
     for row in rows:
         f = row["frame"]
-        total, top = free_surface(out, liquids, f)
-        a0 = a0 if a0 is not None else total
+        above, total, top = free_surface(out, liquids, f, top0 - 2 * h)
+        a0 = a0 if a0 is not None else above
+        t0 = t0 if t0 is not None else total
         still = top[light] < top0 - 3 * h
         drift = {n: row["materials"][n]["volume"] / v0[n] - 1 for n in liquids}
         worst_drift = max([worst_drift] + [abs(d) for d in drift.values()])
         if still:
             still_frames += 1
-            worst_still_area = max(worst_still_area, abs(total / a0 - 1))
-        print("%5d %6s %+9.3f%% %s" % (f, "yes" if still else "no", 100 * (total / a0 - 1),
-                                       " ".join("%+11.3f%%" % (100 * drift[n]) for n in liquids)))
-    print("still for %d frames: free-surface area within %.2f%% (target 2%%); largest volume drift %.2f%% (target 0.5%%)"
-          % (still_frames, 100 * worst_still_area, 100 * worst_drift))
+            worst_still_area = max(worst_still_area, abs(above / a0 - 1))
+        print("%5d %6s %+9.3f%% %+9.3f%% %s" % (f, "yes" if still else "no", 100 * (above / a0 - 1),
+                                                100 * (total / t0 - 1),
+                                                " ".join("%+11.3f%%" % (100 * drift[n]) for n in liquids)))
+    print("still for %d frames: top free-surface area within %.2f%% (target 2%%); largest volume drift %.2f%% "
+          "(target 0.5%%)" % (still_frames, 100 * worst_still_area, 100 * worst_drift))
 
 
 if __name__ == "__main__":
