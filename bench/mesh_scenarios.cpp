@@ -70,6 +70,7 @@ Aabb unit() {
 // Stage seconds and topology figures summed over a run of the full tracker.
 struct Run {
   double advect = 0, voxelize = 0, cell_test = 0, remesh = 0, quality = 0;
+  tracker::StageVolumes volume;  // every material's volume change by stage, summed
   long long cells_tested = 0, cells_remeshed = 0;
   int passes = 0, events = 0, holes = 0, reverted = 0;
   double fraction() const { return cells_tested ? double(cells_remeshed) / cells_tested : 0.0; }
@@ -105,13 +106,17 @@ void step(tracker::SurfaceTracker& tr, const tracker::VelocityField& u, double t
   }
   tr.improve_and_convert();
   run.quality += watch.lap();
+  for (const auto& [m, v] : tr.take_volume_changes()) {
+    run.volume.advection += v.advection, run.volume.topology += v.topology;
+    run.volume.quality += v.quality, run.volume.cleanup += v.cleanup, run.volume.conversion += v.conversion;
+  }
 }
 
 // Enright: sphere r 0.15 at (0.35, 0.35, 0.35), T = 3, 300 RK3 steps of 0.01.
 void enright(bool quick, int only, int every) {
   std::printf("\nEnright deformation, full mesh tracker (topology pass every %d step(s), quality every step), T = 3, dt = 0.01\n", every);
-  std::printf("| res | V(T/2) %% | V(T) %% | thickness 2V/A at T/2 (h) | triangles 0 / T/4 / T/2 / 3T/4 / T | s/step: advect / voxelize / cell test / remesh / quality = total | cells remeshed | valid at T |\n");
-  std::printf("|---|---|---|---|---|---|---|---|\n");
+  std::printf("| res | V(T/2) %% | V(T) %% | V(T) change by stage %%: advection / topology / quality / cleanup | thickness 2V/A at T/2 (h) | triangles 0 / T/4 / T/2 / 3T/4 / T | s/step: advect / voxelize / cell test / remesh / quality = total | cells remeshed | valid at T |\n");
+  std::printf("|---|---|---|---|---|---|---|---|---|\n");
   const fluid::EnrightField u(unit(), 3.0);
   std::vector<int> resolutions = quick ? std::vector<int>{32} : std::vector<int>{64, 128};
   if (only) resolutions = {only};
@@ -141,8 +146,10 @@ void enright(bool quick, int only, int every) {
     write_preview(tr.mesh(), "out/bench/enright_mesh_" + std::to_string(res) + "_end.png", Vec3(0.5, 0.6, 2.6), Vec3(0.5, 0.5, 0.5));
     const auto rep = tracker::validate(tr.mesh());
     const double total = run.advect + run.voxelize + run.cell_test + run.remesh + run.quality;
-    std::printf("| %d^3 | %+.3f | %+.3f | %.2f | %d / %d / %d / %d / %d | %.4f / %.4f / %.4f / %.4f / %.4f = %.4f | %.4f%% in %d of %d passes | %s |\n",
-                res, 100 * (v_half / v0 - 1), 100 * (volume(tr.mesh()) / v0 - 1), 2 * v_half / a_half / h, tris[0], tris[1],
+    const tracker::StageVolumes& dv = run.volume;
+    std::printf("| %d^3 | %+.3f | %+.3f | %+.3f / %+.3f / %+.3f / %+.3f | %.2f | %d / %d / %d / %d / %d | %.4f / %.4f / %.4f / %.4f / %.4f = %.4f | %.4f%% in %d of %d passes | %s |\n",
+                res, 100 * (v_half / v0 - 1), 100 * (volume(tr.mesh()) / v0 - 1), 100 * dv.advection / v0,
+                100 * dv.topology / v0, 100 * dv.quality / v0, 100 * dv.cleanup / v0, 2 * v_half / a_half / h, tris[0], tris[1],
                 tris[2], tris[3], tris[4], run.advect / steps, run.voxelize / steps, run.cell_test / steps,
                 run.remesh / steps, run.quality / steps, total / steps, 100 * run.fraction(), run.events, run.passes,
                 rep.ok() ? "yes" : rep.first_defect().c_str());

@@ -1,6 +1,7 @@
 // Edge collapse (paper §7): edges shorter than min_edge * h are collapsed, shortest first,
 // under the link condition, without folds, long edges or a volume change above the bound; a
-// feature vertex or the one end on a contact interface stays where it is.
+// feature vertex or the one end on a contact interface stays where it is, and otherwise the
+// merged vertex goes where the material keeps its volume.
 #include <algorithm>
 #include <iterator>
 
@@ -43,6 +44,31 @@ bool collapse_ok(const QualityMesh& q, int a, int b, const Vec3& p, double& dv) 
   return std::abs(dv) <= q.o.max_volume_change * q.h3();
 }
 
+// The collapse's volume change is affine in where a goes: dv(p) = dv(x) + grad . (p - x). The
+// place on the line from x along grad where it is zero keeps the material's volume.
+Vec3 volume_keeping_place(const QualityMesh& q, int a, int b, const Vec3& x) {
+  const EdgeTriangles e = q.conn.edge(a, b);
+  double dv = -q.volume(e.forward) - q.volume(e.backward);
+  Vec3 grad = Vec3::Zero();
+  for (int v : {a, b}) {
+    for (int t : q.conn.triangles_at(v)) {
+      if (t == e.forward || t == e.backward) continue;
+      const std::array<int, 3>& w = q.conn.triangle(t);
+      std::array<Vec3, 3> y;
+      int moved = 0;
+      for (int i = 0; i < 3; ++i) {
+        const bool end = w[i] == a || w[i] == b;
+        y[i] = end ? x : q.pos[w[i]];
+        if (end) moved = i;
+      }
+      dv += QualityMesh::volume_of(y[0], y[1], y[2]) - q.volume(t);
+      grad += y[(moved + 1) % 3].cross(y[(moved + 2) % 3]) / 6.0;
+    }
+  }
+  const double g2 = grad.squaredNorm();
+  return g2 > 0 ? Vec3(x - dv / g2 * grad) : x;
+}
+
 void collapse(QualityMesh& q, int a, int b, const Vec3& p) {
   const EdgeTriangles e = q.conn.edge(a, b);
   q.conn.remove_triangle(e.forward);
@@ -70,8 +96,16 @@ bool try_collapse(QualityMesh& q, int a, int b) {
   // Keep a fixed vertex (feature, or the one end on a contact interface) where it is.
   int keep = a, gone = b;
   if (fb) std::swap(keep, gone);
-  const Vec3 p = fa || fb ? q.pos[keep] : Vec3(0.5 * (q.pos[a] + q.pos[b]));
+  // A free edge collapses to the point near its midpoint that keeps the volume (as El Topo
+  // places it); the midpoint itself when that point would fold a triangle.
+  Vec3 p = q.pos[keep];
   double dv;
+  if (!fa && !fb) {
+    const Vec3 mid = 0.5 * (q.pos[a] + q.pos[b]);
+    p = volume_keeping_place(q, keep, gone, mid);
+    // Not far off the edge (a ring almost flat across a fold has a small gradient).
+    if ((p - mid).norm() > 0.25 * (q.pos[a] - q.pos[b]).norm() || !collapse_ok(q, keep, gone, p, dv)) p = mid;
+  }
   if (!collapse_ok(q, keep, gone, p, dv)) return ++q.stats.rejected, false;
   if (plan.mirrored) {
     const int k2 = q.twins.of(keep), g2 = q.twins.of(gone);

@@ -1,7 +1,9 @@
 // Delaunay edge flips (paper §7): an edge whose opposite angles sum above pi is flipped,
 // unless it is a feature, the flip would fold or duplicate an edge, or change the volume too
-// much; on a contact interface the twin edge flips too, or neither does.
+// much; on a contact interface the twin edge flips too, or neither does. The quad's corners
+// then give the material back the volume the flip changed.
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 #include "tracker/quality_mesh.hpp"
@@ -60,10 +62,13 @@ bool try_flip(QualityMesh& q, int a, int b) {
       return ++q.stats.rejected, false;
     }
     flip(q, a, b), flip(q, ta, tb);
+    // Moving the quad along one side's gradient gives the other side back its change too.
+    q.give_volume(std::array{a, b, c, d}, -dv);
     q.stats.volume_change += std::abs(dv) + std::abs(dv2);
     return true;
   }
   flip(q, a, b);
+  q.give_volume(std::array{a, b, c, d}, -dv);
   q.stats.volume_change += std::abs(dv);
   return true;
 }

@@ -42,6 +42,31 @@ bool QualityMesh::feature_edge(int a, int b) const {
   return n1.dot(n2) < cos_feature * n1.norm() * n2.norm();
 }
 
+void QualityMesh::give_volume(std::span<const int> verts, double amount) {
+  std::vector<int> free;
+  for (int v : verts) {
+    if (!vert_dead[v] && !twins.locked(v) && !feature_vertex(v)) free.push_back(v);
+  }
+  for (int v : free) {
+    // The volume is linear in one vertex's position, with gradient sum(b x c) / 6 over its
+    // triangles (a, b, c), which is the sum of their area normals over 6.
+    Vec3 grad = Vec3::Zero();
+    for (int t : conn.triangles_at(v)) grad += normal(t) / 6.0;
+    if (grad.squaredNorm() == 0) continue;
+    const Vec3 move = amount / static_cast<double>(free.size()) / grad.squaredNorm() * grad;
+    bool refused = move.norm() > 0.01 * o.h;  // a small gradient: the move would shape the surface
+    for (int t : conn.triangles_at(v)) {
+      const auto& w = conn.triangle(t);
+      std::array<Vec3, 3> x;
+      for (int i = 0; i < 3; ++i) x[i] = pos[w[i]] + (w[i] == v ? move : Vec3::Zero());
+      refused |= (x[1] - x[0]).cross(x[2] - x[0]).dot(normal(t)) <= 0;  // a fold
+    }
+    if (refused) continue;
+    pos[v] += move;
+    if (twins.of(v) >= 0) pos[twins.of(v)] = pos[v];
+  }
+}
+
 bool QualityMesh::feature_vertex(int v) const {
   for (int w : conn.one_ring(v)) {
     if (feature_edge(v, w)) return true;

@@ -4,6 +4,7 @@
 // edge_flip, smooth_vertices); the public entry points are in tracker/mesh_quality.hpp.
 #pragma once
 
+#include <span>
 #include <utility>
 #include <vector>
 
@@ -38,6 +39,13 @@ struct QualityMesh {
   /// Undirected edges (a < b) of the alive triangles, in triangle order.
   std::vector<std::pair<int, int>> edges() const;
   double length(const std::pair<int, int>& e) const { return (pos[e.first] - pos[e.second]).norm(); }
+  /// Changes the volume of the material of `verts` by `amount`, shared among those of them that
+  /// may move (not on a feature, not locked; a twin moves with its partner), each along its
+  /// volume gradient, where the change is exact: how a flip gives back what it cut off. A move
+  /// that would fold a triangle, or be longer than h/100 (a nearly flat ring, whose move would
+  /// shape the surface rather than mend it: larger moves tore Enright's sheet at 64^3), is
+  /// left out.
+  void give_volume(std::span<const int> verts, double amount);
   /// Reports the mesh to options.after_operation, if set.
   void checkpoint() const;
   SurfaceMesh result() const;
