@@ -15,6 +15,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <map>
 #include <memory>
@@ -137,7 +138,10 @@ std::unique_ptr<VelocityField> flow_of(const RunSpec& spec) {
 }
 
 // The run as a scene file (tests/regressions/ format): `frames` frames of two substeps of dt.
-void write_scene(const std::string& path, const RunSpec& spec, int res, double dt, int frames) {
+// Writes the run as a scene file (the folder made if missing); false if it could not be written.
+bool write_scene(const std::string& path, const RunSpec& spec, int res, double dt, int frames) {
+  std::error_code ec;
+  std::filesystem::create_directories(std::filesystem::path(path).parent_path(), ec);
   std::ofstream f(path);
   f << "{\n \"name\": \"stress_" << spec.seed << "\",\n \"domain\": {\"min\": [0, 0, 0], \"max\": [1, 1, 1]},\n";
   f << " \"resolution\": " << res << ",\n \"materials\": [";
@@ -177,6 +181,8 @@ void write_scene(const std::string& path, const RunSpec& spec, int res, double d
   }
   f << ",\n \"time\": {\"fps\": " << 1.0 / (2 * dt) << ", \"frames\": " << frames << ", \"substeps\": 2},\n";
   f << " \"output\": {\"preview\": false, \"meshes\": false}\n}\n";
+  f.close();
+  return static_cast<bool>(f);
 }
 
 }  // namespace
@@ -317,9 +323,12 @@ int main(int argc, char** argv) {
     loss_runs += lost_pass >= 0 && !failed;
     if ((failed || (losses_fail && lost_pass >= 0)) && !written && !write_dir.empty()) {
       const std::string path = write_dir + "/stress_" + std::to_string(spec.seed) + ".json";
-      write_scene(path, spec, res, dt, failed ? pass : lost_pass + 1);
-      std::printf("  written: %s\n", path.c_str());
-      written = true;
+      if (write_scene(path, spec, res, dt, failed ? pass : lost_pass + 1)) {
+        std::printf("  written: %s\n", path.c_str());
+        written = true;
+      } else {
+        std::printf("  could not write %s\n", path.c_str());
+      }
     }
     std::fflush(stdout);
   }
