@@ -26,6 +26,10 @@ target_link_libraries(stress PRIVATE meniscus_fluid)
 # thin-sheet erasure is printed, not failed, until sheets convert to RLS (bench/stress.cpp).
 add_test(NAME Stress.SeededSubsetHasNoDefects
          COMMAND stress --runs 8 --passes 60 --seed 7 --losses-reported-only)
+# The same with a third of the spheres RLS regions and mesh <-> RLS conversion on, the exported
+# frame checked.
+add_test(NAME Stress.SeededSubsetWithRegionsHasNoDefects
+         COMMAND stress --runs 8 --passes 60 --seed 7 --rls --interconversion --losses-reported-only)
 
 add_executable(export_offsets export_offsets.cpp)
 target_link_libraries(export_offsets PRIVATE meniscus_pipeline)

@@ -7,10 +7,13 @@
 // A defect ends its run. A liquid that loses more than 20% in a divergence-free flow (curl
 // noise, Enright) fails the run too, but the run goes on, so defects are counted over every
 // pass; --losses-reported-only leaves losses out of the exit status (CI: defects only, while
-// the thin sheets that type-1 remeshing erases are not yet converted to RLS).
+// the thin sheets that type-1 remeshing erases are not yet converted to RLS). --rls makes one
+// sphere in three an RLS region (the coupling contours it into S where it meets S) and
+// --interconversion turns on the §3.2 / §7 mesh <-> RLS conversion; with either, the frame
+// checked is the one exported (S, the regions' contours and their cavities).
 //
 //   stress [--runs N] [--first K] [--passes P] [--seed S] [--res R] [--write DIR] [--losses-reported-only]
-//          [--no-particles]
+//          [--no-particles] [--rls] [--interconversion]
 // Run k has seed S * 1000003 + k; --first K starts at run K (to replay one run of a report).
 #include <cmath>
 #include <cstdio>
@@ -19,6 +22,7 @@
 #include <fstream>
 #include <map>
 #include <memory>
+#include <optional>
 #include <random>
 #include <string>
 #include <vector>
@@ -41,6 +45,7 @@ struct Body {
   std::string shape;  // "sphere", "box" or "dumbbell" (two overlapping spheres of one material)
   Vec3 center, half;  // box: half extents; sphere and dumbbell: half.x() is the radius
   int material;       // 0-based liquid index
+  bool rls = false;   // a sphere held by the RLS (--rls)
 };
 
 struct RunSpec {
@@ -97,9 +102,17 @@ RunSpec make_run(std::uint64_t seed, double h) {
   return spec;
 }
 
+// With --rls, one sphere in three becomes an RLS region, drawn from a generator of its own so
+// the bodies stay those of the run without it.
+void make_some_rls(RunSpec& spec) {
+  std::mt19937_64 rng(spec.seed ^ 0x9e3779b97f4a7c15ull);
+  for (Body& b : spec.bodies) b.rls = b.shape == "sphere" && rng() % 3 == 0;
+}
+
 SurfaceMesh surfaces_of(const RunSpec& spec, double h) {
   SurfaceMesh s;
   for (const Body& b : spec.bodies) {
+    if (b.rls) continue;
     const MaterialId m = kFirstLiquid + b.material;
     if (b.shape == "box") {
       s.append(make_box(b.center - b.half, b.center + b.half, h, m));
@@ -112,6 +125,33 @@ SurfaceMesh surfaces_of(const RunSpec& spec, double h) {
     }
   }
   return s;
+}
+
+// The RLS of the run's RLS spheres, or none.
+std::optional<RegionalLevelSet> regions_of(const RunSpec& spec, double h) {
+  std::vector<ImplicitRegion> shapes;
+  RegionalLevelSet rls(unit_box(), h);
+  for (const Body& b : spec.bodies) {
+    if (!b.rls) continue;
+    const Vec3 c = b.center;
+    const double r = b.half.x();
+    shapes.push_back({rls.add_region(kFirstLiquid + b.material), [c, r](const Vec3& x) { return (x - c).norm() - r; }});
+  }
+  if (shapes.empty()) return std::nullopt;
+  rls.initialize(shapes);
+  return rls;
+}
+
+// The frame as exported (S, the regions' contours and their cavities) as one mesh.
+SurfaceMesh exported(const SurfaceTracker& tracker) {
+  SurfaceMesh out;
+  for (const MaterialMesh& m : tracker.extract().materials) {
+    SurfaceMesh part;
+    for (const Vec3& p : m.positions) part.add_vertex(p, m.material);
+    for (const auto& t : m.triangles) part.add_triangle(t[0], t[1], t[2], m.material);
+    out.append(part);
+  }
+  return out;
 }
 
 std::vector<fluid::FlowZone> zones() {
@@ -160,7 +200,8 @@ bool write_scene(const std::string& path, const RunSpec& spec, int res, double d
     if (b.shape == "box") {
       f << "  {\"shape\": \"box\", \"min\": " << v3(b.center - b.half) << ", \"max\": " << v3(b.center + b.half) << ", " << mat << "}";
     } else if (b.shape == "sphere") {
-      f << "  {\"shape\": \"sphere\", \"center\": " << v3(b.center) << ", \"radius\": " << r << ", " << mat << "}";
+      f << "  {\"shape\": \"sphere\", \"center\": " << v3(b.center) << ", \"radius\": " << r << ", " << mat
+        << (b.rls ? ", \"representation\": \"rls\"" : "") << "}";
     } else {
       const Vec3 off(0.6 * b.half.x(), 0, 0);
       f << "  {\"shape\": \"sphere\", \"center\": " << v3(b.center - off) << ", \"radius\": " << r << ", " << mat << "},\n";
@@ -191,7 +232,7 @@ int main(int argc, char** argv) {
   int runs = 100, first_run = 0, passes = 100, res = 32;
   std::uint64_t seed = 1;
   std::string write_dir;
-  bool losses_fail = true, particles = true;
+  bool losses_fail = true, particles = true, with_rls = false, interconversion = false;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto next = [&]() -> std::string {
@@ -209,9 +250,11 @@ int main(int argc, char** argv) {
     else if (a == "--write") write_dir = next();
     else if (a == "--losses-reported-only") losses_fail = false;
     else if (a == "--no-particles") particles = false;
+    else if (a == "--rls") with_rls = true;
+    else if (a == "--interconversion") interconversion = true;
     else {
       std::fprintf(stderr, "usage: stress [--runs N] [--first K] [--passes P] [--seed S] [--res R] [--write DIR] "
-                   "[--losses-reported-only] [--no-particles]\n");
+                   "[--losses-reported-only] [--no-particles] [--rls] [--interconversion]\n");
       return 2;
     }
   }
@@ -233,11 +276,13 @@ int main(int argc, char** argv) {
   double divergence_free_volume = 0;
   bool written = false;
   for (int run = first_run; run < first_run + runs; ++run) {
-    const RunSpec spec = make_run(seed * 1000003ull + run, h);
+    RunSpec spec = make_run(seed * 1000003ull + run, h);
+    if (with_rls) make_some_rls(spec);
     TrackerOptions opt;
     opt.h = h;
     opt.particles.enabled = particles;  // off: debris is deleted and small pieces stay in S, as before particles
-    SurfaceTracker tracker(surfaces_of(spec, h), std::nullopt, opt);
+    opt.interconversion.enabled = interconversion;
+    SurfaceTracker tracker(surfaces_of(spec, h), regions_of(spec, h), opt);
     const auto u = flow_of(spec);
     double t = 0;
     bool failed = false;
@@ -266,7 +311,10 @@ int main(int argc, char** argv) {
       }
       ++total_passes;
       reverted += st.remesh.reverted;
-      const MeshReport r = validate(tracker.mesh());
+      // With regions, the frame as exported: S with the regions' contours and cavities.
+      const SurfaceMesh frame = with_rls || interconversion ? exported(tracker) : SurfaceMesh();
+      const SurfaceMesh& checked = with_rls || interconversion ? frame : tracker.mesh();
+      const MeshReport r = validate(checked);
       for (const MaterialReport& m : r.materials) {
         const bool o = m.boundary_edges > 0, nm = m.nonmanifold_edges + m.misoriented_edges + m.nonmanifold_vertices > 0;
         open += o;
@@ -275,9 +323,9 @@ int main(int argc, char** argv) {
         failed |= o || nm || m.volume < 0;
       }
       bool nan = false;
-      for (const Vec3& p : tracker.mesh().positions()) nan |= !p.allFinite();
+      for (const Vec3& p : checked.positions()) nan |= !p.allFinite();
       nans += nan;
-      const MeshOverlap ov = measure_overlap(tracker.mesh(), unit_box(), h, h / 10);
+      const MeshOverlap ov = measure_overlap(checked, unit_box(), h, h / 10);
       worst_overlap_nodes = std::max(worst_overlap_nodes, ov.deep);
       overlaps += ov.deep > 0;
       failed |= nan || ov.deep > 0 || r.mixed_triangles > 0;
