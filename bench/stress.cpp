@@ -142,18 +142,6 @@ std::optional<RegionalLevelSet> regions_of(const RunSpec& spec, double h) {
   return rls;
 }
 
-// The frame as exported (S, the regions' contours and their cavities) as one mesh.
-SurfaceMesh exported(const SurfaceTracker& tracker) {
-  SurfaceMesh out;
-  for (const MaterialMesh& m : tracker.extract().materials) {
-    SurfaceMesh part;
-    for (const Vec3& p : m.positions) part.add_vertex(p, m.material);
-    for (const auto& t : m.triangles) part.add_triangle(t[0], t[1], t[2], m.material);
-    out.append(part);
-  }
-  return out;
-}
-
 std::vector<fluid::FlowZone> zones() {
   // The two halves pushed together for 1 s, then pulled apart.
   std::vector<fluid::FlowZone> z(4);
@@ -312,7 +300,7 @@ int main(int argc, char** argv) {
       ++total_passes;
       reverted += st.remesh.reverted;
       // With regions, the frame as exported: S with the regions' contours and cavities.
-      const SurfaceMesh frame = with_rls || interconversion ? exported(tracker) : SurfaceMesh();
+      const SurfaceMesh frame = with_rls || interconversion ? tracker.extract().as_mesh() : SurfaceMesh();
       const SurfaceMesh& checked = with_rls || interconversion ? frame : tracker.mesh();
       const MeshReport r = validate(checked);
       for (const MaterialReport& m : r.materials) {

@@ -253,6 +253,17 @@ MaterialId cavity_of(const RegionalLevelSet& rls, const RegionMesh& r) {
 
 }  // namespace
 
+SurfaceMesh FrameSurfaces::as_mesh() const {
+  SurfaceMesh out;
+  for (const MaterialMesh& m : materials) {
+    SurfaceMesh part;
+    for (const Vec3& p : m.positions) part.add_vertex(p, m.material);
+    for (const auto& t : m.triangles) part.add_triangle(t[0], t[1], t[2], m.material);
+    out.append(part);
+  }
+  return out;
+}
+
 FrameSurfaces SurfaceTracker::extract() const {
   std::map<MaterialId, MaterialMesh> by_material;
   for (MaterialId m : mesh_.materials()) by_material[m] = mesh_.material_mesh(m);

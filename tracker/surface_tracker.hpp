@@ -38,6 +38,8 @@ struct FrameSurfaces {
   Vec3 rls_origin = Vec3::Zero();
   double rls_h = 0.0;  ///< 0: no RLS
   std::vector<Particle> particles;  ///< §7: liquid below the resolution, as spheres
+  /// The materials' meshes as one SurfaceMesh, to validate the frame as a whole.
+  SurfaceMesh as_mesh() const;
 };
 
 struct TrackerOptions {

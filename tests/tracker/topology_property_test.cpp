@@ -84,18 +84,6 @@ TEST_P(TopologyProperty, InvariantsHoldAfterEveryPass) {
 // Four seeds of 50 passes: 200 topology passes in all.
 INSTANTIATE_TEST_SUITE_P(Seeds, TopologyProperty, ::testing::Values(1, 2, 3, 4));
 
-// The exported frame (S, the regions' contours and their cavities) as one mesh to validate.
-SurfaceMesh exported(const SurfaceTracker& tracker) {
-  SurfaceMesh out;
-  for (const MaterialMesh& m : tracker.extract().materials) {
-    SurfaceMesh part;
-    for (const Vec3& p : m.positions) part.add_vertex(p, m.material);
-    for (const auto& t : m.triangles) part.add_triangle(t[0], t[1], t[2], m.material);
-    out.append(part);
-  }
-  return out;
-}
-
 // The same packings with every other sphere an RLS region (mesh and RLS bodies of 2 to 5
 // materials): regions that meet S are contoured into it (tracker/region_coupling), and the
 // exported frame keeps the invariants after every pass.
@@ -147,7 +135,7 @@ TEST_P(TopologyPropertyWithRls, ExportsStayClosedAndApartAfterEveryPass) {
     tracker.improve_and_convert();
     const MeshReport r = validate(tracker.mesh());
     ASSERT_TRUE(r.ok()) << when << ": " << r.first_defect();
-    const SurfaceMesh frame = exported(tracker);
+    const SurfaceMesh frame = tracker.extract().as_mesh();
     const MeshReport e = validate(frame);
     ASSERT_TRUE(e.ok()) << when << ", exported: " << e.first_defect();
     for (const Vec3& p : frame.positions()) ASSERT_TRUE(p.allFinite()) << when;
