@@ -1,4 +1,4 @@
-// Spectrally refined grid: background lattice, per-cell refinement levels, node hash tables.
+// Spectrally refined grid: background lattice, per-cell refinement levels, blocks of refined nodes.
 #include "tracker/srg.hpp"
 
 #include <algorithm>
