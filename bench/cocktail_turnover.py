@@ -14,9 +14,9 @@ is printed beside it.
   bench/cocktail_turnover.py [--exe build/pipeline/meniscus] [--threads N] [--work DIR]
 """
 
-import argparse, json, math, os, struct, subprocess, sys, tempfile
+import json, math, os, struct, sys
 
-ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+from scene_runs import arguments, load_scene, run_scene
 
 
 def read_ply(path):
@@ -83,21 +83,12 @@ def free_surface(out, liquids, frame, cut):
 
 
 def main():
-    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("--exe", default=os.path.join(ROOT, "build", "pipeline", "meniscus"))
-    ap.add_argument("--threads", type=int, default=2)
-    ap.add_argument("--work", default="")
-    a = ap.parse_args()
-    scene = json.load(open(os.path.join(ROOT, "scenes", "cocktail_turnover.json")))
+    a = arguments(__doc__, "cocktail_turnover_")
+    scene = load_scene("cocktail_turnover")
     scene["output"] = {"preview": False, "meshes": True, "export": {"interface": "interfaces"}}
-    work = a.work or tempfile.mkdtemp(prefix="cocktail_turnover_")
-    os.makedirs(work, exist_ok=True)
-    path = os.path.join(work, "scene.json")
-    json.dump(scene, open(path, "w"))
-    out = os.path.join(work, "out")
-    r = subprocess.run([a.exe, "run", path, "-o", out, "-q", "--threads", str(a.threads)], capture_output=True, text=True)
-    if r.returncode != 0:
-        sys.exit("meniscus failed: " + r.stderr.strip())
+    out, error = run_scene(a, scene, "cocktail_turnover")
+    if error:
+        sys.exit("meniscus failed: " + error)
     rows = [json.loads(line) for line in open(os.path.join(out, "stats.jsonl"))]
     liquids = [m["name"] for m in scene["materials"] if m["kind"] == "liquid"]
     light = min(liquids, key=lambda n: next(m["density"] for m in scene["materials"] if m["name"] == n))

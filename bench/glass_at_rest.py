@@ -7,25 +7,20 @@ the water's mesh area and of its volume from frame 0.
 
   bench/glass_at_rest.py [--exe build/pipeline/meniscus] [--threads N] [--work DIR]
 """
-import argparse, copy, json, math, os, subprocess, sys, tempfile
+import copy, json, math, os, sys
 
-ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+from scene_runs import arguments, load_scene, run_scene
 
 
 def main():
-    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("--exe", default=os.path.join(ROOT, "build", "pipeline", "meniscus"))
-    ap.add_argument("--threads", type=int, default=2)
-    ap.add_argument("--work", default="")
-    a = ap.parse_args()
-    base = json.load(open(os.path.join(ROOT, "scenes", "glass_at_rest.json")))
+    a = arguments(__doc__, "glass_at_rest_")
+    base = load_scene("glass_at_rest")
     glass = next(b for b in base["bodies"] if b["shape"] == "glass")
     water = next(b for b in base["bodies"] if b["material"] == "water")
     inner = glass["radius"] - glass["wall"]
     dx = (base["domain"]["max"][0] - base["domain"]["min"][0]) / base["velocity"].get("resolution", base["resolution"] // 2)
     g = abs(base["velocity"]["gravity"][1])
     limit = 1e-3 * math.sqrt(g * water["height"])
-    work = a.work or tempfile.mkdtemp(prefix="glass_at_rest_")
     print("%-12s %10s %10s %10s %10s  %s" % ("variant", "gap_m", "speed_2s", "area", "volume", "target"))
     ok = True
     for name, gap_cells in [("gap_0", 0.0), ("gap_0.3", 0.3), ("gap_0.6", 0.6), ("gap_1", 1.0), ("overlap", -0.2)]:
@@ -33,13 +28,9 @@ def main():
         s["name"] = name
         s["output"] = {"preview": False, "meshes": False}
         next(b for b in s["bodies"] if b["material"] == "water")["radius"] = inner - gap_cells * dx
-        scene = os.path.join(work, name + ".json")
-        json.dump(s, open(scene, "w"))
-        out = os.path.join(work, name)
-        r = subprocess.run([a.exe, "run", scene, "-o", out, "-q", "--threads", str(a.threads)], capture_output=True,
-                           text=True)
-        if r.returncode != 0:
-            print("%-12s failed: %s" % (name, r.stderr.strip()[-200:]))
+        out, error = run_scene(a, s, name)
+        if error:
+            print("%-12s failed: %s" % (name, error[-200:]))
             ok = False
             continue
         lines = [json.loads(l) for l in open(os.path.join(out, "stats.jsonl"))]

@@ -3,12 +3,21 @@
 // feature vertex or the one end on a contact interface stays where it is, and otherwise the
 // merged vertex goes where the material keeps its volume.
 #include <algorithm>
+#include <array>
 #include <iterator>
 
 #include "tracker/quality_mesh.hpp"
 
 namespace meniscus::tracker {
 namespace {
+
+// Triangle t's corners once a and b are merged at p.
+std::array<Vec3, 3> merged_corners(const QualityMesh& q, int t, int a, int b, const Vec3& p) {
+  const std::array<int, 3>& w = q.conn.triangle(t);
+  std::array<Vec3, 3> x;
+  for (int i = 0; i < 3; ++i) x[i] = w[i] == a || w[i] == b ? p : q.pos[w[i]];
+  return x;
+}
 
 // Whether collapsing b into a, with a moved to p, keeps the mesh manifold and well shaped.
 bool collapse_ok(const QualityMesh& q, int a, int b, const Vec3& p, double& dv) {
@@ -30,9 +39,7 @@ bool collapse_ok(const QualityMesh& q, int a, int b, const Vec3& p, double& dv) 
   for (int v : {a, b}) {
     for (int t : q.conn.triangles_at(v)) {
       if (t == t1 || t == t2) continue;
-      const std::array<int, 3>& w = q.conn.triangle(t);
-      std::array<Vec3, 3> x;
-      for (int i = 0; i < 3; ++i) x[i] = w[i] == a || w[i] == b ? p : q.pos[w[i]];
+      const std::array<Vec3, 3> x = merged_corners(q, t, a, b, p);
       const Vec3 before = q.normal(t), after = (x[1] - x[0]).cross(x[2] - x[0]);
       if (after.dot(before) <= 0.2 * after.norm() * before.norm() || after.norm() < 1e-12 * q.o.h * q.o.h) return false;
       for (int i = 0; i < 3; ++i) {
@@ -54,13 +61,8 @@ Vec3 volume_keeping_place(const QualityMesh& q, int a, int b, const Vec3& x) {
     for (int t : q.conn.triangles_at(v)) {
       if (t == e.forward || t == e.backward) continue;
       const std::array<int, 3>& w = q.conn.triangle(t);
-      std::array<Vec3, 3> y;
-      int moved = 0;
-      for (int i = 0; i < 3; ++i) {
-        const bool end = w[i] == a || w[i] == b;
-        y[i] = end ? x : q.pos[w[i]];
-        if (end) moved = i;
-      }
+      const std::array<Vec3, 3> y = merged_corners(q, t, a, b, x);
+      const int moved = w[0] == a || w[0] == b ? 0 : w[1] == a || w[1] == b ? 1 : 2;
       dv += QualityMesh::volume_of(y[0], y[1], y[2]) - q.volume(t);
       grad += y[(moved + 1) % 3].cross(y[(moved + 2) % 3]) / 6.0;
     }

@@ -1,6 +1,7 @@
 // Shared state and predicates of the §7 edge operations.
 #include "tracker/quality_mesh.hpp"
 
+#include <array>
 #include <cmath>
 
 namespace meniscus::tracker {
@@ -54,17 +55,21 @@ void QualityMesh::give_volume(std::span<const int> verts, double amount) {
     for (int t : conn.triangles_at(v)) grad += normal(t) / 6.0;
     if (grad.squaredNorm() == 0) continue;
     const Vec3 move = amount / static_cast<double>(free.size()) / grad.squaredNorm() * grad;
-    bool refused = move.norm() > 0.01 * o.h;  // a small gradient: the move would shape the surface
-    for (int t : conn.triangles_at(v)) {
-      const auto& w = conn.triangle(t);
-      std::array<Vec3, 3> x;
-      for (int i = 0; i < 3; ++i) x[i] = pos[w[i]] + (w[i] == v ? move : Vec3::Zero());
-      refused |= (x[1] - x[0]).cross(x[2] - x[0]).dot(normal(t)) <= 0;  // a fold
-    }
-    if (refused) continue;
+    // A long move means a small gradient: it would shape the surface rather than mend it.
+    if (move.norm() > 0.01 * o.h || folds_if_moved(v, move)) continue;
     pos[v] += move;
     if (twins.of(v) >= 0) pos[twins.of(v)] = pos[v];
   }
+}
+
+bool QualityMesh::folds_if_moved(int v, const Vec3& d) const {
+  for (int t : conn.triangles_at(v)) {
+    const auto& w = conn.triangle(t);
+    std::array<Vec3, 3> x;
+    for (int i = 0; i < 3; ++i) x[i] = pos[w[i]] + (w[i] == v ? d : Vec3::Zero());
+    if ((x[1] - x[0]).cross(x[2] - x[0]).dot(normal(t)) <= 0) return true;
+  }
+  return false;
 }
 
 bool QualityMesh::feature_vertex(int v) const {

@@ -34,6 +34,8 @@ struct QualityMesh {
   double h3() const { return o.h * o.h * o.h; }
   bool feature_edge(int a, int b) const;  ///< dihedral angle sharper than the feature angle, or not manifold
   bool feature_vertex(int v) const;
+  /// Whether moving v by d would turn one of its triangles over (or flat).
+  bool folds_if_moved(int v, const Vec3& d) const;
   int add_vertex(const Vec3& p, MaterialId m);
   int add_triangle(const std::array<int, 3>& v, MaterialId m);
   /// Undirected edges (a < b) of the alive triangles, in triangle order.

@@ -17,12 +17,7 @@ Vec3 smoothing_move(const QualityMesh& q, int v) {
   nrm.normalize();
   Vec3 d = q.o.smoothing * (c - q.pos[v]);
   d -= d.dot(nrm) * nrm;
-  for (int t : q.conn.triangles_at(v)) {  // no incident triangle may fold
-    std::array<Vec3, 3> x;
-    const auto& w = q.conn.triangle(t);
-    for (int i = 0; i < 3; ++i) x[i] = q.pos[w[i]] + (w[i] == v ? d : Vec3::Zero());
-    if ((x[1] - x[0]).cross(x[2] - x[0]).dot(q.normal(t)) <= 0) return Vec3::Zero();
-  }
+  if (q.folds_if_moved(v, d)) return Vec3::Zero();  // no incident triangle may fold
   return d.norm() < 1e-9 * q.o.h ? Vec3::Zero() : d;
 }
 

@@ -18,6 +18,11 @@ int bit_count(std::uint64_t x) {
   return static_cast<int>((x * 0x0101010101010101ULL) >> 56);
 }
 
+// Index of the node at local (i, j, k), each below 2^level, of the block of refined-cell slot.
+int block_index(int slot, int level, int i, int j, int k) {
+  return (slot << (3 * level)) | (k << (2 * level)) | (j << level) | i;
+}
+
 }  // namespace
 
 Srg::Srg(const Aabb& domain, double h) : h_(h), origin_(domain.min) {
@@ -110,7 +115,7 @@ int Srg::find_node(int level, const Ijk& ijk) const {
   const int slot = owner_slot(level, ijk);
   if (slot >= 0) {
     const int m = (1 << level) - 1;
-    return (slot << (3 * level)) | ((ijk[2] & m) << (2 * level)) | ((ijk[1] & m) << level) | (ijk[0] & m);
+    return block_index(slot, level, ijk[0] & m, ijk[1] & m, ijk[2] & m);
   }
   const int n = 1 << level;
   for (int a = 0; a < 3; ++a) {
@@ -150,9 +155,8 @@ Srg::Stencil Srg::locate(const Vec3& x) const {
     const int dx = corner & 1, dy = (corner >> 1) & 1, dz = (corner >> 2) & 1;
     const Ijk q = {base[0] + dx, base[1] + dy, base[2] + dz};
     const int i = q[0] - c[0] * n, j = q[1] - c[1] * n, k = q[2] - c[2] * n;
-    s.nodes[corner] = slot >= 0 && i < n && j < n && k < n
-                          ? (slot << (3 * s.level)) | (k << (2 * s.level)) | (j << s.level) | i
-                          : find_node(s.level, q);
+    const bool own = slot >= 0 && i < n && j < n && k < n;
+    s.nodes[corner] = own ? block_index(slot, s.level, i, j, k) : find_node(s.level, q);
     MENISCUS_DCHECK(s.nodes[corner] >= 0, "refined cell without its nodes");
     s.weights[corner] = (dx ? frac[0] : 1 - frac[0]) * (dy ? frac[1] : 1 - frac[1]) * (dz ? frac[2] : 1 - frac[2]);
   }
