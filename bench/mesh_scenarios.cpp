@@ -107,8 +107,7 @@ void step(tracker::SurfaceTracker& tr, const tracker::VelocityField& u, double t
   tr.improve_and_convert();
   run.quality += watch.lap();
   for (const auto& [m, v] : tr.take_volume_changes()) {
-    run.volume.advection += v.advection, run.volume.topology += v.topology;
-    run.volume.quality += v.quality, run.volume.cleanup += v.cleanup, run.volume.conversion += v.conversion;
+    run.volume += v;
   }
 }
 

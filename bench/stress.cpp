@@ -291,10 +291,7 @@ int main(int argc, char** argv) {
         }
       } else if (spec.flow != 2) {
         for (const auto& [m, sv] : stages) {
-          by_stage.advection += sv.advection;
-          by_stage.topology += sv.topology;
-          by_stage.quality += sv.quality;
-          by_stage.cleanup += sv.cleanup;
+          by_stage += sv;
         }
       }
       ++total_passes;

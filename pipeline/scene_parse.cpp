@@ -410,6 +410,7 @@ void parse_tracker(ObjectReader& top, SceneDesc& scene) {
     to.remesh.max_growth = tr.integer("max_growth", to.remesh.max_growth, 0, 1000);
     to.remesh.fill_holes = tr.boolean("fill_holes", to.remesh.fill_holes);
     to.remesh.max_volume_change = tr.number("max_volume_change", to.remesh.max_volume_change, {0.0, 1.0, false});
+    to.rupture_thickness = tr.number("rupture_thickness", to.rupture_thickness, {0.0, 2.0, false});
     tr.finish();
   }
   ObjectReader pr = r.object("particles");

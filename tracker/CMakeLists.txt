@@ -26,6 +26,7 @@ add_library(meniscus_tracker STATIC
   clip_mesh.cpp
   stitch.cpp
   triangle_bins.cpp
+  sheet_rupture.cpp
   remesh.cpp
   topology_pass.cpp
   cell_materials.cpp

@@ -288,6 +288,8 @@ RemeshStats& RemeshStats::operator+=(const RemeshStats& o) {
   std::vector<Ijk> both;
   std::set_union(region.begin(), region.end(), o.region.begin(), o.region.end(), std::back_inserter(both));
   region = std::move(both);
+  for (const auto& [m, dv] : o.volume_change) volume_change[m] += dv;
+  erased.insert(erased.end(), o.erased.begin(), o.erased.end());
   return *this;
 }
 
@@ -296,16 +298,20 @@ namespace {
 // Whether splicing `after` in place of `before` takes more of some material's volume than
 // options allow (a gain is a repair: an inside-out fold counts negative until it is undone). The two patches share their rim, so the difference of their (open) volume
 // sums is the exact change, whatever the origin.
-bool changes_too_much_volume(const SurfaceMesh& before, const SurfaceMesh& after, double cell,
-                             const RemeshOptions& options) {
-  if (!options.volumes || options.max_volume_change <= 0) return false;
+std::map<MaterialId, double> volume_change(const SurfaceMesh& before, const SurfaceMesh& after) {
   std::map<MaterialId, double> change;
   for (const auto* m : {&before, &after}) {
     const double sign = m == &after ? 1.0 : -1.0;
     const auto& p = m->positions();
     for (const Triangle& t : m->triangles()) change[t.material] += sign * p[t.v[0]].dot(p[t.v[1]].cross(p[t.v[2]])) / 6.0;
   }
-  for (const auto& [material, dv] : change) {
+  return change;
+}
+
+bool changes_too_much_volume(const SurfaceMesh& before, const SurfaceMesh& after, double cell,
+                             const RemeshOptions& options) {
+  if (!options.volumes || options.max_volume_change <= 0) return false;
+  for (const auto& [material, dv] : volume_change(before, after)) {
     const auto it = options.volumes->find(material);
     const double v = it == options.volumes->end() ? 0.0 : it->second;
     if (-dv > 8 * cell * cell * cell && -dv > options.max_volume_change * v) return true;
@@ -372,11 +378,23 @@ RemeshStats remesh_cells(SurfaceMesh& mesh, const Srg& grid, const Voxelization&
   if (const std::string defect = local_defect(at.mesh, flag); !defect.empty()) {
     stats.reverted = true;
     stats.failure = "remeshing left " + defect;
+    stats.region.clear();  // S is left as it was there
     return stats;
   }
   if (changes_too_much_volume(patch.mesh, at.mesh, grid.spacing(kMeshLevel), options)) {
     stats.refused = 1;
+    stats.region.clear();
     return stats;
+  }
+  if (options.record_erased) {
+    // The patch's vertices come first in the result; those it no longer uses were erased (its
+    // rim is shared with the rest of S).
+    stats.volume_change = volume_change(patch.mesh, at.mesh);
+    std::vector<char> used(at.mesh.vertex_count(), 0);
+    for (const Triangle& t : at.mesh.triangles()) used[t.v[0]] = used[t.v[1]] = used[t.v[2]] = 1;
+    for (int v = 0; v < patch.mesh.vertex_count(); ++v) {
+      if (!used[v] && !patch.rim[v]) stats.erased.emplace_back(patch.mesh.vertex_materials()[v], patch.mesh.positions()[v]);
+    }
   }
   splice(mesh, *bins, patch, at.mesh);  // unused vertices stay until the caller drops them
   return stats;

@@ -34,6 +34,8 @@ struct RemeshOptions {
   double max_volume_change = 0.0;
   /// Each material's volume of S before the pass (null: no volume limit).
   const std::map<MaterialId, double>* volumes = nullptr;
+  /// Fill RemeshStats::volume_change and erased (sheet rupture's droplets).
+  bool record_erased = false;
 };
 
 struct RemeshStats {
@@ -46,7 +48,11 @@ struct RemeshStats {
   std::string failure;      ///< why, when reverted
   int skipped = 0;          ///< regions left alone because they outgrew max_cells
   int refused = 0;          ///< regions left alone because of max_volume_change
-  std::vector<Ijk> region;  ///< the cells remeshed (sorted), after growth
+  std::vector<Ijk> region;  ///< the cells remeshed (sorted), after growth; empty if S was left as it was
+  /// With RemeshOptions::record_erased, once spliced: each material's volume change, and the
+  /// vertices of S the remeshing no longer uses, with their material.
+  std::map<MaterialId, double> volume_change;
+  std::vector<std::pair<MaterialId, Vec3>> erased;
 
   /// Sums the counts of another call (region: the union).
   RemeshStats& operator+=(const RemeshStats& o);

@@ -59,8 +59,10 @@ void SurfaceTracker::topology_pass(const VelocityField* u, double t) {
   std::function<Vec3(const Vec3&)> back_trace;
   if (u) back_trace = [u, t, period](const Vec3& x) { return Vec3(x - period * u->at(x, t)); };
   const std::vector<FilmCap> caps = rupturing_films();
-  const TopologyStats s = tracker::resolve_topology(mesh_, options_.h, options_.topology_options,
-                                                    back_trace, memory_, rls_ ? &*rls_ : nullptr);
+  std::vector<RemovedPiece> droplets;
+  const TopologyStats s = tracker::resolve_topology(mesh_, options_.h, options_.topology_options, back_trace,
+                                                    memory_, rls_ ? &*rls_ : nullptr,
+                                                    options_.particles.enabled ? &droplets : nullptr);
   for (int code : memory_.coupled_regions) {  // the film's age (§6.2)
     RegionInfo& r = rls_->region(code);
     if (r.wrapping >= kFirstLiquid) r.wrapped_time += period;
@@ -68,6 +70,10 @@ void SurfaceTracker::topology_pass(const VelocityField* u, double t) {
   if (!caps.empty()) film_droplets(caps, u, t);
   pending_ += s;
   ledger_.record(VolumeStage::topology, mesh_);
+  if (!droplets.empty()) {
+    for (const RemovedPiece& d : droplets) ledger_.rebook(d.material, -d.volume, VolumeStage::topology, VolumeStage::rupture);
+    spawn_particles(particles_, droplets, u, t, particle_stats_);
+  }
   period_ = 0.0;
   ++passes_;
   if (options_.check) {

@@ -9,6 +9,7 @@
 
 #include "tracker/material_estimate.hpp"
 #include "tracker/region_coupling.hpp"
+#include "tracker/sheet_rupture.hpp"
 #include "base/stopwatch.hpp"
 #include "tracker/triangle_bins.hpp"
 #include "tracker/volume_ledger.hpp"
@@ -65,6 +66,17 @@ void distances_near(MaterialField& field, const SurfaceMesh& mesh, const Srg& gr
   fill_distances(field, mesh.view(), grid, flagged(wanted), radius);
 }
 
+// Whether a region touches (26-neighbourhood) the sorted cells `remeshed`.
+bool next_to(const std::vector<Ijk>& region, const std::vector<Ijk>& remeshed) {
+  for (const Ijk& c : region) {
+    for (int d = 0; d < 27; ++d) {
+      const Ijk q{c[0] + d % 3 - 1, c[1] + d / 3 % 3 - 1, c[2] + d / 9 - 1};
+      if (std::binary_search(remeshed.begin(), remeshed.end(), q)) return true;
+    }
+  }
+  return false;
+}
+
 // Necks one by one, each with a limit on its size: a neck's region stays small (its thin cells
 // and the layers where it flares out), while from the rim of a sheet thinner than a cell the
 // region runs through the sheet, which remeshing would erase. Necks next to what was just
@@ -73,14 +85,7 @@ void remesh_necks(SurfaceMesh& mesh, const Srg& grid, const Voxelization& vox, c
                   const std::vector<std::pair<std::vector<Ijk>, int>>& necks, const TopologyOptions& options,
                   TriangleBins& bins, TopologyStats& stats) {
   for (const auto& [region, n] : necks) {
-    bool near = false;
-    for (const Ijk& c : region) {
-      for (int d = 0; d < 27 && !near; ++d) {
-        const Ijk q{c[0] + d % 3 - 1, c[1] + d / 3 % 3 - 1, c[2] + d / 9 - 1};
-        near = std::binary_search(stats.remesh.region.begin(), stats.remesh.region.end(), q);
-      }
-    }
-    if (near || n == 0) continue;
+    if (n == 0 || next_to(region, stats.remesh.region)) continue;
     RemeshOptions limited = options.remesh;
     limited.max_cells = static_cast<int>(options.neck_region_limit * n);
     if (static_cast<int>(region.size()) > limited.max_cells) {
@@ -92,6 +97,33 @@ void remesh_necks(SurfaceMesh& mesh, const Srg& grid, const Voxelization& vox, c
       stats.thin_necks += n;
       ++stats.regions;
     }
+    stats.remesh += r;
+  }
+}
+
+
+// Thin sheets, region by region after everything else (next to what was just remeshed they
+// wait for the next pass): remeshing erases them with no volume limit, and what each material
+// lost becomes droplets.
+void rupture_sheets(SurfaceMesh& mesh, const Srg& grid, const Voxelization& vox, const MaterialField& field,
+                    const std::vector<std::vector<Ijk>>& sheets, const TopologyOptions& options, TriangleBins& bins,
+                    TopologyStats& stats, std::vector<RemovedPiece>& droplets) {
+  RemeshOptions erase = options.remesh;
+  erase.max_volume_change = 0.0;
+  erase.record_erased = true;
+  const MarkedCells lattice(grid.origin(), grid.spacing(Srg::kMeshLevel));
+  for (const auto& region : sheets) {
+    if (next_to(region, stats.remesh.region)) continue;
+    RemeshStats r = remesh_cells(mesh, grid, vox, field, region, erase, &bins);
+    if (r.cells > 0 && !r.skipped && !r.reverted) {
+      ++stats.ruptured_sheets;
+      for (const RemovedPiece& d : rupture_droplets(r, lattice)) {
+        stats.ruptured_volume += d.volume;
+        droplets.push_back(d);
+      }
+    }
+    r.volume_change.clear();
+    r.erased.clear();
     stats.remesh += r;
   }
 }
@@ -129,6 +161,9 @@ TopologyStats& TopologyStats::operator+=(const TopologyStats& o) {
   coupled_regions += o.coupled_regions;
   absorbed_regions += o.absorbed_regions;
   coupled_cells += o.coupled_cells;
+  ruptured_sheets += o.ruptured_sheets;
+  thin_sheet_cells += o.thin_sheet_cells;
+  ruptured_volume += o.ruptured_volume;
   thin_necks += o.thin_necks;
   regions += o.regions;
   invalid_nodes += o.invalid_nodes;
@@ -152,12 +187,14 @@ std::vector<std::pair<std::string, double>> TopologyStats::fields() const {
           {"reverted", remesh.reverted ? 1.0 : 0.0}, {"bookkeeping_seconds", bookkeeping_seconds},
           {"overlap_nodes", overlap_nodes}, {"self_intersecting_nodes", self_intersecting_nodes},
           {"refused_regions", remesh.refused}, {"coupled_regions", coupled_regions},
-          {"absorbed_regions", absorbed_regions}, {"coupled_cells", coupled_cells}};
+          {"absorbed_regions", absorbed_regions}, {"coupled_cells", coupled_cells},
+          {"ruptured_sheets", ruptured_sheets}, {"thin_sheet_cells", thin_sheet_cells},
+          {"ruptured_volume", ruptured_volume}};
 }
 
 TopologyStats resolve_topology(SurfaceMesh& mesh, double h, const TopologyOptions& options,
                                const std::function<Vec3(const Vec3&)>& back_trace, TopologyMemory& memory,
-                               RegionalLevelSet* rls) {
+                               RegionalLevelSet* rls, std::vector<RemovedPiece>* droplets) {
   TopologyStats stats;
   if (mesh.triangle_count() == 0) return stats;
   Stopwatch clock;
@@ -212,6 +249,13 @@ TopologyStats resolve_topology(SurfaceMesh& mesh, double h, const TopologyOption
       necks.emplace_back(std::move(region), n);
     }
   }
+  std::vector<std::vector<Ijk>> sheets;
+  if (options.rupture_thickness > 0 && droplets) {
+    const MarkedCells lattice(grid->origin(), grid->spacing(Srg::kMeshLevel));
+    const std::vector<Ijk> thin = thin_sheet_cells(mesh, lattice, options.rupture_thickness * h);
+    stats.thin_sheet_cells = static_cast<int>(thin.size());
+    sheets = connected_regions(grow_to_simple_faces(*grid, vox, thin));
+  }
   stats.cells_tested = test.cells_tested;
   stats.complex_cells = static_cast<int>(test.complex_cells.size());
   stats.regions = static_cast<int>(test.regions.size());
@@ -221,13 +265,14 @@ TopologyStats resolve_topology(SurfaceMesh& mesh, double h, const TopologyOption
 
   std::vector<std::vector<Ijk>> to_remesh = {marked};
   for (const auto& [region, n] : necks) to_remesh.push_back(region);
+  to_remesh.insert(to_remesh.end(), sheets.begin(), sheets.end());
   distances_near(field, mesh, *grid, radius, to_remesh);
   if (!coupling.regions.empty()) apply_region_materials(field, *rls, *region_nodes, coupling, *grid);
   stats.distance_seconds += clock.lap();
   std::optional<TriangleBins> bins;
   std::map<MaterialId, double> volumes;  // before remeshing, for the volume limit
   bool contoured = false;                // the marked cells were remeshed
-  if (!marked.empty() || !necks.empty()) {
+  if (!marked.empty() || !necks.empty() || !sheets.empty()) {
     // Room for what the splices add, so that no splice copies S to grow it.
     mesh.reserve(mesh.vertex_count() + mesh.vertex_count() / 8 + 1024,
                  mesh.triangle_count() + mesh.triangle_count() / 8 + 1024);
@@ -237,8 +282,18 @@ TopologyStats resolve_topology(SurfaceMesh& mesh, double h, const TopologyOption
     TopologyOptions limited = options;
     limited.remesh.volumes = &volumes;
     if (!marked.empty()) stats.remesh = remesh_cells(mesh, *grid, vox, field, marked, limited.remesh, &*bins);
+    if (stats.remesh.refused) {
+      // One region took too much of a material: the others go on their own, each on S as the
+      // ones before left it (those next to a remeshed one wait for the next pass).
+      RemeshStats each;
+      for (const auto& region : connected_regions(marked)) {
+        if (!next_to(region, each.region)) each += remesh_cells(mesh, *grid, vox, field, region, limited.remesh, &*bins);
+      }
+      stats.remesh = each;
+    }
     contoured = stats.remesh.cells > 0 && !stats.remesh.reverted && !stats.remesh.skipped && !stats.remesh.refused;
     remesh_necks(mesh, *grid, vox, field, necks, limited, *bins, stats);
+    if (!sheets.empty()) rupture_sheets(mesh, *grid, vox, field, sheets, limited, *bins, stats, *droplets);
   }
   // Contoured into S: the regions leave the RLS, unless S was left as it was; wrapped regions
   // (§6.2) stay inside the film S now has around them.

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "tracker/cell_test.hpp"
+#include "tracker/mesh_quality.hpp"
 #include "tracker/mesh_distance.hpp"
 #include "tracker/remesh.hpp"
 
@@ -21,6 +22,9 @@ struct TopologyOptions {
   /// A neck's region (after the flood fill and any growth) may hold at most this many cells
   /// per thin cell; larger ones are the rims of thin sheets and are left alone.
   double neck_region_limit = 6.0;
+  /// Sheets thinner than this (in h; 0: never) rupture (tracker/sheet_rupture): their cells are
+  /// remeshed, which erases them, and their liquid becomes droplets.
+  double rupture_thickness = 0.0;
   RemeshOptions remesh;
 };
 
@@ -41,6 +45,9 @@ struct TopologyStats {
   int coupled_regions = 0;   ///< RLS regions that touched or crossed S (§5.3)
   int absorbed_regions = 0;  ///< of those, contoured into S and removed from the RLS (§6.1)
   int coupled_cells = 0;     ///< 2h cells marked for them (the type-2 share of the marked cells)
+  int ruptured_sheets = 0;   ///< regions of thin sheets remeshed (TopologyOptions::rupture_thickness)
+  int thin_sheet_cells = 0;  ///< 2h cells holding thin sheets, before the flood fill
+  double ruptured_volume = 0;  ///< liquid the ruptures took out of S (their droplets hold it)
   RemeshStats remesh;
   double fraction_remeshed() const { return cells_tested ? double(remesh.cells) / cells_tested : 0.0; }
   /// Sums the figures of another pass (the tracker reports the passes of a frame together).
@@ -77,9 +84,10 @@ struct TopologyMemory {
 /// position to where its material was at the previous pass (identity if empty).
 /// With `rls`, its regions' material decides where a back-traced node lies inside one (Eq. 11),
 /// and regions that touch or cross S are contoured into S and removed from it
-/// (tracker/region_coupling).
+/// (tracker/region_coupling). With `droplets`, the liquid of ruptured sheets is appended
+/// there as pieces (rupture needs it: without, sheets do not rupture).
 TopologyStats resolve_topology(SurfaceMesh& mesh, double h, const TopologyOptions& options,
                                const std::function<Vec3(const Vec3&)>& back_trace, TopologyMemory& memory,
-                               RegionalLevelSet* rls = nullptr);
+                               RegionalLevelSet* rls = nullptr, std::vector<RemovedPiece>* droplets = nullptr);
 
 }  // namespace meniscus::tracker

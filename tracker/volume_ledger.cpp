@@ -22,21 +22,40 @@ std::map<MaterialId, double> material_volumes(const SurfaceMesh& mesh) {
 
 std::vector<std::pair<std::string, double>> StageVolumes::fields() const {
   return {{"advection", advection}, {"topology", topology}, {"quality", quality}, {"cleanup", cleanup},
-          {"conversion", conversion}, {"sampled_flux", sampled_flux}};
+          {"conversion", conversion}, {"sampled_flux", sampled_flux}, {"rupture", rupture}};
+}
+
+StageVolumes& StageVolumes::operator+=(const StageVolumes& o) {
+  advection += o.advection, topology += o.topology, quality += o.quality, cleanup += o.cleanup;
+  conversion += o.conversion, rupture += o.rupture, sampled_flux += o.sampled_flux;
+  return *this;
+}
+
+namespace {
+
+double& stage_of(StageVolumes& s, VolumeStage stage) {
+  switch (stage) {
+    case VolumeStage::advection: return s.advection;
+    case VolumeStage::topology: return s.topology;
+    case VolumeStage::quality: return s.quality;
+    case VolumeStage::cleanup: return s.cleanup;
+    case VolumeStage::conversion: return s.conversion;
+    case VolumeStage::rupture: break;
+  }
+  return s.rupture;
+}
+
+}  // namespace
+
+void VolumeLedger::rebook(MaterialId m, double change, VolumeStage from, VolumeStage to) {
+  StageVolumes& s = booked_[m];
+  stage_of(s, from) -= change;
+  stage_of(s, to) += change;
 }
 
 void VolumeLedger::record(VolumeStage stage, const SurfaceMesh& now) {
   std::map<MaterialId, double> volumes = material_volumes(now);
-  auto book = [&](MaterialId m, double change) {
-    StageVolumes& s = booked_[m];
-    switch (stage) {
-      case VolumeStage::advection: s.advection += change; break;
-      case VolumeStage::topology: s.topology += change; break;
-      case VolumeStage::quality: s.quality += change; break;
-      case VolumeStage::cleanup: s.cleanup += change; break;
-      case VolumeStage::conversion: s.conversion += change; break;
-    }
-  };
+  auto book = [&](MaterialId m, double change) { stage_of(booked_[m], stage) += change; };
   for (const auto& [m, v] : volumes) {
     const auto it = last_.find(m);
     book(m, v - (it == last_.end() ? 0.0 : it->second));

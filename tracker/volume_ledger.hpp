@@ -16,19 +16,22 @@ namespace meniscus::tracker {
 /// Enclosed volume of every material's part of S (materials with triangles), in one sweep.
 std::map<MaterialId, double> material_volumes(const SurfaceMesh& mesh);
 
-enum class VolumeStage { advection, topology, quality, cleanup, conversion };
+enum class VolumeStage { advection, topology, quality, cleanup, conversion, rupture };
 
 /// Volume changes by stage, in the units of the volumes.
 struct StageVolumes {
   double advection = 0, topology = 0, quality = 0, cleanup = 0;
   /// Handed to the RLS (negative) or taken back from it (positive), §7: not lost.
   double conversion = 0;
+  /// Handed to droplets (negative) by sheets that ruptured in a topology pass: not lost.
+  double rupture = 0;
   /// What advection would have changed had it moved S exactly with the velocity it samples:
   /// the flux dt * sum(u . n A) through the material's triangles (the divergence of the
   /// sampled field inside), only when the tracker's sample_flux is on. Not part of total().
   double sampled_flux = 0;
-  double total() const { return advection + topology + quality + cleanup + conversion; }
+  double total() const { return advection + topology + quality + cleanup + conversion + rupture; }
   std::vector<std::pair<std::string, double>> fields() const;
+  StageVolumes& operator+=(const StageVolumes& o);
 };
 
 class VolumeLedger {
@@ -37,6 +40,9 @@ class VolumeLedger {
   void reset(const SurfaceMesh& mesh) { last_ = material_volumes(mesh); }
   /// Books the change since the last record (or reset) to `stage`.
   void record(VolumeStage stage, const SurfaceMesh& now);
+  /// Moves `change` of material m's booked change from one stage to another (a stage that
+  /// recorded it together with another's).
+  void rebook(MaterialId m, double change, VolumeStage from, VolumeStage to);
   /// Books dt times the flux of u at time t through every material's mesh (sampled_flux).
   void record_flux(const SurfaceMesh& mesh, const VelocityField& u, double t, double dt);
   /// What was booked since the last take, per material, and starts anew.
