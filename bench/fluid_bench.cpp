@@ -136,7 +136,7 @@ void frame_split(bool quick) {
     s_update += st.seconds_project - st.projection.seconds_build - st.projection.seconds_solve;
     iterations += st.projection.solve.iterations;
     t0 = now();
-    tr.advance(solver.velocity(), t, dt);
+    tr.advance(solver.tracker_velocity(), t, dt);
     s_tracker += now() - t0;
     t += dt;
   }

@@ -342,6 +342,7 @@ void parse_velocity(ObjectReader& top, SceneDesc& scene, Diagnostics& diag) {
     v.volume_control = r.number("volume_control", v.volume_control, non_negative());
     o.cfl = r.number("cfl", o.cfl, {0.0, 10.0, true});
     o.band_blocks = r.integer("band_blocks", o.band_blocks, 1, 8);
+    o.surface_layers = r.integer("surface_layers", o.surface_layers, 0, 16);
     o.advection.bfecc = r.choice("advection", {"bfecc", "semi_lagrangian"}, "bfecc") == "bfecc";
     o.pressure.tolerance = r.number("pressure_tolerance", 1e-6, {0.0, 0.1, true});
     o.pressure.max_iterations = r.integer("pressure_iterations", o.pressure.max_iterations, 1, 100000);
@@ -411,6 +412,7 @@ void parse_tracker(ObjectReader& top, SceneDesc& scene) {
     to.remesh.fill_holes = tr.boolean("fill_holes", to.remesh.fill_holes);
     to.remesh.max_volume_change = tr.number("max_volume_change", to.remesh.max_volume_change, {0.0, 1.0, false});
     to.rupture_thickness = tr.number("rupture_thickness", to.rupture_thickness, {0.0, 2.0, false});
+    t.options.rupture_droplets = tr.boolean("rupture_droplets", t.options.rupture_droplets);
     tr.finish();
   }
   ObjectReader pr = r.object("particles");

@@ -104,7 +104,7 @@ VelocitySource::VelocitySource(const SceneDesc& scene, const std::vector<SolidMe
 VelocitySource::~VelocitySource() = default;
 
 const tracker::VelocityField& VelocitySource::field() const {
-  return solver_ ? static_cast<const tracker::VelocityField&>(solver_->velocity()) : *field_;
+  return solver_ ? static_cast<const tracker::VelocityField&>(solver_->tracker_velocity()) : *field_;
 }
 
 void VelocitySource::save_state(BinaryWriter& out) const {
@@ -162,7 +162,7 @@ FrameAdvance VelocitySource::advance_frame(tracker::SurfaceTracker& tracker, dou
     figures.worst_divergence = std::max(figures.worst_divergence, st.projection.divergence_after);
     figures.bfecc_clamped += st.clamped;
     watch.lap();
-    tracker.advance(solver_->velocity(), now, dt);
+    tracker.advance(solver_->tracker_velocity(), now, dt);
     s_tracker += watch.lap();
     now += dt;
     ++fa.substeps;

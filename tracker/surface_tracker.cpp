@@ -61,8 +61,7 @@ void SurfaceTracker::topology_pass(const VelocityField* u, double t) {
   const std::vector<FilmCap> caps = rupturing_films();
   std::vector<RemovedPiece> droplets;
   const TopologyStats s = tracker::resolve_topology(mesh_, options_.h, options_.topology_options, back_trace,
-                                                    memory_, rls_ ? &*rls_ : nullptr,
-                                                    options_.particles.enabled ? &droplets : nullptr);
+                                                    memory_, rls_ ? &*rls_ : nullptr, &droplets);
   for (int code : memory_.coupled_regions) {  // the film's age (§6.2)
     RegionInfo& r = rls_->region(code);
     if (r.wrapping >= kFirstLiquid) r.wrapped_time += period;
@@ -72,7 +71,7 @@ void SurfaceTracker::topology_pass(const VelocityField* u, double t) {
   ledger_.record(VolumeStage::topology, mesh_);
   if (!droplets.empty()) {
     for (const RemovedPiece& d : droplets) ledger_.rebook(d.material, -d.volume, VolumeStage::topology, VolumeStage::rupture);
-    spawn_particles(particles_, droplets, u, t, particle_stats_);
+    if (options_.particles.enabled && options_.rupture_droplets) spawn_particles(particles_, droplets, u, t, particle_stats_);
   }
   period_ = 0.0;
   ++passes_;

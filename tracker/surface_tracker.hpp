@@ -62,6 +62,10 @@ struct TrackerOptions {
   bool sample_flux = false;
   /// §7: debris becomes particles, and how they move.
   ParticleOptions particles;
+  /// The liquid of ruptured sheets (TopologyOptions::rupture_thickness) becomes droplets (with
+  /// particles enabled). Off, it leaves the mesh, and in fluid scenes the volume control gives
+  /// it back to the rest of the liquid, as a film's liquid retracts into its rim.
+  bool rupture_droplets = true;
   /// §3.2, §7: mesh/RLS interconversion, once per frame after the quality pass.
   InterconversionOptions interconversion;
   /// §6.2 wrapping mode: a region that meets S keeps a film of the liquid that wraps it (the

@@ -77,6 +77,19 @@ bool next_to(const std::vector<Ijk>& region, const std::vector<Ijk>& remeshed) {
   return false;
 }
 
+// The flood-filled regions of some seed cells, each with the number of seeds it holds.
+std::vector<std::pair<std::vector<Ijk>, int>> seeded_regions(const Srg& grid, const Voxelization& vox,
+                                                             const std::vector<Ijk>& seeds) {
+  const std::set<Ijk> seed_set(seeds.begin(), seeds.end());
+  std::vector<std::pair<std::vector<Ijk>, int>> out;
+  for (auto& region : connected_regions(grow_to_simple_faces(grid, vox, seeds))) {
+    int n = 0;
+    for (const Ijk& c : region) n += seed_set.count(c);
+    out.emplace_back(std::move(region), n);
+  }
+  return out;
+}
+
 // Necks one by one, each with a limit on its size: a neck's region stays small (its thin cells
 // and the layers where it flares out), while from the rim of a sheet thinner than a cell the
 // region runs through the sheet, which remeshing would erase. Necks next to what was just
@@ -103,17 +116,23 @@ void remesh_necks(SurfaceMesh& mesh, const Srg& grid, const Voxelization& vox, c
 
 
 // Thin sheets, region by region after everything else (next to what was just remeshed they
-// wait for the next pass): remeshing erases them with no volume limit, and what each material
-// lost becomes droplets.
+// wait for the next pass): remeshing erases them, and what each material lost becomes
+// droplets.
 void rupture_sheets(SurfaceMesh& mesh, const Srg& grid, const Voxelization& vox, const MaterialField& field,
-                    const std::vector<std::vector<Ijk>>& sheets, const TopologyOptions& options, TriangleBins& bins,
-                    TopologyStats& stats, std::vector<RemovedPiece>& droplets) {
-  RemeshOptions erase = options.remesh;
-  erase.max_volume_change = 0.0;
+                    const std::vector<std::pair<std::vector<Ijk>, int>>& sheets, const TopologyOptions& options,
+                    TriangleBins& bins, TopologyStats& stats, std::vector<RemovedPiece>& droplets) {
+  RemeshOptions erase = options.remesh;  // with its volume limit, so that no rupture takes a body
   erase.record_erased = true;
   const MarkedCells lattice(grid.origin(), grid.spacing(Srg::kMeshLevel));
-  for (const auto& region : sheets) {
+  for (const auto& [region, n] : sheets) {
     if (next_to(region, stats.remesh.region)) continue;
+    // As for necks: a region that grows far beyond its thin cells runs into thick liquid,
+    // which contouring on the 2h cells would take too.
+    erase.max_cells = static_cast<int>(options.neck_region_limit * n);
+    if (static_cast<int>(region.size()) > erase.max_cells) {
+      ++stats.remesh.skipped;
+      continue;
+    }
     RemeshStats r = remesh_cells(mesh, grid, vox, field, region, erase, &bins);
     if (r.cells > 0 && !r.skipped && !r.reverted) {
       ++stats.ruptured_sheets;
@@ -240,21 +259,13 @@ TopologyStats resolve_topology(SurfaceMesh& mesh, double h, const TopologyOption
     }
   }
   std::vector<std::pair<std::vector<Ijk>, int>> necks;  // flood-filled region, thin cells in it
-  if (options.split_thin_necks) {
-    const std::vector<Ijk> thin = thin_neck_cells(mesh, *grid, vox);
-    const std::set<Ijk> seeds(thin.begin(), thin.end());
-    for (auto& region : connected_regions(grow_to_simple_faces(*grid, vox, thin))) {
-      int n = 0;
-      for (const Ijk& c : region) n += seeds.count(c);
-      necks.emplace_back(std::move(region), n);
-    }
-  }
-  std::vector<std::vector<Ijk>> sheets;
+  if (options.split_thin_necks) necks = seeded_regions(*grid, vox, thin_neck_cells(mesh, *grid, vox));
+  std::vector<std::pair<std::vector<Ijk>, int>> sheets;  // flood-filled region, thin cells in it
   if (options.rupture_thickness > 0 && droplets) {
     const MarkedCells lattice(grid->origin(), grid->spacing(Srg::kMeshLevel));
     const std::vector<Ijk> thin = thin_sheet_cells(mesh, lattice, options.rupture_thickness * h);
     stats.thin_sheet_cells = static_cast<int>(thin.size());
-    sheets = connected_regions(grow_to_simple_faces(*grid, vox, thin));
+    sheets = seeded_regions(*grid, vox, thin);
   }
   stats.cells_tested = test.cells_tested;
   stats.complex_cells = static_cast<int>(test.complex_cells.size());
@@ -265,7 +276,7 @@ TopologyStats resolve_topology(SurfaceMesh& mesh, double h, const TopologyOption
 
   std::vector<std::vector<Ijk>> to_remesh = {marked};
   for (const auto& [region, n] : necks) to_remesh.push_back(region);
-  to_remesh.insert(to_remesh.end(), sheets.begin(), sheets.end());
+  for (const auto& [region, n] : sheets) to_remesh.push_back(region);
   distances_near(field, mesh, *grid, radius, to_remesh);
   if (!coupling.regions.empty()) apply_region_materials(field, *rls, *region_nodes, coupling, *grid);
   stats.distance_seconds += clock.lap();

@@ -85,7 +85,7 @@ struct TopologyMemory {
 /// With `rls`, its regions' material decides where a back-traced node lies inside one (Eq. 11),
 /// and regions that touch or cross S are contoured into S and removed from it
 /// (tracker/region_coupling). With `droplets`, the liquid of ruptured sheets is appended
-/// there as pieces (rupture needs it: without, sheets do not rupture).
+/// there as pieces (without, sheets do not rupture).
 TopologyStats resolve_topology(SurfaceMesh& mesh, double h, const TopologyOptions& options,
                                const std::function<Vec3(const Vec3&)>& back_trace, TopologyMemory& memory,
                                RegionalLevelSet* rls = nullptr, std::vector<RemovedPiece>* droplets = nullptr);

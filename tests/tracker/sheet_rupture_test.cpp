@@ -77,6 +77,21 @@ TEST(SheetRupture, TheTrackerBooksTheRuptureAndKeepsTheLiquidInParticles) {
   EXPECT_NEAR(oil.topology, 0.0, 1e-9 * before.at(kOil)) << "the rupture is not booked as a loss of the pass";
 }
 
+TEST(SheetRupture, WithoutDropletsTheLiquidLeavesTheMeshAndIsBooked) {
+  TrackerOptions options;
+  options.h = kH;
+  options.topology_options.rupture_thickness = 0.2;
+  options.rupture_droplets = false;
+  options.mesh_quality = false;
+  SurfaceTracker tracker(ball_and_sheet(), std::nullopt, options);
+  const double oil = tracker.liquid_volumes().at(kOil);
+  tracker.resolve_topology();
+  EXPECT_TRUE(tracker.particles().empty());
+  const auto after = tracker.liquid_volumes();
+  EXPECT_LT(after.count(kOil) ? after.at(kOil) : 0.0, 0.01 * oil);
+  EXPECT_LT(tracker.take_volume_changes().at(kOil).rupture, -0.99 * oil);
+}
+
 TEST(SheetRupture, OffByDefault) {
   SurfaceMesh s = ball_and_sheet();
   const auto before = material_volumes(s);

@@ -5,6 +5,7 @@ add_library(meniscus_fluid STATIC
   advect_velocity.cpp
   solid_fractions.cpp
   wall_slip.cpp
+  surface_velocity.cpp
   extrapolate_faces.cpp
   volume_control.cpp
   fluid_materials.cpp

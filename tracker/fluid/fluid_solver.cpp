@@ -159,6 +159,8 @@ void FluidSolver::step(const tracker::CellMaterials& materials_in, double t, dou
   if (options_.extrapolate_slivers) invalidate_sliver_faces(valid);
   extrapolate(valid);
   if (options_.slip_walls) stats_.wall_faces = constrain_to_walls(vel_, solids_, valid);
+  if (options_.surface_layers > 0) surface_ = surface_velocity(vel_, materials, solids_, options_.surface_layers);
+  stepped_ = true;
   stats_.seconds_project = watch.lap();
 }
 

@@ -15,6 +15,7 @@
 #include "tracker/fluid/mic_pcg.hpp"
 #include "tracker/fluid/pressure_projection.hpp"
 #include "tracker/fluid/solid_fractions.hpp"
+#include "tracker/fluid/surface_velocity.hpp"
 
 namespace meniscus {
 class BinaryWriter;
@@ -47,6 +48,9 @@ struct FluidOptions {
   /// Faces inside the containers' walls hold the tangential part of the extrapolated velocity
   /// (slip walls, see wall_slip.hpp); off, they hold 0 (closed) or the extrapolation (slivers).
   bool slip_walls = true;
+  /// Layers of air faces next to the liquids that take the liquids' velocity in what the
+  /// tracker samples (surface_velocity.hpp); 0: the tracker samples the solver's own field.
+  int surface_layers = 3;
 };
 
 /// What the last step did, for the frame statistics and the benchmarks.
@@ -69,8 +73,11 @@ class FluidSolver {
   /// `target_divergence` per material id (1/s, volume control), empty for none.
   void step(const tracker::CellMaterials& materials, double t, double dt,
             const std::vector<double>& target_divergence = {});
-  /// The velocity the tracker samples over the next substep.
+  /// The solver's velocity, every phase's.
   const MacVelocity& velocity() const { return vel_; }
+  /// The velocity the tracker samples over the next substep: velocity(), with the air next to
+  /// the liquids moving as they do (FluidOptions::surface_layers).
+  const MacVelocity& tracker_velocity() const { return options_.surface_layers > 0 && stepped_ ? surface_ : vel_; }
   MacVelocity& mutable_velocity() { return vel_; }
   const std::vector<double>& pressure() const { return pressure_; }
   /// Largest stable substep: cfl cells per step, counting the speed gravity adds within it
@@ -105,6 +112,8 @@ class FluidSolver {
   SolidFractions solids_;
   FluidOptions options_;
   MacVelocity vel_;
+  MacVelocity surface_;  // tracker_velocity(), made by every step
+  bool stepped_ = false;
   std::vector<double> pressure_;
   std::vector<std::uint8_t> core_;
   FluidStepStats stats_;
