@@ -2,7 +2,7 @@
 """Where each liquid's volume went in a run (issue "Liquids in containers behave ..."): reads a
 run's stats.jsonl and prints per frame the worst growth and the least kept of any material's
 volume against frame 0, and the mesh volume change of the frame by stage (advection, topology,
-quality, cleanup, conversion (to and from the RLS), rupture (to droplets or the volume control), and sampled_flux when the scene has "tracker": {"sample_flux": true}), as
+quality, cleanup, conversion (to and from the RLS), rupture (to droplets or the volume control), restoration (given back to free surfaces), and sampled_flux when the scene has "tracker": {"sample_flux": true}), as
 percent of each material's initial volume, averaged over the materials; then the extremes.
 
   bench/volume_report.py OUT_DIR/stats.jsonl [--every N]
@@ -25,7 +25,7 @@ def main():
         sys.exit("no frames in " + a.stats)
     held = lambda m: m["volume"] + m.get("particle_volume", 0.0)  # mesh (and regions) plus particles
     v0 = {k: held(m) for k, m in rows[0]["materials"].items() if held(m) > 0}
-    stages = ["advection", "topology", "quality", "cleanup", "conversion", "rupture", "sampled_flux"]
+    stages = ["advection", "topology", "quality", "cleanup", "conversion", "rupture", "restoration", "sampled_flux"]
     print("%5s %9s %9s %s" % ("frame", "max_kept", "min_kept", " ".join("%12s" % s for s in stages)))
     worst, least = 1.0, 1.0
     for r in rows[1:]:

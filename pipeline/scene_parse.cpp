@@ -413,6 +413,7 @@ void parse_tracker(ObjectReader& top, SceneDesc& scene) {
     to.remesh.max_volume_change = tr.number("max_volume_change", to.remesh.max_volume_change, {0.0, 1.0, false});
     to.rupture_thickness = tr.number("rupture_thickness", to.rupture_thickness, {0.0, 2.0, false});
     t.options.rupture_droplets = tr.boolean("rupture_droplets", t.options.rupture_droplets);
+    t.options.restore_volume = tr.boolean("restore_volume", t.options.restore_volume);
     tr.finish();
   }
   ObjectReader pr = r.object("particles");

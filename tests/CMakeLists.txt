@@ -30,6 +30,7 @@ meniscus_tests(tracker_tests
           tracker/remesh_test.cpp tracker/topology_property_test.cpp tracker/volume_ledger_test.cpp
           tracker/region_coupling_test.cpp tracker/particles_test.cpp
           tracker/interconversion_test.cpp tracker/sheet_rupture_test.cpp
+          tracker/volume_restoration_test.cpp
   LIBS meniscus_fluid)
 meniscus_tests(fluid_tests
   SOURCES fluid/analytic_fields_test.cpp fluid/fluid_solver_test.cpp fluid/volume_control_test.cpp

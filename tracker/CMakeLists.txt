@@ -27,6 +27,7 @@ add_library(meniscus_tracker STATIC
   stitch.cpp
   triangle_bins.cpp
   sheet_rupture.cpp
+  volume_restoration.cpp
   remesh.cpp
   topology_pass.cpp
   cell_materials.cpp

@@ -10,6 +10,7 @@
 #include "tracker/mesh_validate.hpp"
 #include "tracker/mesh_quality.hpp"
 #include "tracker/redistance_rls.hpp"
+#include "tracker/volume_restoration.hpp"
 #include "tracker/region_coupling.hpp"
 #include "tracker/region_rearrange.hpp"
 #include "tracker/rls_contour.hpp"
@@ -60,6 +61,8 @@ void SurfaceTracker::topology_pass(const VelocityField* u, double t) {
   if (u) back_trace = [u, t, period](const Vec3& x) { return Vec3(x - period * u->at(x, t)); };
   const std::vector<FilmCap> caps = rupturing_films();
   std::vector<RemovedPiece> droplets;
+  std::map<MaterialId, double> before;
+  if (options_.restore_volume) before = material_volumes(mesh_);
   const TopologyStats s = tracker::resolve_topology(mesh_, options_.h, options_.topology_options, back_trace,
                                                     memory_, rls_ ? &*rls_ : nullptr, &droplets);
   for (int code : memory_.coupled_regions) {  // the film's age (§6.2)
@@ -69,9 +72,26 @@ void SurfaceTracker::topology_pass(const VelocityField* u, double t) {
   if (!caps.empty()) film_droplets(caps, u, t);
   pending_ += s;
   ledger_.record(VolumeStage::topology, mesh_);
+  const bool shed = options_.particles.enabled && options_.rupture_droplets;
   if (!droplets.empty()) {
     for (const RemovedPiece& d : droplets) ledger_.rebook(d.material, -d.volume, VolumeStage::topology, VolumeStage::rupture);
-    if (options_.particles.enabled && options_.rupture_droplets) spawn_particles(particles_, droplets, u, t, particle_stats_);
+    if (shed) spawn_particles(particles_, droplets, u, t, particle_stats_);
+  }
+  if (options_.restore_volume && !before.empty()) {
+    if (shed) {
+      for (const RemovedPiece& d : droplets) before[d.material] -= d.volume;
+    }
+    // Gains too (contouring gives a sheet's cells to its neighbours), unless RLS regions were
+    // contoured into S: then S gained liquid that was not its own before.
+    const std::map<MaterialId, double> now = material_volumes(mesh_);
+    std::erase_if(before, [&](const auto& mv) {
+      return !now.count(mv.first) || (s.absorbed_regions > 0 && now.at(mv.first) >= mv.second);
+    });
+    // The next pass estimates from S as this one left it.
+    KeptSurface& kept = memory_.surface;
+    if (!kept.has_positions) kept.positions = mesh_.positions(), kept.has_positions = true;
+    restore_volumes(mesh_, before, 0.5 * options_.h);
+    ledger_.record(VolumeStage::restoration, mesh_);
   }
   period_ = 0.0;
   ++passes_;

@@ -66,6 +66,10 @@ struct TrackerOptions {
   /// particles enabled). Off, it leaves the mesh, and in fluid scenes the volume control gives
   /// it back to the rest of the liquid, as a film's liquid retracts into its rim.
   bool rupture_droplets = true;
+  /// After every topology pass, each liquid's free surface gives back what the pass took from
+  /// its mesh (less what became droplets), or gives up what it gained, by at most h/2
+  /// (tracker/volume_restoration); gains are kept when RLS regions were contoured into S.
+  bool restore_volume = false;
   /// §3.2, §7: mesh/RLS interconversion, once per frame after the quality pass.
   InterconversionOptions interconversion;
   /// §6.2 wrapping mode: a region that meets S keeps a film of the liquid that wraps it (the

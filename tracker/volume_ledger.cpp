@@ -22,12 +22,13 @@ std::map<MaterialId, double> material_volumes(const SurfaceMesh& mesh) {
 
 std::vector<std::pair<std::string, double>> StageVolumes::fields() const {
   return {{"advection", advection}, {"topology", topology}, {"quality", quality}, {"cleanup", cleanup},
-          {"conversion", conversion}, {"sampled_flux", sampled_flux}, {"rupture", rupture}};
+          {"conversion", conversion}, {"sampled_flux", sampled_flux}, {"rupture", rupture},
+          {"restoration", restoration}};
 }
 
 StageVolumes& StageVolumes::operator+=(const StageVolumes& o) {
   advection += o.advection, topology += o.topology, quality += o.quality, cleanup += o.cleanup;
-  conversion += o.conversion, rupture += o.rupture, sampled_flux += o.sampled_flux;
+  conversion += o.conversion, rupture += o.rupture, restoration += o.restoration, sampled_flux += o.sampled_flux;
   return *this;
 }
 
@@ -40,9 +41,10 @@ double& stage_of(StageVolumes& s, VolumeStage stage) {
     case VolumeStage::quality: return s.quality;
     case VolumeStage::cleanup: return s.cleanup;
     case VolumeStage::conversion: return s.conversion;
-    case VolumeStage::rupture: break;
+    case VolumeStage::rupture: return s.rupture;
+    case VolumeStage::restoration: break;
   }
-  return s.rupture;
+  return s.restoration;
 }
 
 }  // namespace

@@ -16,7 +16,7 @@ namespace meniscus::tracker {
 /// Enclosed volume of every material's part of S (materials with triangles), in one sweep.
 std::map<MaterialId, double> material_volumes(const SurfaceMesh& mesh);
 
-enum class VolumeStage { advection, topology, quality, cleanup, conversion, rupture };
+enum class VolumeStage { advection, topology, quality, cleanup, conversion, rupture, restoration };
 
 /// Volume changes by stage, in the units of the volumes.
 struct StageVolumes {
@@ -25,11 +25,13 @@ struct StageVolumes {
   double conversion = 0;
   /// Handed to droplets (negative) by sheets that ruptured in a topology pass: not lost.
   double rupture = 0;
+  /// Given back to the free surfaces after a topology pass (TrackerOptions::restore_volume).
+  double restoration = 0;
   /// What advection would have changed had it moved S exactly with the velocity it samples:
   /// the flux dt * sum(u . n A) through the material's triangles (the divergence of the
   /// sampled field inside), only when the tracker's sample_flux is on. Not part of total().
   double sampled_flux = 0;
-  double total() const { return advection + topology + quality + cleanup + conversion + rupture; }
+  double total() const { return advection + topology + quality + cleanup + conversion + rupture + restoration; }
   std::vector<std::pair<std::string, double>> fields() const;
   StageVolumes& operator+=(const StageVolumes& o);
 };

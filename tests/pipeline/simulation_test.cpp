@@ -90,7 +90,7 @@ TEST(Simulation, StatsLineKeepsItsKeysInOrder) {
   for (const auto& [name, m] : line["materials"].items()) {
     EXPECT_EQ(keys_of(m), (std::vector<std::string>{"triangles", "volume", "area", "volume_change"})) << name;
     EXPECT_EQ(keys_of(m["volume_change"]),
-              (std::vector<std::string>{"advection", "topology", "quality", "cleanup", "conversion", "sampled_flux", "rupture"}));
+              (std::vector<std::string>{"advection", "topology", "quality", "cleanup", "conversion", "sampled_flux", "rupture", "restoration"}));
   }
 }
 

@@ -1,0 +1,66 @@
+// Volume restoration (tracker/volume_restoration): each material reaches its target by moving
+// its free surface only; contacts stay where they are, and the offset is bounded.
+#include <gtest/gtest.h>
+
+#include "tracker/mesh_validate.hpp"
+#include "tracker/primitive_meshes.hpp"
+#include "tracker/surface_tracker.hpp"
+#include "tracker/volume_ledger.hpp"
+#include "tracker/volume_restoration.hpp"
+
+namespace meniscus::tracker {
+namespace {
+
+constexpr MaterialId kWater = kFirstLiquid, kOil = kFirstLiquid + 1;
+
+TEST(VolumeRestoration, ReachesTheTargetByMovingTheFreeSurface) {
+  SurfaceMesh s = make_icosphere({0.5, 0.5, 0.5}, 0.2, 0.02, kWater);
+  const double v = material_volumes(s).at(kWater);
+  const auto moved = restore_volumes(s, {{kWater, 1.03 * v}}, 0.05);
+  EXPECT_NEAR(material_volumes(s).at(kWater), 1.03 * v, 1e-5 * v);
+  EXPECT_NEAR(moved.at(kWater), 0.2 * (std::cbrt(1.03) - 1), 1e-4) << "a sphere grows by its radius";
+  EXPECT_TRUE(validate(s).ok());
+}
+
+TEST(VolumeRestoration, ContactsStayAndTheOffsetIsBounded) {
+  SurfaceMesh s = make_box({0.3, 0.3, 0.3}, {0.5, 0.7, 0.7}, 0.05, kWater);
+  s.append(make_box({0.5, 0.3, 0.3}, {0.7, 0.7, 0.7}, 0.05, kOil));
+  std::vector<Vec3> contact;
+  for (const Vec3& p : s.positions()) {
+    if (p.x() == 0.5) contact.push_back(p);
+  }
+  ASSERT_FALSE(contact.empty());
+  const auto v = material_volumes(s);
+  const auto moved = restore_volumes(s, {{kWater, 2 * v.at(kWater)}}, 0.01);
+  EXPECT_DOUBLE_EQ(moved.at(kWater), 0.01) << "bounded";
+  EXPECT_FALSE(moved.count(kOil)) << "no target, no move";
+  EXPECT_NEAR(material_volumes(s).at(kOil), v.at(kOil), 1e-15);
+  int on_contact = 0;
+  for (const Vec3& p : s.positions()) on_contact += p.x() == 0.5;
+  EXPECT_EQ(on_contact, static_cast<int>(contact.size())) << "the contact's vertices did not move";
+  EXPECT_GT(material_volumes(s).at(kWater), v.at(kWater));
+}
+
+TEST(VolumeRestoration, TheTrackerGivesBackWhatAPassTookAndBooksIt) {
+  // Two drops of one liquid that overlap: the pass merges them (losing the overlap and what
+  // contouring on the 2h cells rounds off), and restoration gives it back.
+  constexpr double h = 1.0 / 64;
+  SurfaceMesh s = make_icosphere({0.45, 0.5, 0.5}, 0.08, 0.7 * h, kWater);  // the lens between them counts twice
+  s.append(make_icosphere({0.55, 0.5, 0.5}, 0.08, 0.7 * h, kWater));
+  TrackerOptions options;
+  options.h = h;
+  options.mesh_quality = false;
+  options.restore_volume = true;
+  SurfaceTracker tracker(std::move(s), std::nullopt, options);
+  const double before = tracker.liquid_volumes().at(kWater);
+  const TopologyStats stats = tracker.resolve_topology();
+  ASSERT_GT(stats.remesh.cells, 0);
+  EXPECT_TRUE(validate(tracker.mesh()).ok()) << validate(tracker.mesh()).first_defect();
+  EXPECT_NEAR(tracker.liquid_volumes().at(kWater), before, 1e-4 * before);
+  const StageVolumes dv = tracker.take_volume_changes().at(kWater);
+  EXPECT_LT(dv.topology, 0.0);
+  EXPECT_NEAR(dv.restoration, -dv.topology, 1e-4 * before);
+}
+
+}  // namespace
+}  // namespace meniscus::tracker
