@@ -27,8 +27,8 @@ def main():
     a = arguments(__doc__, "nine_liquids_", extra)
     work = a.work
     scene = load_scene("nine_liquids")
-    apply_sets(scene, a.set)
     scene["output"] = {"preview": True, "meshes": False, "image_size": [160, 200]}
+    apply_sets(scene, a.set)
     path, out = os.path.join(work, "nine_liquids.json"), os.path.join(work, "nine_liquids")
     json.dump(scene, open(path, "w"))
     cmd = [a.exe, "run", path, "-o", out, "-q", "--check", "--threads", str(a.threads)]

@@ -90,7 +90,7 @@ void SurfaceTracker::topology_pass(const VelocityField* u, double t) {
     // The next pass estimates from S as this one left it.
     KeptSurface& kept = memory_.surface;
     if (!kept.has_positions) kept.positions = mesh_.positions(), kept.has_positions = true;
-    restore_volumes(mesh_, before, 0.5 * options_.h);
+    restore_volumes(mesh_, before, 0.5 * options_.h, options_.particles.solid_distance);
     ledger_.record(VolumeStage::restoration, mesh_);
   }
   period_ = 0.0;

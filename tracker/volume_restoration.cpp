@@ -12,12 +12,16 @@
 namespace meniscus::tracker {
 
 std::map<MaterialId, double> restore_volumes(SurfaceMesh& mesh, const std::map<MaterialId, double>& target,
-                                             double max_offset) {
+                                             double max_offset,
+                                             const std::function<double(const Vec3&)>& solid_distance) {
   std::map<MaterialId, double> moved;
   if (mesh.triangle_count() == 0 || target.empty()) return moved;
   const ContactTwins twins(mesh.positions(), mesh.vertex_materials());
   std::vector<char> free(mesh.vertex_count(), 0);
-  for (int v = 0; v < mesh.vertex_count(); ++v) free[v] = twins.of(v) == ContactTwins::kNone;
+  for (int v = 0; v < mesh.vertex_count(); ++v) {
+    free[v] = twins.of(v) == ContactTwins::kNone &&
+              (!solid_distance || solid_distance(mesh.positions()[v]) > max_offset);
+  }
   for (int round = 0; round < 2; ++round) {
     const auto& p = mesh.positions();
     // Area-weighted normals (the cross products' sum: |n| is twice the one-ring area) and

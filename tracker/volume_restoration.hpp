@@ -7,6 +7,7 @@
 // control while the next passes take more.
 #pragma once
 
+#include <functional>
 #include <map>
 
 #include "tracker/surface_mesh.hpp"
@@ -15,8 +16,11 @@ namespace meniscus::tracker {
 
 /// Moves each material's free vertices of S along their area-weighted normals so that its
 /// enclosed volume becomes `target`'s, by at most `max_offset` (materials without a target or
-/// without free surface are left alone). Returns the distance each material moved.
+/// without free surface are left alone). With `solid_distance` (negative inside the
+/// containers' walls), vertices within `max_offset` of a wall are not free: the tracker does
+/// not see walls, and would push the liquid into them. Returns the distance each material moved.
 std::map<MaterialId, double> restore_volumes(SurfaceMesh& mesh, const std::map<MaterialId, double>& target,
-                                             double max_offset);
+                                             double max_offset,
+                                             const std::function<double(const Vec3&)>& solid_distance = {});
 
 }  // namespace meniscus::tracker

@@ -41,6 +41,17 @@ TEST(VolumeRestoration, ContactsStayAndTheOffsetIsBounded) {
   EXPECT_GT(material_volumes(s).at(kWater), v.at(kWater));
 }
 
+TEST(VolumeRestoration, TheSurfaceByAWallStays) {
+  SurfaceMesh s = make_icosphere({0.5, 0.5, 0.5}, 0.2, 0.02, kWater);
+  const auto floor = [](const Vec3& x) { return x.y() - 0.32; };  // a wall below y = 0.32
+  const double v = material_volumes(s).at(kWater);
+  restore_volumes(s, {{kWater, 1.03 * v}}, 0.05, floor);
+  double lowest = 1;
+  for (const Vec3& p : s.positions()) lowest = std::min(lowest, p.y());
+  EXPECT_NEAR(lowest, 0.3, 1e-12) << "the vertices within the offset of the wall did not move";
+  EXPECT_NEAR(material_volumes(s).at(kWater), 1.03 * v, 1e-4 * v) << "the rest gave the volume back";
+}
+
 TEST(VolumeRestoration, TheTrackerGivesBackWhatAPassTookAndBooksIt) {
   // Two drops of one liquid that overlap: the pass merges them (losing the overlap and what
   // contouring on the 2h cells rounds off), and restoration gives it back.
