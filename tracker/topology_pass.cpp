@@ -114,7 +114,6 @@ void remesh_necks(SurfaceMesh& mesh, const Srg& grid, const Voxelization& vox, c
   }
 }
 
-
 // Thin sheets, region by region after everything else (next to what was just remeshed they
 // wait for the next pass): remeshing erases them, and what each material lost becomes
 // droplets.
@@ -134,7 +133,7 @@ void rupture_sheets(SurfaceMesh& mesh, const Srg& grid, const Voxelization& vox,
       continue;
     }
     RemeshStats r = remesh_cells(mesh, grid, vox, field, region, erase, &bins);
-    if (r.cells > 0 && !r.skipped && !r.reverted) {
+    if (!r.region.empty()) {  // spliced
       ++stats.ruptured_sheets;
       for (const RemovedPiece& d : rupture_droplets(r, lattice)) {
         stats.ruptured_volume += d.volume;
