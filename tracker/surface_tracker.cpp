@@ -83,7 +83,7 @@ void SurfaceTracker::topology_pass(const VelocityField* u, double t) {
     }
     // Gains too (contouring gives a sheet's cells to its neighbours), unless RLS regions were
     // contoured into S: then S gained liquid that was not its own before.
-    const std::map<MaterialId, double> now = material_volumes(mesh_);
+    const std::map<MaterialId, double>& now = ledger_.last();  // S as the ledger just recorded it
     std::erase_if(before, [&](const auto& mv) {
       return !now.count(mv.first) || (s.absorbed_regions > 0 && now.at(mv.first) >= mv.second);
     });

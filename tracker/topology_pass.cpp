@@ -90,60 +90,59 @@ std::vector<std::pair<std::vector<Ijk>, int>> seeded_regions(const Srg& grid, co
   return out;
 }
 
-// Necks one by one, each with a limit on its size: a neck's region stays small (its thin cells
-// and the layers where it flares out), while from the rim of a sheet thinner than a cell the
-// region runs through the sheet, which remeshing would erase. Necks next to what was just
-// remeshed wait for the next pass (the voxelization there is out of date).
-void remesh_necks(SurfaceMesh& mesh, const Srg& grid, const Voxelization& vox, const MaterialField& field,
-                  const std::vector<std::pair<std::vector<Ijk>, int>>& necks, const TopologyOptions& options,
-                  TriangleBins& bins, TopologyStats& stats) {
-  for (const auto& [region, n] : necks) {
+// Seeded regions (necks, thin sheets) one by one, each with a limit on its size: a neck's
+// region stays small (its thin cells and the layers where it flares out), while from the rim of
+// a sheet thinner than a cell the region runs through the sheet, or from a sheet into thick
+// liquid, which contouring on the 2h cells would erase. Regions next to what was just remeshed
+// wait for the next pass (the voxelization there is out of date). `done` sees each attempt.
+template <typename Done>
+void remesh_seeded(SurfaceMesh& mesh, const Srg& grid, const Voxelization& vox, const MaterialField& field,
+                   const std::vector<std::pair<std::vector<Ijk>, int>>& regions, RemeshOptions limited,
+                   double region_limit, TriangleBins& bins, TopologyStats& stats, Done&& done) {
+  for (const auto& [region, n] : regions) {
     if (n == 0 || next_to(region, stats.remesh.region)) continue;
-    RemeshOptions limited = options.remesh;
-    limited.max_cells = static_cast<int>(options.neck_region_limit * n);
+    limited.max_cells = static_cast<int>(region_limit * n);
     if (static_cast<int>(region.size()) > limited.max_cells) {
       ++stats.remesh.skipped;
       continue;
     }
-    const RemeshStats r = remesh_cells(mesh, grid, vox, field, region, limited, &bins);
-    if (!r.skipped) {
-      stats.thin_necks += n;
-      ++stats.regions;
-    }
+    RemeshStats r = remesh_cells(mesh, grid, vox, field, region, limited, &bins);
+    done(r, n);
+    r.volume_change.clear();
+    r.erased.clear();
     stats.remesh += r;
   }
 }
 
-// Thin sheets, region by region after everything else (next to what was just remeshed they
-// wait for the next pass): remeshing erases them, and what each material lost becomes
-// droplets.
+void remesh_necks(SurfaceMesh& mesh, const Srg& grid, const Voxelization& vox, const MaterialField& field,
+                  const std::vector<std::pair<std::vector<Ijk>, int>>& necks, const TopologyOptions& options,
+                  TriangleBins& bins, TopologyStats& stats) {
+  remesh_seeded(mesh, grid, vox, field, necks, options.remesh, options.neck_region_limit, bins, stats,
+                [&](const RemeshStats& r, int n) {
+                  if (!r.skipped) {
+                    stats.thin_necks += n;
+                    ++stats.regions;
+                  }
+                });
+}
+
+// Thin sheets, after everything else: remeshing erases them, and what each material lost
+// becomes droplets.
 void rupture_sheets(SurfaceMesh& mesh, const Srg& grid, const Voxelization& vox, const MaterialField& field,
                     const std::vector<std::pair<std::vector<Ijk>, int>>& sheets, const TopologyOptions& options,
                     TriangleBins& bins, TopologyStats& stats, std::vector<RemovedPiece>& droplets) {
   RemeshOptions erase = options.remesh;  // with its volume limit, so that no rupture takes a body
   erase.record_erased = true;
   const MarkedCells lattice(grid.origin(), grid.spacing(Srg::kMeshLevel));
-  for (const auto& [region, n] : sheets) {
-    if (next_to(region, stats.remesh.region)) continue;
-    // As for necks: a region that grows far beyond its thin cells runs into thick liquid,
-    // which contouring on the 2h cells would take too.
-    erase.max_cells = static_cast<int>(options.neck_region_limit * n);
-    if (static_cast<int>(region.size()) > erase.max_cells) {
-      ++stats.remesh.skipped;
-      continue;
-    }
-    RemeshStats r = remesh_cells(mesh, grid, vox, field, region, erase, &bins);
-    if (!r.region.empty()) {  // spliced
-      ++stats.ruptured_sheets;
-      for (const RemovedPiece& d : rupture_droplets(r, lattice)) {
-        stats.ruptured_volume += d.volume;
-        droplets.push_back(d);
-      }
-    }
-    r.volume_change.clear();
-    r.erased.clear();
-    stats.remesh += r;
-  }
+  remesh_seeded(mesh, grid, vox, field, sheets, erase, options.neck_region_limit, bins, stats,
+                [&](const RemeshStats& r, int) {
+                  if (r.region.empty()) return;  // not spliced
+                  ++stats.ruptured_sheets;
+                  for (const RemovedPiece& d : rupture_droplets(r, lattice)) {
+                    stats.ruptured_volume += d.volume;
+                    droplets.push_back(d);
+                  }
+                });
 }
 
 }  // namespace

@@ -160,7 +160,6 @@ void FluidSolver::step(const tracker::CellMaterials& materials_in, double t, dou
   extrapolate(valid);
   if (options_.slip_walls) stats_.wall_faces = constrain_to_walls(vel_, solids_, valid);
   if (options_.surface_layers > 0) surface_ = surface_velocity(vel_, materials, solids_, options_.surface_layers);
-  stepped_ = true;
   stats_.seconds_project = watch.lap();
 }
 

@@ -77,7 +77,7 @@ class FluidSolver {
   const MacVelocity& velocity() const { return vel_; }
   /// The velocity the tracker samples over the next substep: velocity(), with the air next to
   /// the liquids moving as they do (FluidOptions::surface_layers).
-  const MacVelocity& tracker_velocity() const { return options_.surface_layers > 0 && stepped_ ? surface_ : vel_; }
+  const MacVelocity& tracker_velocity() const { return surface_.u[0].empty() ? vel_ : surface_; }
   MacVelocity& mutable_velocity() { return vel_; }
   const std::vector<double>& pressure() const { return pressure_; }
   /// Largest stable substep: cfl cells per step, counting the speed gravity adds within it
@@ -112,8 +112,7 @@ class FluidSolver {
   SolidFractions solids_;
   FluidOptions options_;
   MacVelocity vel_;
-  MacVelocity surface_;  // tracker_velocity(), made by every step
-  bool stepped_ = false;
+  MacVelocity surface_;  // tracker_velocity(), made by every step (empty before the first, or when off)
   std::vector<double> pressure_;
   std::vector<std::uint8_t> core_;
   FluidStepStats stats_;
