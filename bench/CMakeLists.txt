@@ -31,5 +31,11 @@ add_test(NAME Stress.SeededSubsetHasNoDefects
 add_test(NAME Stress.SeededSubsetWithRegionsHasNoDefects
          COMMAND stress --runs 8 --passes 60 --seed 7 --rls --interconversion --losses-reported-only)
 
+# Seed 1000052 (run 49 of seed 1, three liquids in converging zones, a region among them): two
+# liquids passed through each other in a lens between the 2h nodes at pass 29, which no cell
+# test saw; the crossings' cells are now marked (tracker/crossing_materials).
+add_test(NAME Stress.Seed1000052LensBetweenNodesIsRemeshed
+         COMMAND stress --first 49 --runs 1 --passes 40 --rls --interconversion --losses-reported-only)
+
 add_executable(export_offsets export_offsets.cpp)
 target_link_libraries(export_offsets PRIVATE meniscus_pipeline)

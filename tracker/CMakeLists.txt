@@ -23,6 +23,7 @@ add_library(meniscus_tracker STATIC
   mesh_distance.cpp
   material_estimate.cpp
   cell_test.cpp
+  crossing_materials.cpp
   clip_mesh.cpp
   stitch.cpp
   triangle_bins.cpp

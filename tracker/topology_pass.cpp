@@ -7,6 +7,7 @@
 #include <optional>
 #include <set>
 
+#include "tracker/crossing_materials.hpp"
 #include "tracker/material_estimate.hpp"
 #include "tracker/region_coupling.hpp"
 #include "tracker/sheet_rupture.hpp"
@@ -178,6 +179,7 @@ TopologyStats& TopologyStats::operator+=(const TopologyStats& o) {
   coupled_regions += o.coupled_regions;
   absorbed_regions += o.absorbed_regions;
   coupled_cells += o.coupled_cells;
+  crossing_cells += o.crossing_cells;
   ruptured_sheets += o.ruptured_sheets;
   thin_sheet_cells += o.thin_sheet_cells;
   ruptured_volume += o.ruptured_volume;
@@ -206,7 +208,7 @@ std::vector<std::pair<std::string, double>> TopologyStats::fields() const {
           {"refused_regions", remesh.refused}, {"coupled_regions", coupled_regions},
           {"absorbed_regions", absorbed_regions}, {"coupled_cells", coupled_cells},
           {"ruptured_sheets", ruptured_sheets}, {"thin_sheet_cells", thin_sheet_cells},
-          {"ruptured_volume", ruptured_volume}};
+          {"ruptured_volume", ruptured_volume}, {"crossing_cells", crossing_cells}};
 }
 
 TopologyStats resolve_topology(SurfaceMesh& mesh, double h, const TopologyOptions& options,
@@ -242,6 +244,15 @@ TopologyStats resolve_topology(SurfaceMesh& mesh, double h, const TopologyOption
   const CellTestResult test = cell_test(*grid, vox);
   std::vector<Ijk> marked;
   for (const auto& r : test.regions) marked.insert(marked.end(), r.begin(), r.end());
+  if (options.mark_crossings) {
+    const std::vector<Ijk> crossings =
+        crossing_material_cells(mesh, MarkedCells(grid->origin(), grid->spacing(Srg::kMeshLevel)));
+    stats.crossing_cells = static_cast<int>(crossings.size());
+    if (!crossings.empty()) {
+      marked.insert(marked.end(), crossings.begin(), crossings.end());
+      marked = grow_to_simple_faces(*grid, vox, marked);
+    }
+  }
   // The cell test with RLS (§5.3): the cells of regions that meet S join the marked ones, and
   // the flood fill takes the union to simple faces again.
   std::optional<RegionNodes> region_nodes;

@@ -25,6 +25,9 @@ struct TopologyOptions {
   /// Sheets thinner than this (in h; 0: never) rupture (tracker/sheet_rupture): their cells are
   /// remeshed, which erases them, and their liquid becomes droplets.
   double rupture_thickness = 0.0;
+  /// Mark the cells where two materials' surfaces cross between the 2h nodes
+  /// (tracker/crossing_materials), which the cell test alone leaves.
+  bool mark_crossings = true;
   RemeshOptions remesh;
 };
 
@@ -45,6 +48,7 @@ struct TopologyStats {
   int coupled_regions = 0;   ///< RLS regions that touched or crossed S (§5.3)
   int absorbed_regions = 0;  ///< of those, contoured into S and removed from the RLS (§6.1)
   int coupled_cells = 0;     ///< 2h cells marked for them (the type-2 share of the marked cells)
+  int crossing_cells = 0;    ///< 2h cells marked where two materials' surfaces cross (mark_crossings)
   int ruptured_sheets = 0;   ///< regions of thin sheets remeshed (TopologyOptions::rupture_thickness)
   int thin_sheet_cells = 0;  ///< 2h cells holding thin sheets, before the flood fill
   double ruptured_volume = 0;  ///< liquid the ruptures took out of S (their droplets hold it)

@@ -84,6 +84,8 @@ const BadCase kCases[] = {
      "/tracker/topology/band: expected a number in [2, 32], got 1"},
     {"negative rupture thickness", [](json& j) { j["tracker"] = {{"topology", {{"rupture_thickness", -0.1}}}}; },
      "/tracker/topology/rupture_thickness: expected a number in [0, 2], got -0.1"},
+    {"mark crossings not a boolean", [](json& j) { j["tracker"] = {{"topology", {{"mark_crossings", 1}}}}; },
+     "/tracker/topology/mark_crossings: expected true or false, got a number"},
     {"rupture droplets not a boolean", [](json& j) { j["tracker"] = {{"topology", {{"rupture_droplets", "no"}}}}; },
      "/tracker/topology/rupture_droplets: expected true or false, got a string"},
     {"negative topology period", [](json& j) { j["tracker"] = {{"topology", {{"every_substeps", -2}}}}; },
