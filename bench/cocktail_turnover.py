@@ -5,7 +5,9 @@ part 2): runs scenes/cocktail_turnover.json (grenadine over curacao, tracker 80,
 the free surface at the top: the liquids' surface against the air (as the exporter's
 "interfaces" mode writes it) above the initial top less 2 h, triangles clipped at that height,
 so the top disc and the top of the thin air gap at the glass wall, where a crown of spikes at
-the contact line would grow it. "still" marks the frames before the light liquid reaches the
+the contact line would grow it, with what of it touches the glass ("top"; where the gap closes
+the liquid's side becomes a contact with the glass, which leaves the sum as it was, while
+spikes grow it), and against the air alone ("top air"). "still" marks the frames before the light liquid reaches the
 top (none of its surface against the air above the initial top less 3 h): the area must stay
 within 2% of frame 0's there, and every liquid's drift within 0.5% over the run. The whole
 liquid-air area (the wall gap's full height too, which grows as the layers mix along the wall)
@@ -65,21 +67,35 @@ def area_above(p, y):
     return sum(area(poly[0], poly[k], poly[k + 1]) for k in range(1, len(poly) - 1))
 
 
-def free_surface(out, liquids, frame, cut):
-    """The liquids' surface against the air in one frame (the exporter's interfaces, each
-    liquid's <liquid>__air file): its area above the height cut, its whole area, and the
-    highest point of each liquid's."""
-    above, total, top = 0.0, 0.0, {}
+def interface_area(out, liquid, other, frame, cut):
+    """The area of one exported interface (<liquid>__<other>) above the height cut, its whole
+    area, and its highest point."""
+    path = os.path.join(out, "mesh", "interfaces", "%s__%s_%04d.ply" % (liquid, other, frame))
+    v, t = read_ply(path) if os.path.exists(path) else ([], [])
+    above, total = 0.0, 0.0
+    for tri in t:
+        p = [v[i] for i in tri]
+        total += area(*p)
+        if max(q[1] for q in p) > cut:
+            above += area_above(p, cut)
+    return above, total, max((p[1] for p in v), default=-1e30)
+
+
+def free_surface(out, liquids, solids, frame, cut):
+    """The liquids' surface against the air in one frame (the exporter's interfaces): its area
+    above the height cut with what touches the glass there (where the thin gap at the wall
+    closes, the liquid's side becomes a contact with the glass; spikes grow the sum, a closing
+    gap leaves it), the same against the air alone, its whole area against the air, and the
+    highest point of each liquid's surface against the air."""
+    above, above_air, total, top = 0.0, 0.0, 0.0, {}
     for n in liquids:
-        path = os.path.join(out, "mesh", "interfaces", "%s__air_%04d.ply" % (n, frame))
-        v, t = read_ply(path) if os.path.exists(path) else ([], [])
-        for tri in t:
-            p = [v[i] for i in tri]
-            total += area(*p)
-            if max(q[1] for q in p) > cut:
-                above += area_above(p, cut)
-        top[n] = max((p[1] for p in v), default=-1e30)
-    return above, total, top
+        a, t, top[n] = interface_area(out, n, "air", frame, cut)
+        above += a
+        above_air += a
+        total += t
+        for s in solids:
+            above += interface_area(out, n, s, frame, cut)[0]
+    return above, above_air, total, top
 
 
 def main():
@@ -91,17 +107,20 @@ def main():
         sys.exit("meniscus failed: " + error)
     rows = [json.loads(line) for line in open(os.path.join(out, "stats.jsonl"))]
     liquids = [m["name"] for m in scene["materials"] if m["kind"] == "liquid"]
+    solids = [m["name"] for m in scene["materials"] if m["kind"] == "solid"]
     light = min(liquids, key=lambda n: next(m["density"] for m in scene["materials"] if m["name"] == n))
     h = (scene["domain"]["max"][0] - scene["domain"]["min"][0]) / scene["resolution"]
     top0 = max(b["center"][1] + b["height"] for b in scene["bodies"] if b["material"] in liquids)
     v0 = {n: rows[0]["materials"][n]["volume"] for n in liquids}
-    a0 = t0 = None
+    a0 = b0 = t0 = None
     worst_drift, worst_still_area, still_frames = 0.0, 0.0, 0
-    print("%5s %6s %10s %10s %s" % ("frame", "still", "top", "all air", " ".join("%12s" % n for n in liquids)))
+    print("%5s %6s %10s %10s %10s %s" % ("frame", "still", "top", "top air", "all air",
+                                         " ".join("%12s" % n for n in liquids)))
     for row in rows:
         f = row["frame"]
-        above, total, top = free_surface(out, liquids, f, top0 - 2 * h)
+        above, above_air, total, top = free_surface(out, liquids, solids, f, top0 - 2 * h)
         a0 = a0 if a0 is not None else above
+        b0 = b0 if b0 is not None else above_air
         t0 = t0 if t0 is not None else total
         still = top[light] < top0 - 3 * h
         drift = {n: row["materials"][n]["volume"] / v0[n] - 1 for n in liquids}
@@ -109,8 +128,8 @@ def main():
         if still:
             still_frames += 1
             worst_still_area = max(worst_still_area, abs(above / a0 - 1))
-        print("%5d %6s %+9.3f%% %+9.3f%% %s" % (f, "yes" if still else "no", 100 * (above / a0 - 1),
-                                                100 * (total / t0 - 1),
+        print("%5d %6s %+9.3f%% %+9.3f%% %+9.3f%% %s" % (f, "yes" if still else "no", 100 * (above / a0 - 1),
+                                                         100 * (above_air / b0 - 1), 100 * (total / t0 - 1),
                                                 " ".join("%+11.3f%%" % (100 * drift[n]) for n in liquids)))
     print("still for %d frames: top free-surface area within %.2f%% (target 2%%); largest volume drift %.2f%% "
           "(target 0.5%%)" % (still_frames, 100 * worst_still_area, 100 * worst_drift))

@@ -415,6 +415,7 @@ void parse_tracker(ObjectReader& top, SceneDesc& scene) {
     to.mark_crossings = tr.boolean("mark_crossings", to.mark_crossings);
     t.options.rupture_droplets = tr.boolean("rupture_droplets", t.options.rupture_droplets);
     t.options.restore_volume = tr.boolean("restore_volume", t.options.restore_volume);
+    t.options.restore_drift = tr.boolean("restore_drift", t.options.restore_drift);
     tr.finish();
   }
   ObjectReader pr = r.object("particles");

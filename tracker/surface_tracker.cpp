@@ -36,8 +36,27 @@ SurfaceTracker::SurfaceTracker(SurfaceMesh initial, std::optional<RegionalLevelS
   }
 }
 
+bool SurfaceTracker::restores_drift() const {
+  return options_.restore_volume && options_.restore_drift && !(rls_ && rls_->region_count() > 1);
+}
+
+std::map<MaterialId, double> SurfaceTracker::drift_targets() const {
+  std::map<MaterialId, double> target;
+  for (const auto& [m, v] : material_volumes(mesh_)) {
+    if (reference_.count(m)) target[m] = reference_.at(m);
+  }
+  for (const Particle& p : particles_) {
+    if (target.count(p.material)) target[p.material] -= particle_volume(p);
+  }
+  return target;
+}
+
 void SurfaceTracker::advance(const VelocityField& u, double t, double dt) {
   if (options_.sample_flux) ledger_.record_flux(mesh_, u, t + 0.5 * dt, dt);
+  if (restores_drift() && reference_.empty()) {
+    reference_ = material_volumes(mesh_);
+    for (const Particle& p : particles_) reference_[p.material] += particle_volume(p);
+  }
   // The first step after a pass keeps the pass's positions for the next pass's estimation.
   KeptSurface& kept = memory_.surface;
   const bool keep = options_.topology && !kept.has_positions;
@@ -48,6 +67,12 @@ void SurfaceTracker::advance(const VelocityField& u, double t, double dt) {
   }
   kept.has_positions = kept.has_positions || keep;
   ledger_.record(VolumeStage::advection, mesh_);
+  if (restores_drift()) {
+    // The sampled velocity's divergence, taken back at once (the kept positions, if any, are
+    // the pass's and stay).
+    restore_volumes(mesh_, drift_targets(), 0.5 * options_.h, options_.particles.solid_distance);
+    ledger_.record(VolumeStage::restoration, mesh_);
+  }
   if (rls_ && rls_->region_count() > 1) advect_rls(*rls_, u, t, dt, options_.rls_advection);
   period_ += dt;
   if (options_.topology && options_.topology_every_substeps > 0 && ++substeps_ % options_.topology_every_substeps == 0) {
@@ -78,7 +103,9 @@ void SurfaceTracker::topology_pass(const VelocityField* u, double t) {
     if (shed) spawn_particles(particles_, droplets, u, t, particle_stats_);
   }
   if (options_.restore_volume && !before.empty()) {
-    if (shed) {
+    if (restores_drift()) {
+      before = drift_targets();
+    } else if (shed) {
       for (const RemovedPiece& d : droplets) before[d.material] -= d.volume;
     }
     // Gains too (contouring gives a sheet's cells to its neighbours), unless RLS regions were

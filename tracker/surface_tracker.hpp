@@ -70,6 +70,11 @@ struct TrackerOptions {
   /// its mesh (less what became droplets), or gives up what it gained, by at most h/2
   /// (tracker/volume_restoration); gains are kept when RLS regions were contoured into S.
   bool restore_volume = false;
+  /// With restore_volume: each liquid's target is what it held at the start (mesh and
+  /// particles) less what its particles hold now, after every pass and every advection
+  /// substep, so that the drift of the sampled velocity's divergence is taken back at once too,
+  /// not only the pass's change. Without RLS regions only (with them, the pass's change).
+  bool restore_drift = false;
   /// §3.2, §7: mesh/RLS interconversion, once per frame after the quality pass.
   InterconversionOptions interconversion;
   /// §6.2 wrapping mode: a region that meets S keeps a film of the liquid that wraps it (the
@@ -140,6 +145,9 @@ class SurfaceTracker {
   TrackerOptions options_;
   MeshQualityStats last_quality_;
   void topology_pass(const VelocityField* u, double t);
+  bool restores_drift() const;
+  /// restore_drift: each liquid's mesh volume target (reference_ less its particles).
+  std::map<MaterialId, double> drift_targets() const;
   /// The material around x as the last topology pass's field has it at the nearest node (air
   /// where no pass has run or no liquid is).
   MaterialId pass_material_at(const Vec3& x) const;
@@ -160,6 +168,7 @@ class SurfaceTracker {
   double period_ = 0.0;    // time since the last pass
   int substeps_ = 0, passes_ = 0;
   std::vector<Particle> particles_;
+  std::map<MaterialId, double> reference_;  // restore_drift: each liquid's volume at the start
   ParticleStats particle_stats_;
   ConversionStats conversions_;
 };

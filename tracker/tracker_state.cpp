@@ -1,7 +1,7 @@
 // The tracker's state as bytes, for checkpoints (issue "Long runs"): S with its materials, the
 // RLS (its SRG by cell levels, from which the node order follows, its values and regions), the
-// last topology pass's memory (G_old, its field, S as that pass left it), the counters and the
-// particles.
+// last topology pass's memory (G_old, its field, S as that pass left it), the counters, the
+// particles and the volumes restoration aims at.
 // Loading checks every size against the grids it belongs to, so a damaged file is an error.
 #include <array>
 #include <stdexcept>
@@ -175,6 +175,7 @@ void SurfaceTracker::save_state(BinaryWriter& out) const {
   put_points(out, v);
   out.put_vector(radius);
   out.put_vector(material);
+  out.put_map(reference_);
 }
 
 void SurfaceTracker::load_state(BinaryReader& in) {
@@ -202,6 +203,7 @@ void SurfaceTracker::load_state(BinaryReader& in) {
   const auto radius = in.get_vector<double>();
   const auto material = in.get_vector<MaterialId>();
   if (v.size() != x.size() || radius.size() != x.size() || material.size() != x.size()) fail("particle lists of different lengths");
+  auto reference = in.get_map<MaterialId, double>();
   std::vector<Particle> particles(x.size());
   for (size_t i = 0; i < x.size(); ++i) particles[i] = {x[i], v[i], radius[i], material[i]};
   mesh_ = std::move(mesh);
@@ -213,6 +215,7 @@ void SurfaceTracker::load_state(BinaryReader& in) {
   passes_ = passes;
   pending_ = {};
   particles_ = std::move(particles);
+  reference_ = std::move(reference);
   particle_stats_ = {};
 }
 

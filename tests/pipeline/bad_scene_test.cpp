@@ -86,6 +86,8 @@ const BadCase kCases[] = {
      "/tracker/topology/rupture_thickness: expected a number in [0, 2], got -0.1"},
     {"mark crossings not a boolean", [](json& j) { j["tracker"] = {{"topology", {{"mark_crossings", 1}}}}; },
      "/tracker/topology/mark_crossings: expected true or false, got a number"},
+    {"restore drift not a boolean", [](json& j) { j["tracker"] = {{"topology", {{"restore_drift", "yes"}}}}; },
+     "/tracker/topology/restore_drift: expected true or false, got a string"},
     {"rupture droplets not a boolean", [](json& j) { j["tracker"] = {{"topology", {{"rupture_droplets", "no"}}}}; },
      "/tracker/topology/rupture_droplets: expected true or false, got a string"},
     {"negative topology period", [](json& j) { j["tracker"] = {{"topology", {{"every_substeps", -2}}}}; },

@@ -2,6 +2,7 @@
 // its free surface only; contacts stay where they are, and the offset is bounded.
 #include <gtest/gtest.h>
 
+#include "base/binary_stream.hpp"
 #include "tracker/mesh_validate.hpp"
 #include "tracker/primitive_meshes.hpp"
 #include "tracker/surface_tracker.hpp"
@@ -71,6 +72,46 @@ TEST(VolumeRestoration, TheTrackerGivesBackWhatAPassTookAndBooksIt) {
   const StageVolumes dv = tracker.take_volume_changes().at(kWater);
   EXPECT_LT(dv.topology, 0.0);
   EXPECT_NEAR(dv.restoration, -dv.topology, 1e-4 * before);
+}
+
+// A field that expands everything about the centre: divergence 3c, as a sampled velocity's error.
+struct Expansion final : VelocityField {
+  Vec3 at(const Vec3& x, double) const override { return 0.05 * (x - Vec3::Constant(0.5)); }
+};
+
+TEST(VolumeRestoration, DriftIsTakenBackEverySubstepAndTheTargetSurvivesACheckpoint) {
+  constexpr double h = 1.0 / 32;
+  TrackerOptions options;
+  options.h = h;
+  options.topology = false;
+  options.mesh_quality = false;
+  options.restore_volume = true;
+  for (const bool drift : {false, true}) {
+    options.restore_drift = drift;
+    SurfaceTracker tracker(make_icosphere({0.5, 0.5, 0.5}, 0.2, 0.7 * h, kWater), std::nullopt, options);
+    const double v0 = tracker.liquid_volumes().at(kWater);
+    const Expansion u;
+    for (int k = 0; k < 10; ++k) tracker.advance(u, 0.01 * k, 0.01);  // about +1.5% without
+    const double v = tracker.liquid_volumes().at(kWater);
+    const StageVolumes dv = tracker.take_volume_changes().at(kWater);
+    if (!drift) {
+      EXPECT_GT(v, 1.01 * v0) << "the field's divergence grows it";
+      EXPECT_EQ(dv.restoration, 0.0);
+      continue;
+    }
+    EXPECT_NEAR(v, v0, 1e-6 * v0);
+    EXPECT_GT(dv.advection, 0.01 * v0);
+    EXPECT_NEAR(dv.restoration, -dv.advection, 1e-6 * v0) << "booked as restoration";
+    // A tracker resumed from a checkpoint aims at the same volume, not at the one it resumes with.
+    BinaryWriter out;
+    tracker.save_state(out);
+    SurfaceTracker resumed(make_icosphere({0.5, 0.5, 0.5}, 0.1, 0.7 * h, kWater), std::nullopt, options);
+    BinaryReader in(out.bytes());
+    resumed.load_state(in);
+    EXPECT_EQ(in.left(), 0u);
+    for (int k = 0; k < 5; ++k) resumed.advance(u, 0.1 + 0.01 * k, 0.01);
+    EXPECT_NEAR(resumed.liquid_volumes().at(kWater), v0, 1e-6 * v0);
+  }
 }
 
 }  // namespace
