@@ -42,7 +42,7 @@ bool SurfaceTracker::restores_drift() const {
 
 std::map<MaterialId, double> SurfaceTracker::drift_targets() const {
   std::map<MaterialId, double> target;
-  for (const auto& [m, v] : material_volumes(mesh_)) {
+  for (MaterialId m : mesh_.materials()) {
     if (reference_.count(m)) target[m] = reference_.at(m);
   }
   for (const Particle& p : particles_) {
