@@ -53,10 +53,7 @@ std::map<MaterialId, double> SurfaceTracker::drift_targets() const {
 
 void SurfaceTracker::advance(const VelocityField& u, double t, double dt) {
   if (options_.sample_flux) ledger_.record_flux(mesh_, u, t + 0.5 * dt, dt);
-  if (restores_drift() && reference_.empty()) {
-    reference_ = material_volumes(mesh_);
-    for (const Particle& p : particles_) reference_[p.material] += particle_volume(p);
-  }
+  if (restores_drift() && reference_.empty()) reference_ = liquid_volumes();  // S and particles: no regions
   // The first step after a pass keeps the pass's positions for the next pass's estimation.
   KeptSurface& kept = memory_.surface;
   const bool keep = options_.topology && !kept.has_positions;
@@ -86,8 +83,10 @@ void SurfaceTracker::topology_pass(const VelocityField* u, double t) {
   if (u) back_trace = [u, t, period](const Vec3& x) { return Vec3(x - period * u->at(x, t)); };
   const std::vector<FilmCap> caps = rupturing_films();
   std::vector<RemovedPiece> droplets;
+  // What each liquid held before the pass, the target of restoring the pass's change alone.
+  const bool restore = options_.restore_volume && mesh_.triangle_count() > 0;
   std::map<MaterialId, double> before;
-  if (options_.restore_volume) before = material_volumes(mesh_);
+  if (restore && !restores_drift()) before = material_volumes(mesh_);
   const TopologyStats s = tracker::resolve_topology(mesh_, options_.h, options_.topology_options, back_trace,
                                                     memory_, rls_ ? &*rls_ : nullptr, &droplets);
   for (int code : memory_.coupled_regions) {  // the film's age (§6.2)
@@ -102,7 +101,7 @@ void SurfaceTracker::topology_pass(const VelocityField* u, double t) {
     for (const RemovedPiece& d : droplets) ledger_.rebook(d.material, -d.volume, VolumeStage::topology, VolumeStage::rupture);
     if (shed) spawn_particles(particles_, droplets, u, t, particle_stats_);
   }
-  if (options_.restore_volume && !before.empty()) {
+  if (restore) {
     if (restores_drift()) {
       before = drift_targets();
     } else if (shed) {

@@ -146,6 +146,34 @@ void rupture_sheets(SurfaceMesh& mesh, const Srg& grid, const Voxelization& vox,
                 });
 }
 
+// The SRG of a pass: S (and the regions) padded by the band, refined around them; its origin on
+// a multiple of 4h, so that the lattice stays where it was from pass to pass.
+std::unique_ptr<Srg> pass_grid(const SurfaceMesh& mesh, const RegionalLevelSet* rls, double band, double h) {
+  Aabb domain = mesh.bounds();
+  if (rls) domain.extend(region_bounds(*rls));
+  const double pad = (band + 8.0) * h;
+  domain.min -= Vec3::Constant(pad);
+  domain.max += Vec3::Constant(pad);
+  for (int a = 0; a < 3; ++a) domain.min[a] = 4 * h * std::floor(domain.min[a] / (4 * h));
+  auto grid = std::make_unique<Srg>(domain, h);
+  grid->refine(mesh_band_levels(mesh, *grid, band, rls ? region_band_levels(*rls, *grid, {}) : std::vector<std::uint8_t>{}));
+  return grid;
+}
+
+// The marked cells in one remesh; if that took too much of a material, region by region.
+RemeshStats remesh_marked(SurfaceMesh& mesh, const Srg& grid, const Voxelization& vox, const MaterialField& field,
+                          const std::vector<Ijk>& marked, const RemeshOptions& options, TriangleBins& bins) {
+  RemeshStats all = remesh_cells(mesh, grid, vox, field, marked, options, &bins);
+  if (!all.refused) return all;
+  // The others go on their own, each on S as the ones before left it (those next to a
+  // remeshed one wait for the next pass).
+  RemeshStats each;
+  for (const auto& region : connected_regions(marked)) {
+    if (!next_to(region, each.region)) each += remesh_cells(mesh, grid, vox, field, region, options, &bins);
+  }
+  return each;
+}
+
 }  // namespace
 
 
@@ -218,15 +246,7 @@ TopologyStats resolve_topology(SurfaceMesh& mesh, double h, const TopologyOption
   if (mesh.triangle_count() == 0) return stats;
   Stopwatch clock;
   if (rls && rls->region_count() <= 1) rls = nullptr;
-  Aabb domain = mesh.bounds();
-  if (rls) domain.extend(region_bounds(*rls));
-  const double pad = (options.band + 8.0) * h;
-  domain.min -= Vec3::Constant(pad);
-  domain.max += Vec3::Constant(pad);
-  // The lattice stays where it was from pass to pass: its origin on a multiple of 4h.
-  for (int a = 0; a < 3; ++a) domain.min[a] = 4 * h * std::floor(domain.min[a] / (4 * h));
-  auto grid = std::make_unique<Srg>(domain, h);
-  grid->refine(mesh_band_levels(mesh, *grid, options.band, rls ? region_band_levels(*rls, *grid, {}) : std::vector<std::uint8_t>{}));
+  std::unique_ptr<Srg> grid = pass_grid(mesh, rls, options.band, h);
   const Voxelization vox = voxelize(mesh, *grid);
   stats.voxelize_seconds = clock.lap();
   const double radius = 4.0 * h;
@@ -244,17 +264,19 @@ TopologyStats resolve_topology(SurfaceMesh& mesh, double h, const TopologyOption
   const CellTestResult test = cell_test(*grid, vox);
   std::vector<Ijk> marked;
   for (const auto& r : test.regions) marked.insert(marked.end(), r.begin(), r.end());
+  // More cells join the marked ones, and the flood fill takes the union to simple faces again.
+  const auto join = [&](const std::vector<Ijk>& cells) {
+    if (cells.empty()) return;
+    marked.insert(marked.end(), cells.begin(), cells.end());
+    marked = grow_to_simple_faces(*grid, vox, marked);
+  };
   if (options.mark_crossings) {
     const std::vector<Ijk> crossings =
         crossing_material_cells(mesh, MarkedCells(grid->origin(), grid->spacing(Srg::kMeshLevel)));
     stats.crossing_cells = static_cast<int>(crossings.size());
-    if (!crossings.empty()) {
-      marked.insert(marked.end(), crossings.begin(), crossings.end());
-      marked = grow_to_simple_faces(*grid, vox, marked);
-    }
+    join(crossings);
   }
-  // The cell test with RLS (§5.3): the cells of regions that meet S join the marked ones, and
-  // the flood fill takes the union to simple faces again.
+  // The cell test with RLS (§5.3): the cells of regions that meet S.
   std::optional<RegionNodes> region_nodes;
   Coupling coupling;
   if (rls) {
@@ -262,10 +284,7 @@ TopologyStats resolve_topology(SurfaceMesh& mesh, double h, const TopologyOption
     coupling = couple_regions(*grid, vox, *region_nodes);
     stats.coupled_regions = static_cast<int>(coupling.regions.size());
     stats.coupled_cells = static_cast<int>(coupling.cells.size());
-    if (!coupling.cells.empty()) {
-      marked.insert(marked.end(), coupling.cells.begin(), coupling.cells.end());
-      marked = grow_to_simple_faces(*grid, vox, marked);
-    }
+    join(coupling.cells);
   }
   std::vector<std::pair<std::vector<Ijk>, int>> necks;  // flood-filled region, thin cells in it
   if (options.split_thin_necks) necks = seeded_regions(*grid, vox, thin_neck_cells(mesh, *grid, vox));
@@ -301,16 +320,7 @@ TopologyStats resolve_topology(SurfaceMesh& mesh, double h, const TopologyOption
     stats.bookkeeping_seconds += clock.lap();
     TopologyOptions limited = options;
     limited.remesh.volumes = &volumes;
-    if (!marked.empty()) stats.remesh = remesh_cells(mesh, *grid, vox, field, marked, limited.remesh, &*bins);
-    if (stats.remesh.refused) {
-      // One region took too much of a material: the others go on their own, each on S as the
-      // ones before left it (those next to a remeshed one wait for the next pass).
-      RemeshStats each;
-      for (const auto& region : connected_regions(marked)) {
-        if (!next_to(region, each.region)) each += remesh_cells(mesh, *grid, vox, field, region, limited.remesh, &*bins);
-      }
-      stats.remesh = each;
-    }
+    if (!marked.empty()) stats.remesh = remesh_marked(mesh, *grid, vox, field, marked, limited.remesh, *bins);
     contoured = stats.remesh.cells > 0 && !stats.remesh.reverted && !stats.remesh.skipped && !stats.remesh.refused;
     remesh_necks(mesh, *grid, vox, field, necks, limited, *bins, stats);
     if (!sheets.empty()) rupture_sheets(mesh, *grid, vox, field, sheets, limited, *bins, stats, *droplets);
