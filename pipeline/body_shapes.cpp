@@ -1,7 +1,9 @@
 // Signed distances of analytic bodies; CSG by min/max (exact outside the slot's corners).
 #include "pipeline/body_shapes.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <numbers>
 
 #include "base/check.hpp"
 
@@ -40,6 +42,8 @@ std::function<double(const Vec3&)> body_sdf(const BodyDesc& b, const Aabb& domai
   switch (b.shape) {
     case BodyShape::sphere:
       return [c = b.center, r = b.radius](const Vec3& x) { return (x - c).norm() - r; };
+    case BodyShape::hemisphere:  // the half above the plane through the centre
+      return [c = b.center, r = b.radius](const Vec3& x) { return std::max((x - c).norm() - r, c.y() - x.y()); };
     case BodyShape::box:
       return [lo = b.min, hi = b.max](const Vec3& x) { return box_sdf(x, lo, hi); };
     case BodyShape::layer:
@@ -81,6 +85,22 @@ std::function<double(const Vec3&)> body_sdf(const BodyDesc& b, const Aabb& domai
       break;
   }
   MENISCUS_CHECK(false, "body has no signed distance function");
+}
+
+std::function<double(const Vec3&)> region_sdf(const BodyDesc& b, const Aabb& domain) {
+  std::function<double(const Vec3&)> sdf = body_sdf(b, domain);
+  if (b.perturb_amplitude != 0) {
+    // The mesh moves the face's vertices by the wave; here space is moved by it near the face,
+    // fading out over half a wavelength, so the body's other faces stay and two bodies with the
+    // same wave share their waved contact.
+    sdf = [sdf, b, lo = domain.min](const Vec3& x) {
+      const double k = 2 * std::numbers::pi / b.perturb_wavelength, reach = 0.5 * b.perturb_wavelength;
+      const double fade = std::max(0.0, 1.0 - std::abs(x.y() - b.perturb_height) / reach);
+      const double w = b.perturb_amplitude * std::cos(k * (x.x() - lo.x())) * std::cos(k * (x.z() - lo.z()));
+      return sdf(Vec3(x.x(), x.y() - fade * w, x.z()));
+    };
+  }
+  return [sdf, lo = domain.min, hi = domain.max](const Vec3& x) { return std::max(sdf(x), box_sdf(x, lo, hi)); };
 }
 
 }  // namespace meniscus::pipeline

@@ -11,6 +11,10 @@ namespace meniscus::pipeline {
 /// Every analytic shape (for a glass: the solid of its walls and base); not mesh files.
 std::function<double(const Vec3&)> body_sdf(const BodyDesc& body, const Aabb& domain);
 
+/// The body as an RLS region: its signed distance (waved as `perturb` says) clipped to the
+/// domain, so that a pool or a layer ends at the walls.
+std::function<double(const Vec3&)> region_sdf(const BodyDesc& body, const Aabb& domain);
+
 /// Radius of the double bulb's cavity (offset by `grow`) at height y, or -1 outside it.
 double double_bulb_radius(const BodyDesc& body, double y, double grow);
 

@@ -97,6 +97,20 @@ void lathe_body(Body& b, const BodyDesc& d, const Aabb& dom, double edge) {
       b.inside = [sdf = body_sdf(d, dom)](const Vec3& p) { return sdf(p) < 0; };
       break;
     }
+    case BodyShape::hemisphere: {
+      // The flat face in rings (a fan would be slivers), then the dome up to the pole.
+      const int rings = std::max(1, static_cast<int>(std::ceil(r / edge)));
+      const int arcs = std::max(4, static_cast<int>(std::ceil(0.5 * kPi * r / edge)));
+      std::vector<std::array<double, 2>> profile;
+      for (int i = 0; i <= rings; ++i) profile.push_back({r * i / rings, 0});
+      for (int i = 1; i <= arcs; ++i) {
+        const double a = 0.5 * kPi * i / arcs;
+        profile.push_back({i == arcs ? 0.0 : r * std::cos(a), r * std::sin(a)});
+      }
+      b.mesh = tracker::make_lathe(d.center, profile, segments_for(r), id);
+      b.inside = [sdf = body_sdf(d, dom)](const Vec3& p) { return sdf(p) < 0; };
+      break;
+    }
     case BodyShape::glass:
       b.mesh = tracker::make_lathe(d.center, {{0, 0}, {r, 0}, {r, h}, {r - w, h}, {r - w, bt}, {0, bt}},
                                    segments_for(r), id);
@@ -146,6 +160,7 @@ std::optional<Body> make_body(const BodyDesc& d, const MaterialDesc& mat, const 
       box_body(b, d, dom, edge);
       break;
     case BodyShape::cylinder:
+    case BodyShape::hemisphere:
     case BodyShape::glass:
     case BodyShape::double_bulb:
     case BodyShape::dumbbell:
@@ -225,9 +240,10 @@ InitialSurfaces build_initial_surfaces(const SceneDesc& scene) {
   const Aabb& dom = scene.domain;
   for (const BodyDesc& d : scene.bodies) {
     const MaterialDesc& mat = scene.materials.at(d.material);
-    if (d.representation == Representation::rls) {
+    const bool all_rls = scene.tracker.representation == Representation::rls && mat.kind != MaterialKind::solid;
+    if (d.representation == Representation::rls || all_rls) {
       if (d.shape != BodyShape::mesh) {
-        rls_bodies.emplace_back(mat.id, body_sdf(d, dom));
+        rls_bodies.emplace_back(mat.id, region_sdf(d, dom));
       } else if (auto mesh = load_body_mesh(d, mat, dom, diag)) {
         rls_meshes.emplace_back(mat.id, mesh->material_mesh(mat.id));
       }

@@ -43,7 +43,7 @@ struct MaterialDesc {
   int priority = 0;
 };
 
-enum class BodyShape { sphere, box, layer, mesh, slotted_sphere, cylinder, glass, double_bulb, dumbbell };
+enum class BodyShape { sphere, box, layer, mesh, slotted_sphere, cylinder, glass, double_bulb, dumbbell, hemisphere };
 enum class Representation { mesh, rls };
 
 struct BodyDesc {
@@ -98,6 +98,9 @@ struct TimeDesc {
 struct TrackerDesc {
   tracker::TrackerOptions options;
   tracker::RlsBandOptions rls_band;
+  /// rls: every liquid and air body is an RLS region (the pure-RLS method the paper compares
+  /// with, Fig. 12 top); solids stay meshes.
+  Representation representation = Representation::mesh;
 };
 
 enum class UpAxis { y, z };

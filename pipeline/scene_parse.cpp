@@ -111,8 +111,7 @@ void check_inside_domain(ObjectReader& r, const std::string& key, const Aabb& bo
 }
 
 // The body's material and representation; returns the material (null if unknown).
-const MaterialDesc* parse_body_material(ObjectReader& r, const SceneDesc& scene, const std::optional<std::string>& shape,
-                                        BodyDesc& b) {
+const MaterialDesc* parse_body_material(ObjectReader& r, const SceneDesc& scene, BodyDesc& b) {
   const MaterialDesc* body_material = nullptr;
   if (auto name = r.required_string("material")) {
     body_material = scene.find_material(*name);
@@ -126,10 +125,7 @@ const MaterialDesc* parse_body_material(ObjectReader& r, const SceneDesc& scene,
   }
   if (r.choice("representation", {"mesh", "rls"}, "mesh") == "rls") {
     b.representation = Representation::rls;
-    if (shape == "layer") {
-      r.error("representation", "\"rls\" is for bodies inside the domain (sphere, box, slotted_sphere, "
-                                "mesh); a layer body needs \"mesh\"");
-    } else if (body_material && body_material->kind != MaterialKind::liquid && body_material->kind != MaterialKind::air) {
+    if (body_material && body_material->kind != MaterialKind::liquid && body_material->kind != MaterialKind::air) {
       r.error("representation", "\"rls\" regions are liquids or air (bubbles); material " + echo_value(body_material->name) + " is not");
     }
   }
@@ -137,7 +133,7 @@ const MaterialDesc* parse_body_material(ObjectReader& r, const SceneDesc& scene,
 }
 
 Aabb parse_round_body(ObjectReader& r, const std::string& shape, BodyDesc& b) {
-  b.shape = shape == "sphere" ? BodyShape::sphere : BodyShape::slotted_sphere;
+  b.shape = shape == "sphere" ? BodyShape::sphere : shape == "hemisphere" ? BodyShape::hemisphere : BodyShape::slotted_sphere;
   b.center = r.required_vec3("center").value_or(Vec3::Zero());
   b.radius = r.required_number("radius", positive()).value_or(0.0);
   if (b.shape == BodyShape::slotted_sphere) {
@@ -149,7 +145,7 @@ Aabb parse_round_body(ObjectReader& r, const std::string& shape, BodyDesc& b) {
   }
   Aabb bounds;
   if (b.radius > 0) {
-    bounds.extend(b.center - Vec3::Constant(b.radius));
+    bounds.extend(b.center - Vec3(b.radius, b.shape == BodyShape::hemisphere ? 0.0 : b.radius, b.radius));
     bounds.extend(b.center + Vec3::Constant(b.radius));
   }
   return bounds;
@@ -246,11 +242,11 @@ void parse_bodies(ObjectReader& top, SceneDesc& scene, Diagnostics& diag, const 
     b.pointer = ptr;
     const auto shape =
         r.required_choice("shape", {"sphere", "box", "layer", "mesh", "slotted_sphere", "cylinder", "glass", "double_bulb",
-                                   "dumbbell"});
-    const MaterialDesc* material = parse_body_material(r, scene, shape, b);
+                                   "dumbbell", "hemisphere"});
+    const MaterialDesc* material = parse_body_material(r, scene, b);
     b.edge_length = r.number("edge_length", 0.0, non_negative());
     Aabb bounds;
-    if (shape == "sphere" || shape == "slotted_sphere") {
+    if (shape == "sphere" || shape == "slotted_sphere" || shape == "hemisphere") {
       bounds = parse_round_body(r, *shape, b);
     } else if (shape == "box" || shape == "layer") {
       bounds = parse_box_body(r, *shape, scene.domain, b);
@@ -426,6 +422,8 @@ void parse_tracker(ObjectReader& top, SceneDesc& scene) {
     p.max_volume = pr.number("max_volume", p.max_volume, {0.0, 1e6, false});
     pr.finish();
   }
+  t.representation = r.choice("representation", {"mesh", "rls"}, "mesh") == "rls" ? Representation::rls
+                                                                                 : Representation::mesh;
   ObjectReader ir = r.object("interconversion");
   if (ir.valid()) {
     auto& c = t.options.interconversion;
@@ -435,6 +433,9 @@ void parse_tracker(ObjectReader& top, SceneDesc& scene) {
     c.max_area = ir.number("max_area", c.max_area, {0.0, 1e9, false});
     c.wrapped_by_gas_to_mesh = ir.boolean("wrapped_by_gas_to_mesh", c.wrapped_by_gas_to_mesh);
     c.near = ir.number("near", c.near, {0.0, 1e3, false});
+    if (c.enabled && t.representation == Representation::rls) {
+      ir.error("enabled", "interconversion needs meshes; expected false with \"representation\": \"rls\"");
+    }
     ir.finish();
   }
   ObjectReader wr = r.object("wrapping");

@@ -10,6 +10,7 @@ add_library(meniscus_tracker STATIC
   srg.cpp
   marching_cubes.cpp
   regional_level_set.cpp
+  rls_walls.cpp
   advect_rls.cpp
   rls_contour.cpp
   region_rearrange.cpp

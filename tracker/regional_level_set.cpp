@@ -31,6 +31,7 @@ void RegionalLevelSet::assign(Srg grid, LevelValues values) {
   }
   grid_ = std::move(grid);
   values_ = std::move(values);
+  close_at_walls(grid_, values_);
 }
 
 namespace {
@@ -170,6 +171,7 @@ void RegionalLevelSet::initialize(const std::vector<ImplicitRegion>& shapes, con
   const double H = grid_.spacing(0), reach = options_.band * grid_.h() + 0.5 * std::sqrt(3.0) * H;
   for (int round = 0; round < 2; ++round) {
     fill_levels(grid_, shapes, values_);
+    close_at_walls(grid_, values_);  // the walls' caps are interfaces of the band too
     std::vector<std::uint8_t> seed = band_seed(grid_, values_, options_.band, 0.0);
     for (const auto& m : meshes) mark_band_cells(grid_, m.mesh, reach, seed);
     grid_.refine(dilate(grid_, seed, 0));
@@ -184,6 +186,7 @@ void RegionalLevelSet::initialize(const std::vector<ImplicitRegion>& shapes, con
     }
   }
   for (const auto& m : meshes) stamp_mesh(grid_, m.code, m.mesh, radius, 0.0, values_);
+  close_at_walls(grid_, values_);
 }
 
 int RegionalLevelSet::add_mesh_region(MaterialId material, const MaterialMesh& mesh, double offset) {

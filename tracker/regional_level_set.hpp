@@ -88,6 +88,11 @@ class RegionalLevelSet {
                                              double travel);
   static std::vector<std::uint8_t> dilate(const Srg& grid, const std::vector<std::uint8_t>& seed, int margin);
 
+  /// Regions end at the lattice's walls: its outermost nodes are ether, at distance 0 where
+  /// they were in a region (rls_walls.cpp). Every change of the field (initialize, assign)
+  /// applies it, so each region's contour is closed.
+  static void close_at_walls(const Srg& grid, LevelValues& values);
+
   /// Copies each finer node's value onto the coincident coarser nodes, so that every level
   /// agrees where they share a point.
   static void restrict_to_coarse(const Srg& grid, LevelValues& values);

@@ -66,9 +66,34 @@ void TriangleGrid::for_each_near(const Vec3& p, double radius, F&& f) const {
   }
 }
 
+template <typename F>
+void TriangleGrid::for_each_nearest_first(const Vec3& p, double radius, const double& best, F&& f) const {
+  if (items_.empty()) return;
+  // Shells of bins at Chebyshev distance k around p's bin, nearest first. Every point of shell
+  // k is at least (k - 1) cells from p, and a triangle's closest point lies in one of its bins,
+  // so once the best distance is within that, no unseen triangle can beat it.
+  std::array<int, 3> c;
+  for (int a = 0; a < 3; ++a) c[a] = static_cast<int>(std::floor((p[a] - origin_[a]) / cell_));
+  const int shells = static_cast<int>(std::ceil(radius / cell_)) + 1;
+  auto visit = [&](int x, int y, int z) {
+    if (x < 0 || y < 0 || z < 0 || x >= dims_[0] || y >= dims_[1] || z >= dims_[2]) return;
+    const size_t b = (size_t(z) * dims_[1] + y) * dims_[0] + x;
+    for (int k = start_[b]; k < start_[b + 1]; ++k) f(items_[k]);
+  };
+  for (int k = 0; k <= shells; ++k) {
+    if (k > 0 && best <= (k - 1) * cell_) return;
+    for (int dz = -k; dz <= k; ++dz) {
+      for (int dy = -k; dy <= k; ++dy) {
+        const bool face = std::abs(dz) == k || std::abs(dy) == k;
+        for (int dx = -k; dx <= k; dx += face || k == 0 ? 1 : 2 * k) visit(c[0] + dx, c[1] + dy, c[2] + dz);
+      }
+    }
+  }
+}
+
 double TriangleGrid::distance(const Vec3& p, double radius) const {
   double best = radius;
-  for_each_near(p, radius, [&](int i) {
+  for_each_nearest_first(p, radius, best, [&](int i) {
     const auto& t = triangles_[i];
     best = std::min(best, point_triangle_distance(p, positions_[t[0]], positions_[t[1]], positions_[t[2]]));
   });
@@ -86,7 +111,7 @@ std::vector<int> TriangleGrid::near(const Vec3& p, double radius) const {
 TriangleGrid::Nearest TriangleGrid::nearest(const Vec3& p, double radius) const {
   Nearest best;
   best.distance = radius;
-  for_each_near(p, radius, [&](int i) {
+  for_each_nearest_first(p, radius, best.distance, [&](int i) {
     const auto& t = triangles_[i];
     const Vec3 q = closest_point_on_triangle(p, positions_[t[0]], positions_[t[1]], positions_[t[2]]);
     const double d = (p - q).norm();

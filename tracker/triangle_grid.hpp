@@ -32,6 +32,10 @@ class TriangleGrid {
   // Calls f(triangle index) for every triangle binned within `radius` of p (a triangle may repeat).
   template <typename F>
   void for_each_near(const Vec3& p, double radius, F&& f) const;
+  // The same, bins nearest p first, stopping once no unseen bin is nearer than `best` (which f
+  // lowers as it goes).
+  template <typename F>
+  void for_each_nearest_first(const Vec3& p, double radius, const double& best, F&& f) const;
 
   std::span<const Vec3> positions_;
   std::span<const std::array<int, 3>> triangles_;

@@ -110,9 +110,11 @@ const BadCase kCases[] = {
      R"(/tracker/quality/smothing: unknown key; did you mean "smoothing"?)"},
     {"negative gravity start", [](json& j) { j["velocity"] = {{"type", "fluid"}, {"gravity_start", -1}}; },
      "/velocity/gravity_start:"},
-    {"rls layer", [](json& j) {
-       j["bodies"][1] = {{"shape", "layer"}, {"height", 0.2}, {"material", "oil"}, {"representation", "rls"}};
-     }, "/bodies/1/representation: \"rls\" is for bodies inside the domain"},
+    {"rls tracker with interconversion", [](json& j) {
+       j["tracker"] = {{"representation", "rls"}, {"interconversion", {{"enabled", true}}}};
+     }, "/tracker/interconversion/enabled: interconversion needs meshes"},
+    {"misspelled tracker representation", [](json& j) { j["tracker"] = {{"representation", "rsl"}}; },
+     R"(/tracker/representation: "rsl" is not one of "mesh", "rls"; did you mean "rls"?)"},
     {"misspelled representation", [](json& j) { j["bodies"][0]["representation"] = "rsl"; },
      R"(/bodies/0/representation: "rsl" is not one of "mesh", "rls"; did you mean "rls"?)"},
     {"slot deeper than the sphere", [](json& j) {

@@ -11,6 +11,7 @@
 #include "pipeline/initial_surfaces.hpp"
 #include "scene_test_util.hpp"
 #include "tracker/mesh_validate.hpp"
+#include "tracker/rls_contour.hpp"
 
 namespace meniscus::pipeline {
 namespace {
@@ -252,6 +253,53 @@ TEST(InitialSurfaces, DoubleBulbIsAContainer) {
      "material": "water"}])");
   EXPECT_NE(testing::parse_errors(j.dump()).find("/bodies/0/shape: a double_bulb is a container; expected a solid material"),
             std::string::npos);
+}
+
+TEST(InitialSurfaces, HemisphereIsTheUpperHalfOfItsSphere) {
+  const SceneDesc scene = scene_with(json::parse(R"([
+    {"shape": "hemisphere", "center": [0.5, 0.2, 0.5], "radius": 0.25, "material": "water"}])"));
+  const InitialSurfaces s = build_initial_surfaces(scene);
+  const auto rep = tracker::validate(s.liquids);
+  ASSERT_TRUE(rep.ok()) << rep.first_defect();
+  EXPECT_NEAR(rep.materials[0].volume, 0.5 * sphere_volume(0.25), 0.01 * sphere_volume(0.25));
+  EXPECT_NEAR(s.liquids.bounds().min.y(), 0.2, 1e-9);
+  const auto sdf = body_sdf(scene.bodies[0], scene.domain);
+  EXPECT_LT(sdf(Vec3(0.5, 0.3, 0.5)), 0.0);
+  EXPECT_GT(sdf(Vec3(0.5, 0.1, 0.5)), 0.0);
+}
+
+// "tracker": {"representation": "rls"}: every liquid and air body becomes a region, a layer
+// included (closed at the walls), later bodies carving earlier ones; solids stay meshes.
+TEST(InitialSurfaces, PureRlsRepresentationMakesEveryLiquidARegion) {
+  json j = testing::small_scene();
+  j["resolution"] = 40;
+  j["materials"].push_back({{"name", "air"}, {"kind", "air"}});
+  j["materials"].push_back({{"name", "glass"}, {"kind", "solid"}});
+  j["bodies"] = json::parse(R"([
+    {"shape": "layer", "height": 0.4, "material": "water"},
+    {"shape": "sphere", "center": [0.5, 0.2, 0.5], "radius": 0.1, "material": "oil"},
+    {"shape": "sphere", "center": [0.5, 0.2, 0.5], "radius": 0.05, "material": "air"},
+    {"shape": "box", "min": [0.0, 0.8, 0.0], "max": [0.1, 0.9, 0.1], "material": "glass"}])");
+  j["tracker"] = {{"representation", "rls"}};
+  const InitialSurfaces s = build_initial_surfaces(parse_scene(j.dump(), "scene.json", "."));
+  EXPECT_EQ(s.liquids.triangle_count(), 0);
+  EXPECT_EQ(s.solids.size(), 1u);
+  ASSERT_TRUE(s.rls.has_value());
+  ASSERT_EQ(s.rls->region_count(), 4);
+  EXPECT_EQ(s.rls->sample(Vec3(0.5, 0.2, 0.5)).code, 3);   // the bubble
+  EXPECT_EQ(s.rls->sample(Vec3(0.5, 0.27, 0.5)).code, 2);  // the oil around it
+  EXPECT_EQ(s.rls->sample(Vec3(0.05, 0.05, 0.05)).code, 1);
+  std::map<int, double> volume;
+  for (const auto& r : tracker::contour_regions(*s.rls)) {
+    tracker::SurfaceMesh m;
+    m.append(r.mesh);
+    const auto rep = tracker::validate(m);
+    ASSERT_TRUE(rep.ok()) << "region " << r.code << ": " << rep.first_defect();
+    volume[r.code] = rep.materials[0].volume;
+  }
+  const double oil = sphere_volume(0.1) - sphere_volume(0.05), water = 0.4 - sphere_volume(0.1);
+  EXPECT_NEAR(volume[1], water, 0.01 * water);  // the layer ends at the domain's walls
+  EXPECT_NEAR(volume[2], oil, 0.03 * oil);
 }
 
 }  // namespace

@@ -232,5 +232,30 @@ TEST(Rls, AdvectionDoesNotDependOnTheThreadCount) {
   }
 }
 
+// A pool filling the bottom of the lattice and pushed against a side wall: the walls close it,
+// so its contour is a closed mesh (caps on the walls) of the pool's volume, before and after
+// advection and redistancing.
+TEST(Rls, ARegionAgainstTheWallsIsClosedThere) {
+  RegionalLevelSet rls(unit_box(), 1.0 / 32);
+  const int k = rls.add_region(kFirstLiquid);
+  rls.initialize({{k, [](const Vec3& x) { return x.y() - 0.3; }}});  // no wall of its own
+  auto closed_volume = [&] {
+    const auto regions = contour_regions(rls);
+    const auto rep = validate(as_surface(regions));
+    EXPECT_TRUE(rep.ok()) << rep.first_defect();
+    return rep.materials.empty() ? 0.0 : rep.materials[0].volume;
+  };
+  // Marching cubes cuts the box's edges by half a cell's square per length (9.2 of them here).
+  EXPECT_NEAR(closed_volume(), 0.3 - 0.5 * 9.2 / (32.0 * 32.0), 0.001);
+  class Slosh final : public VelocityField {  // along the floor towards +x, up the far wall
+   public:
+    Vec3 at(const Vec3& x, double) const override { return 0.4 * Vec3(x.y() * (1 - x.x()), 0.2 * x.x() * x.y(), 0); }
+  } u;
+  for (int i = 0; i < 8; ++i) advect_rls(rls, u, i * 0.05, 0.05, {RlsScheme::bfecc});
+  redistance_rls(rls);
+  EXPECT_NEAR(closed_volume(), 0.3, 0.03);
+  EXPECT_EQ(rls.sample(Vec3(0.98, 0.02, 0.5)).code, k);  // still against the walls
+}
+
 }  // namespace
 }  // namespace meniscus::tracker
