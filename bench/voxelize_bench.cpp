@@ -1,7 +1,9 @@
 // Voxelization by grid scanning (§5.1): time against triangle count at a fixed grid (expect
-// linear), and against the number of materials at a fixed triangle count (expect flat).
+// linear), against the number of materials at a fixed triangle count (expect flat), and with
+// 1 and 2 threads (lines are scanned in parallel).
 //   build/bench/bench_voxelize
 #include <benchmark/benchmark.h>
+#include <tbb/global_control.h>
 
 #include "tracker/mesh_distance.hpp"
 #include "tracker/primitive_meshes.hpp"
@@ -46,5 +48,16 @@ void BM_VoxelizeMaterials(benchmark::State& state) {
   state.counters["triangles"] = mesh.triangle_count();
 }
 BENCHMARK(BM_VoxelizeMaterials)->Arg(1)->Arg(4)->Arg(16)->Arg(64)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// A 128k-triangle sphere on its band, with the thread count as the argument.
+void BM_VoxelizeThreads(benchmark::State& state) {
+  tbb::global_control limit(tbb::global_control::max_allowed_parallelism, static_cast<size_t>(state.range(0)));
+  const SurfaceMesh mesh = make_icosphere({0.5, 0.5, 0.5}, 0.3, 0.3 / 64, kFirstLiquid);
+  const Srg g = grid_for(mesh);
+  for (auto _ : state) benchmark::DoNotOptimize(voxelize(mesh, g));
+  state.counters["threads"] = static_cast<double>(state.range(0));
+  state.counters["triangles"] = mesh.triangle_count();
+}
+BENCHMARK(BM_VoxelizeThreads)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace

@@ -34,7 +34,7 @@ CellMaterials CellMaterialSampler::sample(const SurfaceMesh& mesh, const std::op
   // Mesh: node states and crossings of the finest level, whose node (i, j, k) is cell (i, j, k).
   constexpr int L = Srg::kFinest;
   std::vector<int> node_of_cell(g.count(), -1);
-  const Voxelization vox = voxelize(mesh, scan_);
+  const Voxelization vox = voxelize(mesh, scan_, L);  // only the cell-centre lattice
   for (int idx = 0; idx < scan_.node_count(L); ++idx) {
     const Ijk c = scan_.node_coord(L, idx);
     if (c[0] >= g.n[0] || c[1] >= g.n[1] || c[2] >= g.n[2]) continue;

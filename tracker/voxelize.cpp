@@ -2,7 +2,11 @@
 // line, the crossings sorted along the line and swept through the state queue.
 #include "tracker/voxelize.hpp"
 
+#include <tbb/parallel_for.h>
+#include <tbb/parallel_sort.h>
+
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 
 #include "base/check.hpp"
@@ -64,6 +68,8 @@ struct ProjectedBins {
   }
 };
 
+// In parallel: each triangle's bin range, counts and fill by atomics, then every bin sorted,
+// so the bins are those a serial fill makes.
 ProjectedBins bin_triangles(const SurfaceMesh& mesh, const Srg& grid, int axis) {
   ProjectedBins b;
   b.u = (axis + 1) % 3, b.w = (axis + 2) % 3;
@@ -71,32 +77,36 @@ ProjectedBins bin_triangles(const SurfaceMesh& mesh, const Srg& grid, int axis) 
   b.origin = grid.origin();
   b.nu = grid.cells()[b.u] * 2 + 1;
   b.nw = grid.cells()[b.w] * 2 + 1;
-  b.start.assign(size_t(b.nu) * b.nw + 1, 0);
+  const size_t bins = size_t(b.nu) * b.nw;
   const auto& pos = mesh.positions();
-  for (int pass = 0; pass < 2; ++pass) {
-    std::vector<int> fill(b.start.begin(), b.start.end() - 1);
-    if (pass == 1) b.items.resize(b.start.back());
-    for (int t = 0; t < mesh.triangle_count(); ++t) {
-      const auto& v = mesh.triangles()[t].v;
-      double lu = pos[v[0]][b.u], hu = lu, lw = pos[v[0]][b.w], hw = lw;
-      for (int k = 1; k < 3; ++k) {
-        lu = std::min(lu, pos[v[k]][b.u]), hu = std::max(hu, pos[v[k]][b.u]);
-        lw = std::min(lw, pos[v[k]][b.w]), hw = std::max(hw, pos[v[k]][b.w]);
-      }
-      if (!std::isfinite(lu + hu + lw + hw)) continue;
-      const int b0 = b.bin(lu, lw), b1 = b.bin(hu, hw);
-      for (int iw = b0 / b.nu; iw <= b1 / b.nu; ++iw) {
-        for (int iu = b0 % b.nu; iu <= b1 % b.nu; ++iu) {
-          const size_t k = size_t(iw) * b.nu + iu;
-          if (pass == 0) ++b.start[k + 1];
-          else b.items[fill[k]++] = t;
-        }
-      }
+  const int nt = mesh.triangle_count();
+  std::vector<std::array<int, 2>> range(nt, {-1, -1});
+  tbb::parallel_for(0, nt, [&](int t) {
+    const auto& v = mesh.triangles()[t].v;
+    double lu = pos[v[0]][b.u], hu = lu, lw = pos[v[0]][b.w], hw = lw;
+    for (int k = 1; k < 3; ++k) {
+      lu = std::min(lu, pos[v[k]][b.u]), hu = std::max(hu, pos[v[k]][b.u]);
+      lw = std::min(lw, pos[v[k]][b.w]), hw = std::max(hw, pos[v[k]][b.w]);
     }
-    if (pass == 0) {
-      for (size_t k = 0; k + 1 < b.start.size(); ++k) b.start[k + 1] += b.start[k];
+    if (std::isfinite(lu + hu + lw + hw)) range[t] = {b.bin(lu, lw), b.bin(hu, hw)};
+  });
+  auto for_bins = [&](int t, auto&& f) {
+    const auto [b0, b1] = range[t];
+    if (b0 < 0) return;
+    for (int iw = b0 / b.nu; iw <= b1 / b.nu; ++iw) {
+      for (int iu = b0 % b.nu; iu <= b1 % b.nu; ++iu) f(size_t(iw) * b.nu + iu);
     }
-  }
+  };
+  std::vector<std::atomic<int>> count(bins + 1);
+  tbb::parallel_for(0, nt, [&](int t) { for_bins(t, [&](size_t k) { count[k + 1].fetch_add(1, std::memory_order_relaxed); }); });
+  b.start.assign(bins + 1, 0);
+  for (size_t k = 0; k < bins; ++k) b.start[k + 1] = b.start[k] + count[k + 1].load(std::memory_order_relaxed);
+  b.items.resize(b.start.back());
+  for (size_t k = 0; k < bins; ++k) count[k].store(b.start[k], std::memory_order_relaxed);
+  tbb::parallel_for(0, nt, [&](int t) {
+    for_bins(t, [&](size_t k) { b.items[count[k].fetch_add(1, std::memory_order_relaxed)] = t; });
+  });
+  tbb::parallel_for(size_t(0), bins, [&](size_t k) { std::sort(b.items.begin() + b.start[k], b.items.begin() + b.start[k + 1]); });
   return b;
 }
 
@@ -125,88 +135,113 @@ int line_hits_triangle(const std::array<Vec3, 3>& p, const std::array<int, 3>& i
   return s[0] == s[1] && s[1] == s[2] ? s[0] : 0;
 }
 
-Voxelization voxelize(const SurfaceMesh& mesh, const Srg& grid) {
-  Voxelization out;
+namespace {
+
+// One level's scan along one axis. Lines are independent: each is scanned on its own (in
+// parallel), and their edge crossings are joined in line order, so the result does not depend
+// on the thread count.
+void scan_level(const SurfaceMesh& mesh, const Srg& grid, const ProjectedBins& bins, int axis, int l,
+                Voxelization& out) {
   const auto& pos = mesh.positions();
   const auto& tris = mesh.triangles();
+  const int u = bins.u, w = bins.w;
+  const int n = grid.node_count(l);
+  const double s = grid.spacing(l);
+  // Nodes in line order: by (w, u) coordinates, then along the axis (keys are unique).
+  std::vector<std::pair<std::uint64_t, int>> order(n);
+  tbb::parallel_for(0, n, [&](int i) {
+    const Ijk c = grid.node_coord(l, i);
+    order[i] = {(std::uint64_t(c[w]) << 42) | (std::uint64_t(c[u]) << 21) | std::uint64_t(c[axis]), i};
+  });
+  tbb::parallel_sort(order.begin(), order.end());
+  std::vector<int> line_first;
+  for (int k = 0; k < n; ++k) {
+    if (k == 0 || (order[k].first >> 21) != (order[k - 1].first >> 21)) line_first.push_back(k);
+  }
+  line_first.push_back(n);
+  if (axis == 0) out.states[l].assign(n, {});
+  if (l == Srg::kMeshLevel) out.line_states[axis].assign(n, {});
+  const int lines = static_cast<int>(line_first.size()) - 1;
+  std::vector<std::vector<std::pair<int, EdgeCrossing>>> line_hits(lines);
+  std::atomic<int> tested{0}, disagreements{0};
+  tbb::parallel_for(tbb::blocked_range<int>(0, lines, 8), [&](const tbb::blocked_range<int>& r) {
+    std::vector<Hit> hits;
+    Queue queue;
+    int my_tested = 0, my_disagreements = 0;
+    for (int line = r.begin(); line != r.end(); ++line) {
+      const int first = line_first[line], last = line_first[line + 1];
+      const Ijk c0 = grid.node_coord(l, order[first].second);
+      const double pu = grid.origin()[u] + s * c0[u], pw = grid.origin()[w] + s * c0[w];
+      hits.clear();
+      const int b = bins.bin(pu, pw);
+      for (int k = bins.start[b]; k < bins.start[b + 1]; ++k) {
+        const int t = bins.items[k];
+        const auto& v = tris[t].v;
+        const std::array<Vec3, 3> p = {pos[v[0]], pos[v[1]], pos[v[2]]};
+        ++my_tested;
+        const int hit = line_hits_triangle(p, v, axis, pu, pw);
+        if (!hit) continue;
+        // Where the line pierces the plane: barycentric weights from the 2D areas.
+        auto area = [&](const Vec3& a, const Vec3& bb) {
+          return (a[u] - pu) * (bb[w] - pw) - (a[w] - pw) * (bb[u] - pu);
+        };
+        const double a0 = area(p[1], p[2]), a1 = area(p[2], p[0]), a2 = area(p[0], p[1]);
+        const double sum = a0 + a1 + a2;
+        const double coord = sum != 0 ? (a0 * p[0][axis] + a1 * p[1][axis] + a2 * p[2][axis]) / sum
+                                      : (p[0][axis] + p[1][axis] + p[2][axis]) / 3;
+        // Normal's axis component > 0 (counter-clockwise projection): the ray leaves.
+        hits.push_back({coord, t, tris[t].material, hit > 0 ? -1 : 1});
+      }
+      std::sort(hits.begin(), hits.end());
+      queue.clear();
+      size_t h = 0;
+      for (int k = first; k < last; ++k) {
+        const int node = order[k].second;
+        const double x = grid.origin()[axis] + s * grid.node_coord(l, node)[axis];
+        for (; h < hits.size() && hits[h].coord < x; ++h) apply(queue, hits[h].material, hits[h].sign);
+        const NodeState st = state_of(queue);
+        if (l == Srg::kMeshLevel) out.line_states[axis][node] = st;
+        if (axis == 0) {
+          out.states[l][node] = st;
+        } else if (!(out.states[l][node] == st)) {
+          ++my_disagreements;
+        }
+        // Crossings on the edge to the next node, if it is the +axis neighbour.
+        if (k + 1 < last && grid.node_coord(l, order[k + 1].second)[axis] == grid.node_coord(l, node)[axis] + 1) {
+          for (size_t j = h; j < hits.size() && hits[j].coord < x + s; ++j) {
+            line_hits[line].push_back({node, {static_cast<float>((hits[j].coord - x) / s), hits[j].material,
+                                              static_cast<std::int8_t>(hits[j].sign), hits[j].triangle}});
+          }
+        }
+      }
+    }
+    tested += my_tested;
+    disagreements += my_disagreements;
+  });
+  out.triangles_tested += tested;
+  out.axis_disagreements += disagreements;
+  // CSR by lower node; within an edge, the order along the line is kept.
+  auto& start = out.start[l][axis];
+  auto& cross = out.crossings[l][axis];
+  start.assign(n + 1, 0);
+  for (const auto& lh : line_hits) {
+    for (const auto& e : lh) ++start[e.first + 1];
+  }
+  for (int i = 0; i < n; ++i) start[i + 1] += start[i];
+  cross.resize(start[n]);
+  std::vector<int> fill(start.begin(), start.end() - 1);
+  for (const auto& lh : line_hits) {
+    for (const auto& e : lh) cross[fill[e.first]++] = e.second;
+  }
+}
+
+}  // namespace
+
+Voxelization voxelize(const SurfaceMesh& mesh, const Srg& grid, int from_level) {
+  Voxelization out;
   for (int axis = 0; axis < 3; ++axis) {
     const ProjectedBins bins = bin_triangles(mesh, grid, axis);
-    const int u = bins.u, w = bins.w;
-    for (int l = 0; l < Srg::kLevels; ++l) {
-      const int n = grid.node_count(l);
-      const double s = grid.spacing(l);
-      // Nodes in line order: by (w, u) coordinates, then along the axis.
-      std::vector<std::pair<std::uint64_t, int>> order(n);
-      for (int i = 0; i < n; ++i) {
-        const Ijk c = grid.node_coord(l, i);
-        order[i] = {(std::uint64_t(c[w]) << 42) | (std::uint64_t(c[u]) << 21) | std::uint64_t(c[axis]), i};
-      }
-      std::sort(order.begin(), order.end());
-      if (axis == 0) out.states[l].assign(n, {});
-      if (l == Srg::kMeshLevel) out.line_states[axis].assign(n, {});
-      std::vector<std::pair<int, EdgeCrossing>> edge_hits;
-      std::vector<Hit> hits;
-      Queue queue;
-      for (int first = 0; first < n;) {
-        const std::uint64_t line = order[first].first >> 21;
-        int last = first;
-        while (last < n && (order[last].first >> 21) == line) ++last;
-        const Ijk c0 = grid.node_coord(l, order[first].second);
-        const double pu = grid.origin()[u] + s * c0[u], pw = grid.origin()[w] + s * c0[w];
-        hits.clear();
-        const int b = bins.bin(pu, pw);
-        for (int k = bins.start[b]; k < bins.start[b + 1]; ++k) {
-          const int t = bins.items[k];
-          const auto& v = tris[t].v;
-          const std::array<Vec3, 3> p = {pos[v[0]], pos[v[1]], pos[v[2]]};
-          ++out.triangles_tested;
-          const int hit = line_hits_triangle(p, v, axis, pu, pw);
-          if (!hit) continue;
-          // Where the line pierces the plane: barycentric weights from the 2D areas.
-          auto area = [&](const Vec3& a, const Vec3& bb) {
-            return (a[u] - pu) * (bb[w] - pw) - (a[w] - pw) * (bb[u] - pu);
-          };
-          const double a0 = area(p[1], p[2]), a1 = area(p[2], p[0]), a2 = area(p[0], p[1]);
-          const double sum = a0 + a1 + a2;
-          const double coord = sum != 0 ? (a0 * p[0][axis] + a1 * p[1][axis] + a2 * p[2][axis]) / sum
-                                        : (p[0][axis] + p[1][axis] + p[2][axis]) / 3;
-          // Normal's axis component > 0 (counter-clockwise projection): the ray leaves.
-          hits.push_back({coord, t, tris[t].material, hit > 0 ? -1 : 1});
-        }
-        std::sort(hits.begin(), hits.end());
-        queue.clear();
-        size_t h = 0;
-        for (int k = first; k < last; ++k) {
-          const int node = order[k].second;
-          const double x = grid.origin()[axis] + s * grid.node_coord(l, node)[axis];
-          for (; h < hits.size() && hits[h].coord < x; ++h) apply(queue, hits[h].material, hits[h].sign);
-          const NodeState st = state_of(queue);
-          if (l == Srg::kMeshLevel) out.line_states[axis][node] = st;
-          if (axis == 0) {
-            out.states[l][node] = st;
-          } else if (!(out.states[l][node] == st)) {
-            ++out.axis_disagreements;
-          }
-          // Crossings on the edge to the next node, if it is the +axis neighbour.
-          if (k + 1 < last && grid.node_coord(l, order[k + 1].second)[axis] == grid.node_coord(l, node)[axis] + 1) {
-            for (size_t j = h; j < hits.size() && hits[j].coord < x + s; ++j) {
-              edge_hits.push_back({node, {static_cast<float>((hits[j].coord - x) / s), hits[j].material,
-                                          static_cast<std::int8_t>(hits[j].sign), hits[j].triangle}});
-            }
-          }
-        }
-        first = last;
-      }
-      // CSR by lower node; within an edge, the order along the line is kept.
-      auto& start = out.start[l][axis];
-      auto& cross = out.crossings[l][axis];
-      start.assign(n + 1, 0);
-      for (const auto& e : edge_hits) ++start[e.first + 1];
-      for (int i = 0; i < n; ++i) start[i + 1] += start[i];
-      cross.resize(edge_hits.size());
-      std::vector<int> fill(start.begin(), start.end() - 1);
-      for (const auto& e : edge_hits) cross[fill[e.first]++] = e.second;
-    }
+    for (int l = from_level; l < Srg::kLevels; ++l) scan_level(mesh, grid, bins, axis, l, out);
   }
   return out;
 }

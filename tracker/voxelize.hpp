@@ -51,10 +51,12 @@ struct Voxelization {
   int triangles_tested = 0;  ///< ray-triangle candidate tests, for the cost figures
 };
 
-/// Scans S on all levels and axes. Crossings are counted exactly once also where a grid line
-/// passes through a triangle's edge or vertex: the 2D inside tests use a symbolic perturbation
-/// of the line's position that the two triangles at a shared edge evaluate identically.
-Voxelization voxelize(const SurfaceMesh& mesh, const Srg& grid);
+/// Scans S on the levels from `from_level` up (the coarser ones stay empty) and every axis.
+/// Crossings are counted exactly once also where a grid line passes through a triangle's edge
+/// or vertex: the 2D inside tests use a symbolic perturbation of the line's position that the
+/// two triangles at a shared edge evaluate identically. Lines are scanned in parallel; the
+/// result does not depend on the thread count.
+Voxelization voxelize(const SurfaceMesh& mesh, const Srg& grid, int from_level = 0);
 
 /// Whether the line through (pu, pw) in the plane of axes (a+1)%3, (a+2)%3 passes inside the
 /// projected triangle (vertex ids decide the symbolic perturbation). Returns +1 or -1 with

@@ -1,6 +1,7 @@
 // Grid-scanning voxelization (§5.1): node states, exact crossing counts on degenerate lines,
 // and agreement of the three axes' scans.
 #include <gtest/gtest.h>
+#include <tbb/global_control.h>
 
 #include "tracker/primitive_meshes.hpp"
 #include "tracker/voxelize.hpp"
@@ -145,6 +146,34 @@ TEST(Voxelize, CostGrowsWithTrianglesNotMaterials) {
   const double per_tri_one = double(a.triangles_tested) / one.triangle_count();
   const double per_tri_many = double(b.triangles_tested) / many.triangle_count();
   EXPECT_LT(per_tri_many, 2.0 * per_tri_one);
+}
+
+// Lines are scanned in parallel: the states, crossings and counts are those of one thread.
+TEST(Voxelize, DoesNotDependOnTheThreadCount) {
+  const Srg g = grid_at(1.0 / 40, 2);
+  SurfaceMesh s = make_icosphere(Vec3(0.45, 0.5, 0.52), 0.3, 0.02, kFirstLiquid);
+  s.append(make_icosphere(Vec3(0.6, 0.55, 0.5), 0.2, 0.015, kFirstLiquid + 1));  // overlapping
+  auto run = [&](int threads) {
+    tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
+    return voxelize(s, g);
+  };
+  const Voxelization one = run(1), two = run(2);
+  EXPECT_EQ(one.triangles_tested, two.triangles_tested);
+  EXPECT_EQ(one.axis_disagreements, two.axis_disagreements);
+  for (int l = 0; l < Srg::kLevels; ++l) {
+    ASSERT_TRUE(one.states[l] == two.states[l]) << "level " << l;
+    for (int a = 0; a < 3; ++a) {
+      ASSERT_EQ(one.start[l][a], two.start[l][a]);
+      ASSERT_EQ(one.crossings[l][a].size(), two.crossings[l][a].size());
+      for (size_t k = 0; k < one.crossings[l][a].size(); ++k) {
+        const EdgeCrossing &x = one.crossings[l][a][k], &y = two.crossings[l][a][k];
+        ASSERT_TRUE(x.t == y.t && x.material == y.material && x.sign == y.sign && x.triangle == y.triangle);
+      }
+    }
+  }
+  const Voxelization fine = voxelize(s, g, Srg::kFinest);  // the coarser levels left out
+  EXPECT_TRUE(fine.states[0].empty());
+  EXPECT_TRUE(fine.states[Srg::kFinest] == one.states[Srg::kFinest]);
 }
 
 }  // namespace
