@@ -224,6 +224,47 @@ TEST(Cli, RlsBodiesAppearInTheMeshOutput) {
   EXPECT_NEAR(v, exact, 0.06 * exact);  // marching cubes at r = 3.8 h
 }
 
+// Every scene the project ships is a valid scene file (the paper's scenes and their _small
+// variants included).
+TEST(Cli, EveryShippedSceneValidates) {
+  int scenes = 0;
+  for (const auto& e : std::filesystem::directory_iterator(std::filesystem::path(MENISCUS_SOURCE_DIR) / "scenes")) {
+    if (e.path().extension() != ".json") continue;
+    const Result r = run("validate " + e.path().string());
+    EXPECT_EQ(r.code, 0) << e.path().filename() << ": " << r.output;
+    ++scenes;
+  }
+  EXPECT_GE(scenes, 20);
+}
+
+// The paper's Fig. 12 in pure-RLS mode: the water layer (against the walls), the oil balls and
+// the falling hemispheres are all regions; every exported mesh is closed, and the water holds
+// its volume.
+TEST(Cli, PureRlsOilBallsExportClosedMeshes) {
+  testing::TempDir dir;
+  auto j = nlohmann::json::parse(file_bytes(std::filesystem::path(MENISCUS_SOURCE_DIR) / "scenes/oil_balls_small.json"));
+  j["tracker"] = {{"representation", "rls"}};
+  j["output"].erase("render");
+  const auto scene = dir.write("s.json", j.dump());
+  const auto out = dir.path() / "r";
+  const Result r = run("run " + scene.string() + " --resolution 32 --frames 0-12 -q -o " + out.string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  for (const std::string name : {"water_0012.ply", "oil_0012.ply"}) {
+    const tracker::SurfaceMesh m = load_mesh_file(out / "mesh" / name, tracker::kFirstLiquid);
+    const tracker::MeshReport rep = tracker::validate(m);
+    EXPECT_TRUE(rep.ok()) << name << ": " << rep.first_defect();
+  }
+  std::ifstream stats(out / "stats.jsonl");
+  std::vector<double> water;
+  for (std::string line; std::getline(stats, line);) {
+    const auto f = nlohmann::json::parse(line);
+    EXPECT_EQ(f["materials"]["water"]["triangles"].get<int>() > 0, true);
+    water.push_back(f["materials"]["water"]["volume"].get<double>());
+  }
+  ASSERT_EQ(water.size(), 13u);
+  EXPECT_NEAR(water.back(), water.front(), 0.02 * water.front());
+}
+
 TEST(Cli, TurntablesOrbitTheCameraWithEitherRenderer) {
   testing::TempDir dir;
   for (const char* renderer : {"preview", "render"}) {
