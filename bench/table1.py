@@ -71,6 +71,7 @@ def main():
         for name in a.scenes.split(","):
             scene = load_scene(name)
             scene["time"]["frames"] = a.frames
+            scene["output"].pop("render", None)  # simulation and tracking with previews, as the issue times it
             start = time.monotonic()
             out, err = run_scene(a, scene, name)
             if err:
