@@ -6,7 +6,7 @@ BFECC, interconversion off); prints each liquid's volume at the end and its extr
 run against frame 0, with the seconds per frame, and draws both runs' per-phase volume curves
 on one chart (bench/plot_volumes.py, gnuplot).
 
-  bench/rls_comparison.py [--scene oil_balls] [--frames N] [--png volumes.png]
+  bench/rls_comparison.py [--scene oil_balls] [--frames N] [--resolution N] [--png volumes.png]
                           [--exe build/pipeline/meniscus] [--threads 2] [--work DIR]
 
 The runs and the chart stay in WORK (a new temporary folder unless given).
@@ -31,6 +31,7 @@ def main():
     def extra(ap):
         ap.add_argument("--scene", default="oil_balls")
         ap.add_argument("--frames", type=int, default=0, help="frames to run (default the scene's)")
+        ap.add_argument("--resolution", type=int, default=0, help="the SRG's resolution (default the scene's)")
         ap.add_argument("--png", default="", help="the chart (default WORK/volumes.png)")
     a = arguments(__doc__, "meniscus-rls-comparison-", extra)
     runs = []
@@ -38,6 +39,9 @@ def main():
         scene = load_scene(a.scene)
         if a.frames:
             scene["time"]["frames"] = a.frames
+        if a.resolution:
+            scene["resolution"] = a.resolution
+        scene["output"].pop("render", None)  # previews only: the figures are the volumes
         if pure:
             tracker = scene.setdefault("tracker", {})
             tracker["representation"] = "rls"
