@@ -32,22 +32,15 @@ def curves(run_dir):
     return out
 
 
-def main():
-    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("png")
-    ap.add_argument("runs", nargs="+")
-    ap.add_argument("--title", default="volume of each liquid")
-    a = ap.parse_args()
+def plot(png, runs, title):
+    """Draws [(label, curves)] to png with gnuplot (the data beside it, .dat); exits with a
+    message when gnuplot is missing or fails."""
     if not shutil.which("gnuplot"):
         sys.exit("plot_volumes: gnuplot not found (Debian package gnuplot-nox; scripts/setup installs it)")
-    runs = []
-    for spec in a.runs:
-        d, _, label = spec.partition("=")
-        runs.append((label or os.path.basename(os.path.normpath(d)), curves(d)))
     liquids = []
     for _, c in runs:
         liquids += [k for k in c if k not in liquids]
-    dat = os.path.splitext(a.png)[0] + ".dat"
+    dat = os.path.splitext(png)[0] + ".dat"
     plots = []
     with open(dat, "w") as f:
         block = 0
@@ -60,15 +53,28 @@ def main():
                 block += 1
     script = "\n".join([
         "set terminal pngcairo size 900,540 font 'sans,11' noenhanced",
-        "set output '%s'" % a.png,
-        "set title '%s'" % a.title.replace("'", ""),
+        "set output '%s'" % png,
+        "set title '%s'" % title.replace("'", ""),
         "set xlabel 'time (s)'", "set ylabel 'volume (% of frame 0)'",
         "set grid", "set key outside right top",
         "plot " + ", ".join(plots)])
     r = subprocess.run(["gnuplot"], input=script, text=True, capture_output=True)
     if r.returncode != 0:
         sys.exit("plot_volumes: gnuplot failed: " + r.stderr.strip())
-    print("wrote %s (data %s)" % (a.png, dat))
+    print("wrote %s (data %s)" % (png, dat))
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("png")
+    ap.add_argument("runs", nargs="+")
+    ap.add_argument("--title", default="volume of each liquid")
+    a = ap.parse_args()
+    runs = []
+    for spec in a.runs:
+        d, _, label = spec.partition("=")
+        runs.append((label or os.path.basename(os.path.normpath(d)), curves(d)))
+    plot(a.png, runs, a.title)
 
 
 if __name__ == "__main__":

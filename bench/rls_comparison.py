@@ -12,19 +12,17 @@ on one chart (bench/plot_volumes.py, gnuplot).
 The runs and the chart stay in WORK (a new temporary folder unless given).
 """
 
-import json, os, subprocess, sys, time
+import os, sys, time
 
-from scene_runs import ROOT, arguments, load_scene, run_scene
+from plot_volumes import curves, plot
+from scene_runs import arguments, load_scene, run_scene
 
 
 def report(label, out, seconds):
-    rows = [json.loads(line) for line in open(os.path.join(out, "stats.jsonl"))]
-    held = lambda m: m["volume"] + m.get("particle_volume", 0.0)
-    v0 = {k: held(m) for k, m in rows[0]["materials"].items() if held(m) > 0}
-    for k in v0:
-        series = [100.0 * held(r["materials"][k]) / v0[k] if k in r["materials"] else 0.0 for r in rows]
+    for k, series in curves(out).items():
+        kept = [v for _, v in series]
         print("%-14s %-10s %9.2f%% %9.2f%% %9.2f%%   %6.2f" %
-              (label, k, series[-1], min(series), max(series), seconds / len(rows)))
+              (label, k, kept[-1], min(kept), max(kept), seconds / len(kept)))
 
 
 def main():
@@ -55,9 +53,7 @@ def main():
     for label, out, seconds in runs:
         report(label, out, seconds)
     png = a.png or os.path.join(a.work, "volumes.png")
-    subprocess.run([sys.executable, os.path.join(ROOT, "bench", "plot_volumes.py"), png] +
-                   ["%s=%s" % (out, label) for label, out, _ in runs] + ["--title", "%s: volume per liquid" % a.scene],
-                   check=True)
+    plot(png, [(label, curves(out)) for label, out, _ in runs], "%s: volume per liquid" % a.scene)
 
 
 if __name__ == "__main__":

@@ -3,7 +3,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <numbers>
 
 #include "base/check.hpp"
 
@@ -87,17 +86,22 @@ std::function<double(const Vec3&)> body_sdf(const BodyDesc& b, const Aabb& domai
   MENISCUS_CHECK(false, "body has no signed distance function");
 }
 
+double perturb_wave(const BodyDesc& b, const Aabb& domain, const Vec3& x) {
+  if (b.perturb_amplitude == 0) return 0.0;
+  constexpr double kPi = 3.14159265358979;  // as the meshes' waves have always had it (runs repeat)
+  const double k = 2 * kPi / b.perturb_wavelength;
+  return b.perturb_amplitude * std::cos(k * (x.x() - domain.min.x())) * std::cos(k * (x.z() - domain.min.z()));
+}
+
 std::function<double(const Vec3&)> region_sdf(const BodyDesc& b, const Aabb& domain) {
   std::function<double(const Vec3&)> sdf = body_sdf(b, domain);
   if (b.perturb_amplitude != 0) {
     // The mesh moves the face's vertices by the wave; here space is moved by it near the face,
     // fading out over half a wavelength, so the body's other faces stay and two bodies with the
     // same wave share their waved contact.
-    sdf = [sdf, b, lo = domain.min](const Vec3& x) {
-      const double k = 2 * std::numbers::pi / b.perturb_wavelength, reach = 0.5 * b.perturb_wavelength;
-      const double fade = std::max(0.0, 1.0 - std::abs(x.y() - b.perturb_height) / reach);
-      const double w = b.perturb_amplitude * std::cos(k * (x.x() - lo.x())) * std::cos(k * (x.z() - lo.z()));
-      return sdf(Vec3(x.x(), x.y() - fade * w, x.z()));
+    sdf = [sdf, b, domain](const Vec3& x) {
+      const double fade = std::max(0.0, 1.0 - std::abs(x.y() - b.perturb_height) / (0.5 * b.perturb_wavelength));
+      return sdf(Vec3(x.x(), x.y() - fade * perturb_wave(b, domain, x), x.z()));
     };
   }
   return [sdf, lo = domain.min, hi = domain.max](const Vec3& x) { return std::max(sdf(x), box_sdf(x, lo, hi)); };

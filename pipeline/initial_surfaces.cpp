@@ -59,10 +59,10 @@ constexpr double kPi = 3.14159265358979;
 // bodies with the same wave keep coincident faces.
 void perturb_face(tracker::SurfaceMesh& mesh, const BodyDesc& d, const Aabb& dom) {
   if (d.perturb_amplitude == 0) return;
-  const double k = 2 * kPi / d.perturb_wavelength, tol = 1e-9 * dom.size().maxCoeff();
+  const double tol = 1e-9 * dom.size().maxCoeff();
   for (Vec3& x : mesh.mutable_positions()) {
     if (std::abs(x.y() - d.perturb_height) > tol) continue;
-    x.y() += d.perturb_amplitude * std::cos(k * (x.x() - dom.min.x())) * std::cos(k * (x.z() - dom.min.z()));
+    x.y() += perturb_wave(d, dom, x);
   }
 }
 

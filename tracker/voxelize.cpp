@@ -137,6 +137,8 @@ int line_hits_triangle(const std::array<Vec3, 3>& p, const std::array<int, 3>& i
 
 namespace {
 
+constexpr std::uint64_t kCoordMask = 0x1fffff;  // 21 bits of a coordinate in a line-order key
+
 // One level's scan along one axis. Lines are independent: each is scanned on its own (in
 // parallel), and their edge crossings are joined in line order, so the result does not depend
 // on the thread count.
@@ -147,7 +149,8 @@ void scan_level(const SurfaceMesh& mesh, const Srg& grid, const ProjectedBins& b
   const int u = bins.u, w = bins.w;
   const int n = grid.node_count(l);
   const double s = grid.spacing(l);
-  // Nodes in line order: by (w, u) coordinates, then along the axis (keys are unique).
+  // Nodes in line order: by (w, u) coordinates, then along the axis (keys are unique, and the
+  // scan reads a node's coordinates back from its key).
   std::vector<std::pair<std::uint64_t, int>> order(n);
   tbb::parallel_for(0, n, [&](int i) {
     const Ijk c = grid.node_coord(l, i);
@@ -170,8 +173,9 @@ void scan_level(const SurfaceMesh& mesh, const Srg& grid, const ProjectedBins& b
     int my_tested = 0, my_disagreements = 0;
     for (int line = r.begin(); line != r.end(); ++line) {
       const int first = line_first[line], last = line_first[line + 1];
-      const Ijk c0 = grid.node_coord(l, order[first].second);
-      const double pu = grid.origin()[u] + s * c0[u], pw = grid.origin()[w] + s * c0[w];
+      const std::uint64_t key = order[first].first;
+      const double pu = grid.origin()[u] + s * double((key >> 21) & kCoordMask);
+      const double pw = grid.origin()[w] + s * double(key >> 42);
       hits.clear();
       const int b = bins.bin(pu, pw);
       for (int k = bins.start[b]; k < bins.start[b + 1]; ++k) {
@@ -197,7 +201,8 @@ void scan_level(const SurfaceMesh& mesh, const Srg& grid, const ProjectedBins& b
       size_t h = 0;
       for (int k = first; k < last; ++k) {
         const int node = order[k].second;
-        const double x = grid.origin()[axis] + s * grid.node_coord(l, node)[axis];
+        const std::uint64_t along = order[k].first & kCoordMask;
+        const double x = grid.origin()[axis] + s * double(along);
         for (; h < hits.size() && hits[h].coord < x; ++h) apply(queue, hits[h].material, hits[h].sign);
         const NodeState st = state_of(queue);
         if (l == Srg::kMeshLevel) out.line_states[axis][node] = st;
@@ -207,7 +212,7 @@ void scan_level(const SurfaceMesh& mesh, const Srg& grid, const ProjectedBins& b
           ++my_disagreements;
         }
         // Crossings on the edge to the next node, if it is the +axis neighbour.
-        if (k + 1 < last && grid.node_coord(l, order[k + 1].second)[axis] == grid.node_coord(l, node)[axis] + 1) {
+        if (k + 1 < last && (order[k + 1].first & kCoordMask) == along + 1) {
           for (size_t j = h; j < hits.size() && hits[j].coord < x + s; ++j) {
             line_hits[line].push_back({node, {static_cast<float>((hits[j].coord - x) / s), hits[j].material,
                                               static_cast<std::int8_t>(hits[j].sign), hits[j].triangle}});
