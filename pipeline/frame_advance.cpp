@@ -14,7 +14,8 @@ std::vector<std::pair<std::string, double>> FluidFrameStats::fields() const {
           {"unknowns", unknowns},
           {"stored_blocks", stored_blocks},
           {"core_blocks", core_blocks},
-          {"memory_mb", memory_mb}};
+          {"memory_mb", memory_mb},
+          {"cfl_speed", cfl_speed}};
 }
 
 }  // namespace meniscus::pipeline

@@ -16,6 +16,7 @@ struct FluidFrameStats {
   double worst_divergence = 0;         ///< max |div u| after projection, 1/s
   long bfecc_clamped = 0;              ///< BFECC values sent back to first order, summed
   double max_speed = 0;                ///< at the frame's end
+  double cfl_speed = 0;                ///< largest speed the substeps' CFL limit counted (FluidSolver::cfl_speed)
   long unknowns = 0;                   ///< pressure unknowns of the last substep
   int stored_blocks = 0, core_blocks = 0;  ///< of the last substep
   double memory_mb = 0;                ///< the solver's sparse fields at the frame's end, MiB

@@ -337,6 +337,7 @@ void parse_velocity(ObjectReader& top, SceneDesc& scene, Diagnostics& diag) {
     v.open_top = r.boolean("open_top", v.open_top);
     v.volume_control = r.number("volume_control", v.volume_control, non_negative());
     o.cfl = r.number("cfl", o.cfl, {0.0, 10.0, true});
+    o.cfl_air = r.boolean("cfl_air", o.cfl_air);
     o.band_blocks = r.integer("band_blocks", o.band_blocks, 1, 8);
     o.surface_layers = r.integer("surface_layers", o.surface_layers, 0, 16);
     o.advection.bfecc = r.choice("advection", {"bfecc", "semi_lagrangian"}, "bfecc") == "bfecc";

@@ -141,12 +141,14 @@ FrameAdvance VelocitySource::advance_frame(tracker::SurfaceTracker& tracker, dou
   double now = t;
   while (now < t_end - 1e-12 * dt_frame) {
     // Equal substeps over what is left of the frame, each within the CFL limit.
-    const double remaining = t_end - now;
-    const double limit = std::min(dt_max, solver_->stable_dt());
-    const double dt = remaining / std::max(1.0, std::ceil(remaining / limit - 1e-9));
     Stopwatch watch;
     const tracker::CellMaterials cm = sampler_->sample(tracker.mesh(), tracker.rls());
     s_materials += watch.lap();
+    const double remaining = t_end - now;
+    const double speed = solver_->cfl_speed(cm);
+    figures.cfl_speed = std::max(figures.cfl_speed, speed);
+    const double limit = std::min(dt_max, solver_->stable_dt(speed));
+    const double dt = remaining / std::max(1.0, std::ceil(remaining / limit - 1e-9));
     std::vector<double> targets;
     if (volume_control_) {
       targets = volume_control_->targets(tracker.liquid_volumes(),

@@ -297,5 +297,34 @@ TEST(FluidSolver, LightDropRisesAndAnAirBubbleRisesFaster) {
   EXPECT_GT(bubble, 3 * drop);
 }
 
+// The CFL limit counts the faces beside a liquid: air racing past, far from any liquid face,
+// does not shorten the substep unless the scene asks for it (cfl_air) or the tracker samples
+// the air (no surface layers).
+TEST(FluidSolver, CflSpeedCountsTheFacesBesideALiquid) {
+  const CellGrid g = box_grid(Vec3(1, 1, 1), 1.0 / 16);
+  const auto mat = [](const Vec3& x) { return x[1] < 0.3 ? kFirstLiquid : kAir; };
+  const CellMaterials cm = analytic_materials(g, mat, [](const Vec3& x) { return x[1] - 0.3; });
+  const auto speeds = [&](FluidOptions opt) {
+    FluidSolver solver(g, {0, 1.2, 1000}, SolidFractions(g, nullptr, true), opt);
+    solver.step(cm, 0, 0.01);
+    MacVelocity& v = solver.mutable_velocity();
+    const long air = v.layout.offset(8, 9, 8), water = v.layout.offset(8, 2, 8);  // y faces at 0.56, 0.125
+    EXPECT_GE(air, 0);
+    EXPECT_GE(water, 0);
+    v.u[1][air] = 5.0;
+    v.u[1][water] = 0.5;
+    return std::pair{solver.cfl_speed(cm), solver.max_speed()};
+  };
+  const auto [liquid, all] = speeds(FluidOptions{});
+  EXPECT_NEAR(liquid, 0.5, 1e-3);
+  EXPECT_NEAR(all, 5.0, 1e-3);
+  FluidOptions with_air;
+  with_air.cfl_air = true;
+  EXPECT_NEAR(speeds(with_air).first, 5.0, 1e-3);
+  FluidOptions no_layers;
+  no_layers.surface_layers = 0;
+  EXPECT_NEAR(speeds(no_layers).first, 5.0, 1e-3);
+}
+
 }  // namespace
 }  // namespace meniscus::fluid

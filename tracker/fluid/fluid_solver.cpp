@@ -4,6 +4,7 @@
 
 
 #include <tbb/parallel_for.h>
+#include <tbb/parallel_reduce.h>
 
 #include <algorithm>
 #include <cmath>
@@ -192,7 +193,37 @@ double FluidSolver::max_speed() const {
   return std::sqrt(s2);
 }
 
-double FluidSolver::stable_dt() const {
+double FluidSolver::max_liquid_speed(const tracker::CellMaterials& materials) const {
+  MENISCUS_CHECK(materials.grid.n == grid_.n, "materials of another grid");
+  const BlockLayout& L = vel_.layout;
+  const auto liquid = [&](const Ijk& c) {
+    if (c[0] < 0 || c[1] < 0 || c[2] < 0 || c[0] >= grid_.n[0] || c[1] >= grid_.n[1] || c[2] >= grid_.n[2]) return false;
+    return materials.material[grid_.index(c[0], c[1], c[2])] >= tracker::kFirstLiquid;
+  };
+  double s2 = 0;
+  for (int a = 0; a < 3; ++a) {
+    const double m = tbb::parallel_reduce(
+        tbb::blocked_range<int>(0, L.stored_count()), 0.0,
+        [&](const tbb::blocked_range<int>& r, double best) {
+          for (int s = r.begin(); s < r.end(); ++s) {
+            for (long o = long(s) * BlockLayout::kCells; o < long(s + 1) * BlockLayout::kCells; ++o) {
+              const double v = std::abs(vel_.u[a][o]);
+              if (v <= best) continue;
+              const Ijk p = L.point(o);
+              Ijk d = p;
+              --d[a];
+              if (liquid(p) || liquid(d)) best = v;
+            }
+          }
+          return best;
+        },
+        [](double x, double y) { return std::max(x, y); });
+    s2 += m * m;
+  }
+  return std::sqrt(s2);
+}
+
+double FluidSolver::stable_dt(double speed) const {
   const double reach = options_.cfl * grid_.dx;
   double accel = options_.gravity.norm();
   for (const auto& f : options_.forces) {
@@ -201,7 +232,12 @@ double FluidSolver::stable_dt() const {
     const Vec3 arm = (f.center - lo).cwiseAbs().cwiseMax((f.center - hi).cwiseAbs());
     accel += std::abs(f.strength) * arm.norm();
   }
-  return reach / (max_speed() + std::sqrt(reach * accel) + 1e-12);
+  return reach / (speed + std::sqrt(reach * accel) + 1e-12);
+}
+
+double FluidSolver::cfl_speed(const tracker::CellMaterials& materials) const {
+  const bool air_counts = options_.cfl_air || options_.surface_layers == 0;
+  return air_counts ? max_speed() : max_liquid_speed(materials);
 }
 
 size_t FluidSolver::memory_bytes() const {

@@ -39,6 +39,12 @@ struct FluidOptions {
   double gravity_start = 0;  ///< gravity acts from this time on (the paper's Fig. 15 stirs without it first)
   int band_blocks = 1;  ///< blocks of 8^3 cells kept around every liquid cell
   double cfl = 1.0;     ///< largest travel per substep, in fluid cells
+  /// The CFL limit counts the air's faces too. Off, only faces with a liquid on either side
+  /// count: air next to a liquid a thousand times heavier takes speeds the liquid never has
+  /// (thin air channels in a crumpled surface), which would set every substep, while the
+  /// surfaces move with the liquids' velocity (surface_layers > 0). With surface_layers 0 the
+  /// tracker samples the air, so it always counts then.
+  bool cfl_air = false;
   AdvectVelocityOptions advection;
   FluidMaterialsOptions materials;
   PcgOptions pressure;
@@ -82,7 +88,13 @@ class FluidSolver {
   const std::vector<double>& pressure() const { return pressure_; }
   /// Largest stable substep: cfl cells per step, counting the speed gravity adds within it
   /// (Bridson 2015: u_max + sqrt(cfl dx |g|)).
-  double stable_dt() const;
+  double stable_dt() const { return stable_dt(max_speed()); }
+  /// The same limit for another speed.
+  double stable_dt(double speed) const;
+  /// The speed the pipeline's CFL limit counts with these materials: max_speed over the faces
+  /// with a liquid cell on either side, or over all of them with FluidOptions::cfl_air.
+  double cfl_speed(const tracker::CellMaterials& materials) const;
+  /// Largest |u| per axis over the faces, combined as a vector's length.
   double max_speed() const;
   const FluidStepStats& last_step() const { return stats_; }
   const CellGrid& grid() const { return grid_; }
@@ -106,6 +118,7 @@ class FluidSolver {
   void apply_forces(double t, double dt);
   void invalidate_sliver_faces(std::array<std::vector<std::uint8_t>, 3>& valid) const;
   void extrapolate(const std::array<std::vector<std::uint8_t>, 3>& valid);
+  double max_liquid_speed(const tracker::CellMaterials& materials) const;
 
   CellGrid grid_;
   std::vector<double> density_;
