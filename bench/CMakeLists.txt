@@ -39,3 +39,6 @@ add_test(NAME Stress.Seed1000052LensBetweenNodesIsRemeshed
 
 add_executable(export_offsets export_offsets.cpp)
 target_link_libraries(export_offsets PRIVATE meniscus_pipeline)
+
+add_executable(bench_quality quality_bench.cpp)
+target_link_libraries(bench_quality PRIVATE meniscus_tracker benchmark::benchmark benchmark::benchmark_main)

@@ -35,6 +35,7 @@ add_library(meniscus_tracker STATIC
   cell_materials.cpp
   contact_twins.cpp
   quality_mesh.cpp
+  quality_tiles.cpp
   edge_split.cpp
   edge_collapse.cpp
   edge_flip.cpp

@@ -1,4 +1,5 @@
-// Edge collapse (paper §7): edges shorter than min_edge * h are collapsed, shortest first,
+// Edge collapse (paper §7): edges shorter than min_edge * h are collapsed, shortest first
+// within each tile (tracker/quality_tiles),
 // under the link condition, without folds, long edges or a volume change above the bound; a
 // feature vertex or the one end on a contact interface stays where it is, and otherwise the
 // merged vertex goes where the material keeps its volume.
@@ -71,7 +72,7 @@ Vec3 volume_keeping_place(const QualityMesh& q, int a, int b, const Vec3& x) {
   return g2 > 0 ? Vec3(x - dv / g2 * grad) : x;
 }
 
-void collapse(QualityMesh& q, int a, int b, const Vec3& p) {
+void collapse(QualityMesh& q, MeshQualityStats& st, int a, int b, const Vec3& p) {
   const EdgeTriangles e = q.conn.edge(a, b);
   q.conn.remove_triangle(e.forward);
   q.conn.remove_triangle(e.backward);
@@ -85,41 +86,54 @@ void collapse(QualityMesh& q, int a, int b, const Vec3& p) {
   }
   q.vert_dead[b] = 1;
   q.pos[a] = p;
-  ++q.stats.collapses;
+  ++st.collapses;
 }
 
-bool try_collapse(QualityMesh& q, int a, int b) {
+// How the first side collapses {a, b}: the end that stays (a feature vertex, or the one end on
+// a contact interface), where it goes and the volume change; reads only the one-rings of a and
+// b. False, counted in st.rejected, when a check refuses it.
+struct CollapsePlan {
+  int keep = -1, gone = -1;
+  Vec3 p = Vec3::Zero();
+  double dv = 0;
+  ContactTwins::EdgePlan twins;
+};
+
+bool plan_collapse(const QualityMesh& q, MeshQualityStats& st, int a, int b, CollapsePlan& c) {
   if (!q.conn.edge(a, b).manifold()) return false;
-  const ContactTwins::EdgePlan plan = q.twins.plan(a, b);
-  if (plan.refused) return ++q.stats.rejected, false;
-  const bool fa = q.feature_vertex(a) || (plan.ta >= 0 && plan.tb < 0);
-  const bool fb = q.feature_vertex(b) || (plan.tb >= 0 && plan.ta < 0);
-  if (fa && fb) return ++q.stats.rejected, false;
-  // Keep a fixed vertex (feature, or the one end on a contact interface) where it is.
-  int keep = a, gone = b;
-  if (fb) std::swap(keep, gone);
+  c.twins = q.twins.plan(a, b);
+  if (c.twins.refused) return ++st.rejected, false;
+  const bool fa = q.feature_vertex(a) || (c.twins.ta >= 0 && c.twins.tb < 0);
+  const bool fb = q.feature_vertex(b) || (c.twins.tb >= 0 && c.twins.ta < 0);
+  if (fa && fb) return ++st.rejected, false;
+  c.keep = fb ? b : a, c.gone = fb ? a : b;
   // A free edge collapses to the point near its midpoint that keeps the volume (as El Topo
   // places it); the midpoint itself when that point would fold a triangle.
-  Vec3 p = q.pos[keep];
-  double dv;
+  c.p = q.pos[c.keep];
   if (!fa && !fb) {
     const Vec3 mid = 0.5 * (q.pos[a] + q.pos[b]);
-    p = volume_keeping_place(q, keep, gone, mid);
+    c.p = volume_keeping_place(q, c.keep, c.gone, mid);
     // Not far off the edge (a ring almost flat across a fold has a small gradient).
-    if ((p - mid).norm() > 0.25 * (q.pos[a] - q.pos[b]).norm() || !collapse_ok(q, keep, gone, p, dv)) p = mid;
+    if ((c.p - mid).norm() > 0.25 * (q.pos[a] - q.pos[b]).norm() || !collapse_ok(q, c.keep, c.gone, c.p, c.dv)) c.p = mid;
   }
-  if (!collapse_ok(q, keep, gone, p, dv)) return ++q.stats.rejected, false;
-  if (plan.mirrored) {
-    const int k2 = q.twins.of(keep), g2 = q.twins.of(gone);
+  if (!collapse_ok(q, c.keep, c.gone, c.p, c.dv)) return ++st.rejected, false;
+  return true;
+}
+
+bool try_collapse(QualityMesh& q, MeshQualityStats& st, int a, int b) {
+  CollapsePlan c;
+  if (!plan_collapse(q, st, a, b, c)) return false;
+  if (c.twins.mirrored) {
+    const int k2 = q.twins.of(c.keep), g2 = q.twins.of(c.gone);
     double dv2;
-    if (!collapse_ok(q, k2, g2, p, dv2)) return ++q.stats.rejected, false;
-    collapse(q, keep, gone, p);
-    collapse(q, k2, g2, p);
-    q.stats.volume_change += std::abs(dv) + std::abs(dv2);
+    if (!collapse_ok(q, k2, g2, c.p, dv2)) return ++st.rejected, false;
+    collapse(q, st, c.keep, c.gone, c.p);
+    collapse(q, st, k2, g2, c.p);
+    st.volume_change += std::abs(c.dv) + std::abs(dv2);
     return true;
   }
-  collapse(q, keep, gone, p);
-  q.stats.volume_change += std::abs(dv);
+  collapse(q, st, c.keep, c.gone, c.p);
+  st.volume_change += std::abs(c.dv);
   return true;
 }
 
@@ -131,11 +145,16 @@ void collapse_pass(QualityMesh& q) {
   const double lim = q.o.min_edge * q.o.h;
   std::erase_if(e, [&](const auto& x) { return q.length(x) >= lim; });
   std::stable_sort(e.begin(), e.end(), [&](const auto& x, const auto& y) { return q.length(x) < q.length(y); });
-  for (const auto& [a, b] : e) {
-    if (!q.vert_dead[a] && !q.vert_dead[b] && (q.pos[a] - q.pos[b]).norm() < lim && try_collapse(q, a, b)) {
-      q.checkpoint();
-    }
-  }
+  // The first side's checks read only the one-rings of the edge's ends, so they run before the
+  // tile's footprint check; most short edges stop there.
+  const auto wanted = [&](int a, int b, MeshQualityStats& st) {
+    CollapsePlan c;
+    return !q.vert_dead[a] && !q.vert_dead[b] && (q.pos[a] - q.pos[b]).norm() < lim && plan_collapse(q, st, a, b, c);
+  };
+  // The operation plans again on the same state (the same plan, counted once) before the twins.
+  sweep_edges_in_tiles(q, e, wanted, [&](int a, int b, MeshQualityStats& st) {
+    if (try_collapse(q, st, a, b)) q.checkpoint();
+  });
 }
 
 }  // namespace meniscus::tracker

@@ -6,6 +6,8 @@
 #include <array>
 #include <cmath>
 
+#include <tbb/parallel_for.h>
+
 #include "tracker/quality_mesh.hpp"
 
 namespace meniscus::tracker {
@@ -39,15 +41,15 @@ bool flip_ok(const QualityMesh& q, int a, int b, bool require_delaunay, int& c, 
   return std::abs(dv) <= q.o.max_volume_change * q.h3();
 }
 
-void flip(QualityMesh& q, int a, int b) {
+void flip(QualityMesh& q, MeshQualityStats& st, int a, int b) {
   const EdgeTriangles e = q.conn.edge(a, b);
   const int c = q.conn.opposite(e.forward, a, b), d = q.conn.opposite(e.backward, a, b);
   q.conn.set_triangle(e.forward, {a, d, c});
   q.conn.set_triangle(e.backward, {d, b, c});
-  ++q.stats.flips;
+  ++st.flips;
 }
 
-bool try_flip(QualityMesh& q, int a, int b) {
+bool try_flip(QualityMesh& q, MeshQualityStats& st, int a, int b) {
   int c, d;
   double dv;
   if (!flip_ok(q, a, b, true, c, d, dv)) return false;
@@ -55,21 +57,21 @@ bool try_flip(QualityMesh& q, int a, int b) {
   const int none = ContactTwins::kNone;
   if (ta != none || tb != none || tc != none || td != none) {
     // The quad touches a contact: all four corners must have twins that form the same quad.
-    if (ta < 0 || tb < 0 || tc < 0 || td < 0) return ++q.stats.rejected, false;
+    if (ta < 0 || tb < 0 || tc < 0 || td < 0) return ++st.rejected, false;
     int c2, d2;
     double dv2;
     if (!flip_ok(q, ta, tb, false, c2, d2, dv2) || std::minmax(c2, d2) != std::minmax(tc, td)) {
-      return ++q.stats.rejected, false;
+      return ++st.rejected, false;
     }
-    flip(q, a, b), flip(q, ta, tb);
+    flip(q, st, a, b), flip(q, st, ta, tb);
     // Moving the quad along one side's gradient gives the other side back its change too.
     q.give_volume(std::array{a, b, c, d}, -dv);
-    q.stats.volume_change += std::abs(dv) + std::abs(dv2);
+    st.volume_change += std::abs(dv) + std::abs(dv2);
     return true;
   }
-  flip(q, a, b);
+  flip(q, st, a, b);
   q.give_volume(std::array{a, b, c, d}, -dv);
-  q.stats.volume_change += std::abs(dv);
+  st.volume_change += std::abs(dv);
   return true;
 }
 
@@ -77,9 +79,26 @@ bool try_flip(QualityMesh& q, int a, int b) {
 
 void flip_pass(QualityMesh& q) {
   if (!q.o.flip) return;
-  for (const auto& [a, b] : q.edges()) {
-    if (!q.vert_dead[a] && !q.vert_dead[b] && try_flip(q, a, b)) q.checkpoint();
+  // The whole test of one side reads only the quad, so it runs before the tile's footprint check.
+  const auto wanted = [&](int a, int b, MeshQualityStats&) {
+    int c, d;
+    double dv;
+    return !q.vert_dead[a] && !q.vert_dead[b] && flip_ok(q, a, b, true, c, d, dv);
+  };
+  // The candidates: the edges that want a flip as the pass begins (tested in parallel; a flip
+  // makes its quad's edges Delaunay, and the next pass sees what it changed further out).
+  const std::vector<std::pair<int, int>> all = q.edges();
+  std::vector<char> keep(all.size(), 0);
+  tbb::parallel_for(size_t(0), all.size(), [&](size_t i) { MeshQualityStats none;
+    keep[i] = wanted(all[i].first, all[i].second, none);
+  });
+  std::vector<std::pair<int, int>> candidates;
+  for (size_t i = 0; i < all.size(); ++i) {
+    if (keep[i]) candidates.push_back(all[i]);
   }
+  sweep_edges_in_tiles(q, candidates, wanted, [&](int a, int b, MeshQualityStats& st) {
+    if (try_flip(q, st, a, b)) q.checkpoint();
+  });
 }
 
 }  // namespace meniscus::tracker

@@ -26,6 +26,10 @@ struct MeshQualityOptions {
   double smoothing = 0.5;       ///< tangential smoothing weight per pass (0: off)
   int passes = 3;               ///< rounds of split, collapse, flip, smooth
   bool split = true, collapse = true, flip = true;
+  /// Collapses and flips run tile by tile, in parallel, with the same outcome on any thread
+  /// count (tracker/quality_tiles); false: one sweep over the candidates in order (the
+  /// benchmarks' baseline).
+  bool tiles = true;
   /// Called with the whole mesh after every operation (and smoothing sweep): for tests and
   /// --check style validation; slow.
   std::function<void(const SurfaceMesh&)> after_operation;
@@ -36,6 +40,7 @@ struct MeshQualityStats {
   int debris = 0;             ///< components below the resolution removed
   int rejected = 0;           ///< candidate operations refused by a check
   double volume_change = 0;   ///< sum over operations of |dV| (signed-volume change), in volume units
+  MeshQualityStats& operator+=(const MeshQualityStats& o);
   /// The operation counts as key/value pairs, in the order of stats.jsonl's "quality" object.
   std::vector<std::pair<std::string, double>> fields() const;
 };

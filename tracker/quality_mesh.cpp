@@ -6,6 +6,13 @@
 
 namespace meniscus::tracker {
 
+MeshQualityStats& MeshQualityStats::operator+=(const MeshQualityStats& o) {
+  splits += o.splits, collapses += o.collapses, flips += o.flips, smoothed += o.smoothed, pinches += o.pinches;
+  debris += o.debris, rejected += o.rejected;
+  volume_change += o.volume_change;
+  return *this;
+}
+
 QualityMesh::QualityMesh(const SurfaceMesh& m, const MeshQualityOptions& options)
     : pos(m.positions()),
       vmat(m.vertex_materials()),

@@ -4,6 +4,7 @@
 // edge_flip, smooth_vertices); the public entry points are in tracker/mesh_quality.hpp.
 #pragma once
 
+#include <functional>
 #include <span>
 #include <utility>
 #include <vector>
@@ -52,6 +53,19 @@ struct QualityMesh {
   void checkpoint() const;
   SurfaceMesh result() const;
 };
+
+/// Whether edge {a, b} is worth an operation (refusals counted into `stats`); reads only the
+/// one-rings of a and b.
+using EdgeTest = std::function<bool(int a, int b, MeshQualityStats& stats)>;
+/// One operation on edge {a, b}, counting into `stats`; reads and changes only the vertices
+/// within two edges of a, b and their twins.
+using EdgeOperation = std::function<void(int a, int b, MeshQualityStats& stats)>;
+/// Runs `op` on the `edges` that pass `wanted` when their turn comes (in their order within
+/// each tile), the tiles of one colour in parallel where no two can meet, what no tile could
+/// hold alone afterwards (tracker/quality_tiles.cpp): the outcome is the same with any thread
+/// count.
+void sweep_edges_in_tiles(QualityMesh& q, std::span<const std::pair<int, int>> edges, const EdgeTest& wanted,
+                          const EdgeOperation& op);
 
 // One pass of each operation over the whole mesh (each in its own file).
 void split_pass(QualityMesh& q);

@@ -7,6 +7,8 @@
 #include <cmath>
 #include <random>
 
+#include <tbb/global_control.h>
+
 #include "tracker/advect_mesh.hpp"
 #include "tracker/mesh_quality.hpp"
 #include "tracker/mesh_validate.hpp"
@@ -46,18 +48,24 @@ int unmatched_interface_vertices(const SurfaceMesh& m) {
   return unmatched;
 }
 
+// Jitters the vertices (twins together) by up to `amount` along each axis.
+void jitter(SurfaceMesh& m, double amount, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> uni(-1, 1);
+  std::map<std::array<double, 3>, Vec3> moved;
+  for (Vec3& x : m.mutable_positions()) {
+    auto [it, fresh] = moved.try_emplace({x.x(), x.y(), x.z()}, Vec3::Zero());
+    if (fresh) it->second = amount * Vec3(uni(rng), uni(rng), uni(rng));
+    x += it->second;
+  }
+}
+
 TEST(MeshQuality, RandomSequencesKeepEveryMaterialClosedAndManifold) {
   for (int seed = 1; seed <= 3; ++seed) {
     SurfaceMesh m = drop_in_water(0.08);
-    std::mt19937 rng(seed);
+    jitter(m, 0.02, seed);  // so that every operation has candidates
+    std::mt19937 rng(seed + 100);
     std::uniform_real_distribution<double> uni(-1, 1);
-    // Jitter the vertices (twins together) so that every operation has candidates.
-    std::map<std::array<double, 3>, Vec3> moved;
-    for (Vec3& x : m.mutable_positions()) {
-      auto [it, fresh] = moved.try_emplace({x.x(), x.y(), x.z()}, Vec3::Zero());
-      if (fresh) it->second = 0.02 * Vec3(uni(rng), uni(rng), uni(rng));
-      x += it->second;
-    }
     MeshQualityOptions o;
     o.h = 0.08;
     o.min_edge = 0.3 + 0.4 * (uni(rng) + 1) / 2;
@@ -225,6 +233,34 @@ TEST(MeshQuality, DebrisBelowTheResolutionIsRemovedAndNothingElse) {
   EXPECT_EQ(remove_debris(s, 0.5 * 0.02), 1);
   EXPECT_EQ(s.triangle_count(), big + droplet);
   EXPECT_TRUE(validate(s).ok());
+}
+
+// The edge operations run tile by tile in parallel (tracker/quality_tiles): one thread and two
+// give the same mesh, vertex for vertex, and it stays closed with its contact coincident.
+TEST(MeshQuality, DoesNotDependOnTheThreadCount) {
+  SurfaceMesh m = drop_in_water(0.02);
+  jitter(m, 0.006, 7);
+  MeshQualityOptions o;
+  o.h = 0.02;  // tiles of 12 h: a few along each axis of the box
+  const auto run = [&](int threads) {
+    tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
+    SurfaceMesh out = m;
+    const MeshQualityStats st = improve_mesh_quality(out, o);
+    return std::pair{out, st};
+  };
+  const auto [one, s1] = run(1);
+  const auto [two, s2] = run(2);
+  EXPECT_GT(s1.collapses, 30);
+  EXPECT_GT(s1.flips, 100);
+  EXPECT_EQ(s1.fields(), s2.fields());
+  ASSERT_EQ(one.vertex_count(), two.vertex_count());
+  ASSERT_EQ(one.triangle_count(), two.triangle_count());
+  EXPECT_TRUE(one.positions() == two.positions());
+  for (int t = 0; t < one.triangle_count(); ++t) {
+    ASSERT_TRUE(one.triangles()[t].v == two.triangles()[t].v && one.triangles()[t].material == two.triangles()[t].material);
+  }
+  EXPECT_TRUE(validate(two).ok()) << validate(two).first_defect();
+  EXPECT_EQ(unmatched_interface_vertices(two), 0);
 }
 
 }  // namespace
