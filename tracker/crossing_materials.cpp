@@ -74,8 +74,8 @@ std::vector<Ijk> crossing_material_cells(const SurfaceMesh& mesh, const MarkedCe
     const std::array<Vec3, 3> s{p[t.v[0]], p[t.v[1]], p[t.v[2]]};
     const Vec3 centre = (s[0] + s[1] + s[2]) / 3.0;
     const double reach = std::max({(s[0] - centre).norm(), (s[1] - centre).norm(), (s[2] - centre).norm()});
-    for (int j : grid.near(centre, reach)) {
-      if (static_cast<size_t>(j) <= i || tris[j].material == t.material) continue;
+    const auto other = [&](int j) { return static_cast<size_t>(j) > i && tris[j].material != t.material; };
+    for (int j : grid.near(centre, reach, other)) {
       const std::array<Vec3, 3> u{p[tris[j].v[0]], p[tris[j].v[1]], p[tris[j].v[2]]};
       if (!boxes_overlap(s, u) || shares_position(s, u)) continue;
       if (const auto x = crossing(s, u)) found[i].push_back(lattice.cell_of(*x));

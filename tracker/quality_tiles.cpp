@@ -54,7 +54,8 @@ class Ownership {
 
 // Whether `key` owns a, b and their one-rings: what `wanted` may read.
 bool owns_edge(const QualityMesh& q, const Ownership& own, const TileKey& key, int a, int b) {
-  if (q.vert_dead[a] || q.vert_dead[b] || !own.owns(key, a) || !own.owns(key, b)) return false;
+  // Ownership first: another tile may be killing a vertex it owns.
+  if (!own.owns(key, a) || !own.owns(key, b) || q.vert_dead[a] || q.vert_dead[b]) return false;
   for (int v : {a, b}) {
     for (int t : q.conn.triangles_at(v)) {
       for (int w : q.conn.triangle(t)) {
@@ -67,11 +68,12 @@ bool owns_edge(const QualityMesh& q, const Ownership& own, const TileKey& key, i
 
 // Whether `key` owns every vertex an operation on edge {a, b} reads or writes: a, b and their
 // twins, their one-rings and those vertices' twins, and every corner of the triangles at those
-// (whose positions the normals and fold checks read). A vertex's incidence list is read only
-// once it is known to be owned, so the check itself never reads what another tile writes.
+// (whose positions the normals and fold checks read). A vertex's incidence list and liveness
+// are read only once it is known to be owned (twin ids never change in a sweep), so the check
+// itself never reads what another tile writes.
 bool owns_footprint(const QualityMesh& q, const Ownership& own, const TileKey& key, int a, int b,
                     std::vector<int>& near) {
-  const auto mine = [&](int v) { return !q.vert_dead[v] && own.owns(key, v); };
+  const auto mine = [&](int v) { return own.owns(key, v) && !q.vert_dead[v]; };
   near.assign({a, b});
   for (int v : {a, b}) {
     if (q.twins.of(v) >= 0) near.push_back(q.twins.of(v));

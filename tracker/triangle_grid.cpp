@@ -108,6 +108,16 @@ std::vector<int> TriangleGrid::near(const Vec3& p, double radius) const {
   return out;
 }
 
+std::vector<int> TriangleGrid::near(const Vec3& p, double radius, const std::function<bool(int)>& keep) const {
+  std::vector<int> out;
+  for_each_near(p, radius, [&](int i) {
+    if (keep(i)) out.push_back(i);
+  });
+  std::sort(out.begin(), out.end());
+  out.erase(std::unique(out.begin(), out.end()), out.end());
+  return out;
+}
+
 TriangleGrid::Nearest TriangleGrid::nearest(const Vec3& p, double radius) const {
   Nearest best;
   best.distance = radius;

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <array>
+#include <functional>
 #include <span>
 #include <vector>
 
@@ -27,6 +28,8 @@ class TriangleGrid {
   Nearest nearest(const Vec3& p, double radius) const;
   /// The triangles binned within `radius` of p (by their bounding boxes when binned), each once.
   std::vector<int> near(const Vec3& p, double radius) const;
+  /// The same, only the triangles `keep` accepts (asked before the repeats are merged).
+  std::vector<int> near(const Vec3& p, double radius, const std::function<bool(int)>& keep) const;
 
  private:
   // Calls f(triangle index) for every triangle binned within `radius` of p (a triangle may repeat).
