@@ -1,8 +1,7 @@
-// Edge collapse (paper §7): edges shorter than min_edge * h are collapsed, shortest first
-// within each tile (tracker/quality_tiles),
-// under the link condition, without folds, long edges or a volume change above the bound; a
-// feature vertex or the one end on a contact interface stays where it is, and otherwise the
-// merged vertex goes where the material keeps its volume.
+// Edge collapse (paper §7): edges shorter than min_edge * h are collapsed, shortest first within
+// each tile (tracker/quality_tiles), under the link condition, without folds, long edges or a
+// volume change above the bound; a feature vertex or the one end on a contact interface stays
+// where it is, and otherwise the merged vertex goes where the material keeps its volume.
 #include <algorithm>
 #include <array>
 #include <iterator>

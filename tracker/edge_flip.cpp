@@ -1,7 +1,8 @@
 // Delaunay edge flips (paper §7): an edge whose opposite angles sum above pi is flipped,
 // unless it is a feature, the flip would fold or duplicate an edge, or change the volume too
 // much; on a contact interface the twin edge flips too, or neither does. The quad's corners
-// then give the material back the volume the flip changed.
+// then give the material back the volume the flip changed. The candidates are the edges that
+// want a flip as the pass begins, taken tile by tile (tracker/quality_tiles).
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -89,8 +90,9 @@ void flip_pass(QualityMesh& q) {
   // makes its quad's edges Delaunay, and the next pass sees what it changed further out).
   const std::vector<std::pair<int, int>> all = q.edges();
   std::vector<char> keep(all.size(), 0);
-  tbb::parallel_for(size_t(0), all.size(), [&](size_t i) { MeshQualityStats none;
-    keep[i] = wanted(all[i].first, all[i].second, none);
+  tbb::parallel_for(size_t(0), all.size(), [&](size_t i) {
+    MeshQualityStats unused;  // the one-side test counts nothing
+    keep[i] = wanted(all[i].first, all[i].second, unused);
   });
   std::vector<std::pair<int, int>> candidates;
   for (size_t i = 0; i < all.size(); ++i) {
