@@ -35,6 +35,9 @@ struct CellGrid {
   int count() const { return n[0] * n[1] * n[2]; }
   int index(int i, int j, int k) const { return (k * n[1] + j) * n[0] + i; }
   Vec3 center(int i, int j, int k) const { return first_center + dx * Vec3(i, j, k); }
+  bool inside(const Ijk& c) const {
+    return c[0] >= 0 && c[1] >= 0 && c[2] >= 0 && c[0] < n[0] && c[1] < n[1] && c[2] < n[2];
+  }
 };
 
 struct CellMaterials {
@@ -44,6 +47,8 @@ struct CellMaterials {
   /// +a neighbour's, as a fraction of dx from c (0..1); -1 where both have the same material
   /// or c is the last cell along a. With several crossings, their mean.
   std::array<std::vector<float>, 3> crossing;
+  /// Whether cell c holds a liquid (false outside the grid).
+  bool liquid(const Ijk& c) const { return grid.inside(c) && material[grid.index(c[0], c[1], c[2])] >= kFirstLiquid; }
 };
 
 /// Samples S (and the RLS, if any) at every cell centre of one grid. Keeps the scanning grid

@@ -197,10 +197,6 @@ double FluidSolver::max_speed() const {
 double FluidSolver::max_liquid_speed(const tracker::CellMaterials& materials) const {
   MENISCUS_CHECK(materials.grid.n == grid_.n, "materials of another grid");
   const BlockLayout& L = vel_.layout;
-  const auto liquid = [&](const Ijk& c) {
-    if (c[0] < 0 || c[1] < 0 || c[2] < 0 || c[0] >= grid_.n[0] || c[1] >= grid_.n[1] || c[2] >= grid_.n[2]) return false;
-    return materials.material[grid_.index(c[0], c[1], c[2])] >= tracker::kFirstLiquid;
-  };
   double s2 = 0;
   for (int a = 0; a < 3; ++a) {
     const double m = tbb::parallel_reduce(
@@ -213,7 +209,7 @@ double FluidSolver::max_liquid_speed(const tracker::CellMaterials& materials) co
               const Ijk p = L.point(o);
               Ijk d = p;
               --d[a];
-              if (liquid(p) || liquid(d)) best = v;
+              if (materials.liquid(p) || materials.liquid(d)) best = v;
             }
           }
           return best;

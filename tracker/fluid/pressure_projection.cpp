@@ -24,9 +24,7 @@ struct Context {
     const BlockLayout& L = vel.layout;
     return (*in.core)[L.block_index(i >> BlockLayout::kShift, j >> BlockLayout::kShift, k >> BlockLayout::kShift)];
   }
-  bool inside(int i, int j, int k) const {
-    return i >= 0 && j >= 0 && k >= 0 && i < g.n[0] && j < g.n[1] && k < g.n[2];
-  }
+  bool inside(int i, int j, int k) const { return g.inside({i, j, k}); }
   double open(int a, int i, int j, int k) const { return in.solids->open(a, i, j, k); }
   // A cell is solved for if it is core and some face of it is open.
   bool solved(int i, int j, int k) const {

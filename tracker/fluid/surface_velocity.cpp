@@ -12,12 +12,6 @@ MacVelocity surface_velocity(const MacVelocity& vel, const tracker::CellMaterial
   MacVelocity out = vel;
   const BlockLayout& L = vel.layout;
   const tracker::CellGrid& g = materials.grid;
-  const auto liquid = [&](const Ijk& c) {
-    for (int a = 0; a < 3; ++a) {
-      if (c[a] < 0 || c[a] >= g.n[a]) return false;
-    }
-    return materials.material[g.index(c[0], c[1], c[2])] >= tracker::kFirstLiquid;
-  };
   const auto in_domain = [&](int a, const Ijk& p) {
     for (int d = 0; d < 3; ++d) {
       if (p[d] < 0 || p[d] > g.n[d] - (d == a ? 0 : 1)) return false;
@@ -35,7 +29,7 @@ MacVelocity surface_velocity(const MacVelocity& vel, const tracker::CellMaterial
         Ijk below = p;
         --below[a];
         if (!in_domain(a, p)) valid[a][o] = 0;
-        else if (!liquid(p) && !liquid(below) && solids.open(a, p[0], p[1], p[2]) > 0) valid[a][o] = 0;
+        else if (!materials.liquid(p) && !materials.liquid(below) && solids.open(a, p[0], p[1], p[2]) > 0) valid[a][o] = 0;
       }
     });
   }
