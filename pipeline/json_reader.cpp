@@ -123,6 +123,8 @@ std::string echo_value(const std::string& value) {
   if (shown.size() <= kMax) return out.append(shown).append("\"");
   size_t cut = kMax;
   while (cut > 0 && (static_cast<unsigned char>(shown[cut]) & 0xC0) == 0x80) --cut;  // not inside a UTF-8 character
+  const size_t escape = shown.rfind("\\u", cut - 1);  // nor inside a \u00XX of printable()
+  if (escape != std::string::npos && escape + 6 > cut) cut = escape;
   return out.append(shown, 0, cut).append("...\" (").append(std::to_string(value.size())).append(" characters)");
 }
 
@@ -272,9 +274,12 @@ std::optional<std::string> ObjectReader::required_choice(const std::string& key,
   }
   const std::string s = v->get<std::string>();
   if (std::find(choices.begin(), choices.end(), s) != choices.end()) return s;
-  const std::string guess = suggest(s, choices);
-  error(key, echo_value(s) + " is not one of " + quoted_list(choices) +
-                 (guess.empty() ? "" : "; did you mean \"" + guess + "\"?"));
+  const std::string guess = suggest(s, choices), list = quoted_list(choices);
+  // A long list cut short says little next to a guess, and both together overflow the line.
+  const bool cut = list.ends_with(" in all)");
+  if (guess.empty()) error(key, echo_value(s) + " is not one of " + list);
+  else if (cut) error(key, echo_value(s) + " is not one of the " + std::to_string(choices.size()) + " choices; did you mean \"" + guess + "\"?");
+  else error(key, echo_value(s) + " is not one of " + list + "; did you mean \"" + guess + "\"?");
   return std::nullopt;
 }
 
