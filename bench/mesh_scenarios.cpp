@@ -5,7 +5,7 @@
 // counts, time per step by stage, the fraction of cells remeshed, and writes previews to
 // out/bench/.
 //   build/bench/mesh_scenarios [enright|zalesak|enright3|curl|all] [--quick | --res N] [--every N] [--threads N]
-//   [--no-necks]
+//   [--no-necks] [--shed F]   (TopologyOptions::shed_erased, 0: erased liquid is lost)
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -77,12 +77,14 @@ struct Run {
 };
 
 bool g_split_necks = true;  // --no-necks turns off the thin-neck marking of the cell test
+double g_shed_erased = tracker::TopologyOptions{}.shed_erased;  // --shed F
 
 tracker::TrackerOptions tracker_options(double h) {
   tracker::TrackerOptions o;
   o.h = h;
   o.quality.passes = 1;
   o.topology_options.split_thin_necks = g_split_necks;
+  o.topology_options.shed_erased = g_shed_erased;
   return o;
 }
 
@@ -220,14 +222,14 @@ void enright3(bool quick, int only, int every) {
   }
   const fluid::EnrightField u(unit(), 3.0);
   tracker::SurfaceTracker tr(std::move(mesh), std::nullopt, tracker_options(h));
-  const auto volumes = [&] {
+  const auto volumes = [&] {  // mesh and particles (what passes erased past shed_erased is droplets)
     std::vector<double> v(3, 0.0);
-    for (const auto& r : tracker::validate(tr.mesh()).materials) v[r.material - tracker::kFirstLiquid] = r.volume;
+    for (const auto& [m, vol] : tr.liquid_volumes()) v[m - tracker::kFirstLiquid] = vol;
     return v;
   };
   const std::vector<double> v0 = volumes();
   const double fine = h / 2;
-  std::printf("| t | volume change per material %% | overlap (h^3, measured at h/2) | triangles | valid |\n|---|---|---|---|---|\n");
+  std::printf("| t | volume change per material (mesh and particles) %% | particles | overlap (h^3, measured at h/2) | triangles | valid |\n|---|---|---|---|---|---|\n");
   double worst_overlap = 0;
   Run run;
   for (int i = 0; i < 300; ++i) {
@@ -237,13 +239,18 @@ void enright3(bool quick, int only, int every) {
       const double ov = overlap_volume(tr.mesh(), fine) / (h * h * h);
       const std::vector<double> v = volumes();
       const auto rep = tracker::validate(tr.mesh());
-      std::printf("| %.1f | %+.3f / %+.3f / %+.3f | %.2f | %d | %s |\n", (i + 1) * 0.01, 100 * (v[0] / v0[0] - 1),
-                  100 * (v[1] / v0[1] - 1), 100 * (v[2] / v0[2] - 1), ov, tr.mesh().triangle_count(), rep.ok() ? "yes" : "no");
+      std::printf("| %.1f | %+.3f / %+.3f / %+.3f | %zu | %.2f | %d | %s |\n", (i + 1) * 0.01, 100 * (v[0] / v0[0] - 1),
+                  100 * (v[1] / v0[1] - 1), 100 * (v[2] / v0[2] - 1), tr.particles().size(), ov, tr.mesh().triangle_count(),
+                  rep.ok() ? "yes" : "no");
       std::fflush(stdout);
     }
   }
   std::printf("largest overlap after any pass %.2f h^3 (one fine node stands for 0.125 h^3); cells remeshed %.4f%%, %d events in %d passes\n",
               worst_overlap, 100 * run.fraction(), run.events, run.passes);
+  std::vector<double> in_particles(3, 0.0);
+  for (const tracker::Particle& p : tr.particles()) in_particles[p.material - tracker::kFirstLiquid] += tracker::particle_volume(p);
+  std::printf("held by particles at T: %.2f / %.2f / %.2f %% of each material\n", 100 * in_particles[0] / v0[0],
+              100 * in_particles[1] / v0[1], 100 * in_particles[2] / v0[2]);
   write_preview(tr.mesh(), "out/bench/enright3_end.png", Vec3(0.5, 0.6, 2.6), Vec3(0.5, 0.5, 0.5));
 }
 
@@ -299,6 +306,8 @@ int main(int argc, char** argv) {
       only = std::atoi(argv[++i]);
     } else if (a == "--every" && i + 1 < argc) {
       every = std::max(1, std::atoi(argv[++i]));
+    } else if (a == "--shed" && i + 1 < argc) {
+      g_shed_erased = std::atof(argv[++i]);
     } else if (a == "--no-necks") {
       g_split_necks = false;
     } else if (a == "--threads" && i + 1 < argc) {
@@ -309,7 +318,7 @@ int main(int argc, char** argv) {
     }
   }
   if (what != "all" && what != "enright" && what != "zalesak" && what != "enright3" && what != "curl") {
-    std::fprintf(stderr, "usage: mesh_scenarios [enright|zalesak|enright3|curl|all] [--quick | --res N] [--every N] [--threads N] [--no-necks]\n");
+    std::fprintf(stderr, "usage: mesh_scenarios [enright|zalesak|enright3|curl|all] [--quick | --res N] [--every N] [--threads N] [--no-necks] [--shed F]\n");
     return 2;
   }
   std::optional<tbb::global_control> limit;

@@ -409,6 +409,7 @@ void parse_tracker(ObjectReader& top, SceneDesc& scene) {
     to.remesh.fill_holes = tr.boolean("fill_holes", to.remesh.fill_holes);
     to.remesh.max_volume_change = tr.number("max_volume_change", to.remesh.max_volume_change, {0.0, 1.0, false});
     to.rupture_thickness = tr.number("rupture_thickness", to.rupture_thickness, {0.0, 2.0, false});
+    to.shed_erased = tr.number("shed_erased", to.shed_erased, {0.0, 1.0, false});
     to.mark_crossings = tr.boolean("mark_crossings", to.mark_crossings);
     t.options.rupture_droplets = tr.boolean("rupture_droplets", t.options.rupture_droplets);
     t.options.restore_volume = tr.boolean("restore_volume", t.options.restore_volume);

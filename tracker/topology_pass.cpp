@@ -96,6 +96,14 @@ std::vector<std::pair<std::vector<Ijk>, int>> seeded_regions(const Srg& grid, co
 // a sheet thinner than a cell the region runs through the sheet, or from a sheet into thick
 // liquid, which contouring on the 2h cells would erase. Regions next to what was just remeshed
 // wait for the next pass (the voxelization there is out of date). `done` sees each attempt.
+// Moves what a remeshing recorded it erased (RemeshOptions::record_erased) into `into`.
+void take_erased(RemeshStats& from, RemeshStats& into) {
+  for (const auto& [m, dv] : from.volume_change) into.volume_change[m] += dv;
+  into.erased.insert(into.erased.end(), from.erased.begin(), from.erased.end());
+  from.volume_change.clear();
+  from.erased.clear();
+}
+
 template <typename Done>
 void remesh_seeded(SurfaceMesh& mesh, const Srg& grid, const Voxelization& vox, const MaterialField& field,
                    const std::vector<std::pair<std::vector<Ijk>, int>>& regions, RemeshOptions limited,
@@ -117,9 +125,10 @@ void remesh_seeded(SurfaceMesh& mesh, const Srg& grid, const Voxelization& vox, 
 
 void remesh_necks(SurfaceMesh& mesh, const Srg& grid, const Voxelization& vox, const MaterialField& field,
                   const std::vector<std::pair<std::vector<Ijk>, int>>& necks, const TopologyOptions& options,
-                  TriangleBins& bins, TopologyStats& stats) {
+                  TriangleBins& bins, TopologyStats& stats, RemeshStats& erased) {
   remesh_seeded(mesh, grid, vox, field, necks, options.remesh, options.neck_region_limit, bins, stats,
-                [&](const RemeshStats& r, int n) {
+                [&](RemeshStats& r, int n) {
+                  take_erased(r, erased);
                   if (!r.skipped) {
                     stats.thin_necks += n;
                     ++stats.regions;
@@ -136,7 +145,7 @@ void rupture_sheets(SurfaceMesh& mesh, const Srg& grid, const Voxelization& vox,
   erase.record_erased = true;
   const MarkedCells lattice(grid.origin(), grid.spacing(Srg::kMeshLevel));
   remesh_seeded(mesh, grid, vox, field, sheets, erase, options.neck_region_limit, bins, stats,
-                [&](const RemeshStats& r, int) {
+                [&](RemeshStats& r, int) {
                   if (r.region.empty()) return;  // not spliced
                   ++stats.ruptured_sheets;
                   for (const RemovedPiece& d : rupture_droplets(r, lattice)) {
@@ -144,6 +153,48 @@ void rupture_sheets(SurfaceMesh& mesh, const Srg& grid, const Voxelization& vox,
                     droplets.push_back(d);
                   }
                 });
+}
+
+// Whether a corner of x's 2h cell was inside m twice (two drops of one liquid overlapping).
+bool overlapped_there(const Srg& grid, const Voxelization& vox, const MarkedCells& lattice, MaterialId m, const Vec3& x) {
+  const Ijk c = lattice.cell_of(x);
+  for (int k = 0; k < 8; ++k) {
+    const int n = grid.find_node(Srg::kMeshLevel, {c[0] + (k & 1), c[1] + (k >> 1 & 1), c[2] + (k >> 2)});
+    if (n < 0) continue;
+    const NodeState& s = vox.states[Srg::kMeshLevel][n];
+    if (s.kind == NodeState::Kind::self_intersecting && s.material == m && s.counter > 1) return true;
+  }
+  return false;
+}
+
+// What the remeshing erased of a liquid, when it is more than `limit` of its volume, becomes
+// droplets at the vertices it lost: smaller losses are contouring's rounding, larger ones liquid
+// the 2h cells could not hold. Erased is the loss less what S counted twice (the 2h nodes inside
+// the liquid more than once), whose merging is no loss (nor are the vertices there).
+void shed_erased(const RemeshStats& erased, const Srg& grid, const Voxelization& vox,
+                 const std::map<MaterialId, double>& volumes, double limit, TopologyStats& stats,
+                 std::vector<RemovedPiece>& droplets) {
+  const double cell = grid.spacing(Srg::kMeshLevel), node_volume = cell * cell * cell;
+  std::map<MaterialId, double> twice;
+  for (const NodeState& s : vox.states[Srg::kMeshLevel]) {
+    if (s.kind == NodeState::Kind::self_intersecting && s.counter > 1) twice[s.material] += (s.counter - 1) * node_volume;
+  }
+  RemeshStats over;
+  for (const auto& [m, dv] : erased.volume_change) {
+    const auto v = volumes.find(m);
+    if (m < kFirstLiquid || v == volumes.end()) continue;
+    const double shed = -dv - twice[m];
+    if (shed > limit * v->second) over.volume_change[m] = -shed;
+  }
+  if (over.volume_change.empty()) return;
+  const MarkedCells lattice(grid.origin(), cell);
+  for (const auto& [m, x] : erased.erased) {
+    if (over.volume_change.count(m) && !overlapped_there(grid, vox, lattice, m, x)) over.erased.emplace_back(m, x);
+  }
+  for (const RemovedPiece& d : rupture_droplets(over, lattice)) {
+    stats.shed_volume += d.volume;
+    droplets.push_back(d);
+  }
 }
 
 // The SRG of a pass: S (and the regions) padded by the band, refined around them; its origin on
@@ -211,6 +262,7 @@ TopologyStats& TopologyStats::operator+=(const TopologyStats& o) {
   ruptured_sheets += o.ruptured_sheets;
   thin_sheet_cells += o.thin_sheet_cells;
   ruptured_volume += o.ruptured_volume;
+  shed_volume += o.shed_volume;
   thin_necks += o.thin_necks;
   regions += o.regions;
   invalid_nodes += o.invalid_nodes;
@@ -236,7 +288,8 @@ std::vector<std::pair<std::string, double>> TopologyStats::fields() const {
           {"refused_regions", remesh.refused}, {"coupled_regions", coupled_regions},
           {"absorbed_regions", absorbed_regions}, {"coupled_cells", coupled_cells},
           {"ruptured_sheets", ruptured_sheets}, {"thin_sheet_cells", thin_sheet_cells},
-          {"ruptured_volume", ruptured_volume}, {"crossing_cells", crossing_cells}};
+          {"ruptured_volume", ruptured_volume}, {"crossing_cells", crossing_cells},
+          {"shed_volume", shed_volume}};
 }
 
 TopologyStats resolve_topology(SurfaceMesh& mesh, double h, const TopologyOptions& options,
@@ -320,9 +373,17 @@ TopologyStats resolve_topology(SurfaceMesh& mesh, double h, const TopologyOption
     stats.bookkeeping_seconds += clock.lap();
     TopologyOptions limited = options;
     limited.remesh.volumes = &volumes;
-    if (!marked.empty()) stats.remesh = remesh_marked(mesh, *grid, vox, field, marked, limited.remesh, *bins);
+    limited.remesh.record_erased = options.shed_erased > 0 && droplets;
+    RemeshStats erased;  // what the marked cells' and the necks' remeshing took
+    if (!marked.empty()) {
+      stats.remesh = remesh_marked(mesh, *grid, vox, field, marked, limited.remesh, *bins);
+      take_erased(stats.remesh, erased);
+    }
     contoured = stats.remesh.cells > 0 && !stats.remesh.reverted && !stats.remesh.skipped && !stats.remesh.refused;
-    remesh_necks(mesh, *grid, vox, field, necks, limited, *bins, stats);
+    remesh_necks(mesh, *grid, vox, field, necks, limited, *bins, stats, erased);
+    if (limited.remesh.record_erased) {
+      shed_erased(erased, *grid, vox, volumes, options.shed_erased, stats, *droplets);
+    }
     if (!sheets.empty()) rupture_sheets(mesh, *grid, vox, field, sheets, limited, *bins, stats, *droplets);
   }
   // Contoured into S: the regions leave the RLS, unless S was left as it was; wrapped regions

@@ -25,6 +25,12 @@ struct TopologyOptions {
   /// Sheets thinner than this (in h; 0: never) rupture (tracker/sheet_rupture): their cells are
   /// remeshed, which erases them, and their liquid becomes droplets.
   double rupture_thickness = 0.0;
+  /// What one pass's remeshing erases of a liquid, when it is more than this fraction of its
+  /// volume (0: never), becomes droplets at the vertices it lost, one per 2h cell, so that a
+  /// flooded sheet becomes spray instead of vanishing (paper §7: pieces too thin to mesh go to
+  /// particles), while the small losses of contouring on the 2h cells stay as they were. So no
+  /// pass takes more than this fraction of any liquid.
+  double shed_erased = 0.001;
   /// Mark the cells where two materials' surfaces cross between the 2h nodes
   /// (tracker/crossing_materials), which the cell test alone leaves.
   bool mark_crossings = true;
@@ -52,6 +58,7 @@ struct TopologyStats {
   int ruptured_sheets = 0;   ///< regions of thin sheets remeshed (TopologyOptions::rupture_thickness)
   int thin_sheet_cells = 0;  ///< 2h cells holding thin sheets, before the flood fill
   double ruptured_volume = 0;  ///< liquid the ruptures took out of S (their droplets hold it)
+  double shed_volume = 0;      ///< liquid past TopologyOptions::shed_erased that became droplets
   RemeshStats remesh;
   double fraction_remeshed() const { return cells_tested ? double(remesh.cells) / cells_tested : 0.0; }
   /// Sums the figures of another pass (the tracker reports the passes of a frame together).

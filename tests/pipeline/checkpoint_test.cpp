@@ -62,6 +62,8 @@ void expect_whole(const fs::path& out) {
     const std::string bytes = file_bytes(e.path());
     if (e.path().extension() == ".png") {
       EXPECT_NO_THROW(render::decode_png(std::vector<std::uint8_t>(bytes.begin(), bytes.end()))) << e.path();
+    } else if (e.path().extension() == ".ply" && name.find("_particles_") != std::string::npos) {
+      EXPECT_NO_THROW(read_ply_points(bytes)) << e.path();
     } else if (e.path().extension() == ".ply") {
       EXPECT_NO_THROW(read_ply(bytes)) << e.path();
     } else if (e.path().extension() == ".jsonl") {

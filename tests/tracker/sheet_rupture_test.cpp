@@ -3,6 +3,8 @@
 // as it was.
 #include <gtest/gtest.h>
 
+#include <map>
+
 #include "tracker/mesh_validate.hpp"
 #include "tracker/primitive_meshes.hpp"
 #include "tracker/sheet_rupture.hpp"
@@ -100,6 +102,58 @@ TEST(SheetRupture, OffByDefault) {
   resolve_topology(s, kH, TopologyOptions{}, {}, memory, nullptr, &droplets);
   EXPECT_TRUE(droplets.empty());
   EXPECT_NEAR(material_volumes(s).at(kOil), before.at(kOil), 1e-12);
+}
+
+
+// A sheet of water 0.3 h thick through an oil ball: where the two cross, the cell test marks
+// the cells, and the flooded region erases the sheet in it; past TopologyOptions::shed_erased,
+// the water it took becomes droplets, so that the pass keeps the water (mesh plus droplets).
+SurfaceMesh sheet_through_ball() {
+  SurfaceMesh s = make_icosphere({0.5, 0.5, 0.5}, 5 * kH, 0.7 * kH, kOil);
+  s.append(make_box({0.5 + 0.85 * kH, 0.3, 0.3}, {0.5 + 1.15 * kH, 0.7, 0.7}, 0.7 * kH, kWater));
+  return s;
+}
+
+TEST(SheetRupture, WhatAFloodedRegionErasesBecomesDroplets) {
+  for (const double limit : {0.0, 0.001}) {
+    SurfaceMesh s = sheet_through_ball();
+    const auto before = material_volumes(s);
+    TopologyOptions options;
+    options.shed_erased = limit;
+    TopologyMemory memory;
+    std::vector<RemovedPiece> droplets;
+    const TopologyStats stats = resolve_topology(s, kH, options, {}, memory, nullptr, &droplets);
+    ASSERT_TRUE(validate(s).ok()) << validate(s).first_defect();
+    ASSERT_GT(stats.remesh.cells, 0);
+    std::map<MaterialId, double> held = material_volumes(s);
+    EXPECT_FALSE(held.count(kWater)) << "the sheet is erased";
+    for (const RemovedPiece& d : droplets) held[d.material] += d.volume;
+    if (limit == 0) {
+      EXPECT_TRUE(droplets.empty());
+      EXPECT_EQ(stats.shed_volume, 0.0);
+      continue;
+    }
+    EXPECT_GT(droplets.size(), 20u) << "droplets all over the sheet, not one";
+    for (const MaterialId m : {kWater, kOil}) {
+      EXPECT_NEAR(held[m], before.at(m), 1e-9 * before.at(m)) << m << ": past the limit, every loss is droplets";
+    }
+    double shed = 0;
+    for (const RemovedPiece& d : droplets) shed += d.volume;
+    EXPECT_NEAR(stats.shed_volume, shed, 1e-15);
+  }
+}
+
+TEST(SheetRupture, TwoOverlappingDropsMergeWithoutDroplets) {
+  // The lens where they overlap was counted twice: merging it is no loss.
+  SurfaceMesh s = make_icosphere({0.45, 0.5, 0.5}, 0.08, 0.7 * kH, kWater);
+  s.append(make_icosphere({0.55, 0.5, 0.5}, 0.08, 0.7 * kH, kWater));
+  const double before = material_volumes(s).at(kWater);
+  TopologyMemory memory;
+  std::vector<RemovedPiece> droplets;
+  const TopologyStats stats = resolve_topology(s, kH, TopologyOptions{}, {}, memory, nullptr, &droplets);
+  ASSERT_GT(stats.remesh.cells, 0);
+  EXPECT_LT(material_volumes(s).at(kWater), 0.95 * before) << "the lens is gone";
+  EXPECT_TRUE(droplets.empty());
 }
 
 }  // namespace
