@@ -378,6 +378,10 @@ void parse_time(ObjectReader& top, SceneDesc& scene) {
 void parse_tracker(ObjectReader& top, SceneDesc& scene) {
   ObjectReader r = top.object("tracker");
   TrackerDesc& t = scene.tracker;
+  // A fluid's volume control gives erased liquid back where the liquid is: no droplets for it.
+  if (scene.velocity.type == VelocityType::fluid && scene.velocity.volume_control > 0) {
+    t.options.topology_options.shed_erased = 0;
+  }
   const std::string scheme = r.choice("rls_scheme", {"bfecc", "sl_linear", "sl_cubic"}, "bfecc");
   t.options.rls_advection.scheme = scheme == "sl_linear" ? tracker::RlsScheme::sl_linear
                                    : scheme == "sl_cubic" ? tracker::RlsScheme::sl_cubic

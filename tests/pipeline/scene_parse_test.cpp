@@ -67,5 +67,18 @@ TEST(SceneParse, MeshFilesResolveAgainstTheSceneFolder) {
   EXPECT_DOUBLE_EQ(s.bodies[1].scale, 0.5);
 }
 
+
+TEST(SceneParse, ErasedLiquidBecomesDropletsWhereNoVolumeControlGivesItBack) {
+  nlohmann::json j = testing::small_scene();
+  EXPECT_DOUBLE_EQ(parse_scene(j.dump(), "scene.json", ".").tracker.options.topology_options.shed_erased, 0.001);
+  j["velocity"] = {{"type", "fluid"}};
+  EXPECT_DOUBLE_EQ(parse_scene(j.dump(), "scene.json", ".").tracker.options.topology_options.shed_erased, 0.0);
+  j["velocity"]["volume_control"] = 0;
+  EXPECT_DOUBLE_EQ(parse_scene(j.dump(), "scene.json", ".").tracker.options.topology_options.shed_erased, 0.001);
+  j["velocity"]["volume_control"] = 0.015;
+  j["tracker"] = {{"topology", {{"shed_erased", 0.01}}}};
+  EXPECT_DOUBLE_EQ(parse_scene(j.dump(), "scene.json", ".").tracker.options.topology_options.shed_erased, 0.01);
+}
+
 }  // namespace
 }  // namespace meniscus::pipeline
