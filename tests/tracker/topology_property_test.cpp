@@ -1,7 +1,7 @@
 // Property tests of the topology pass (§5, §6.1) with the quality pass (§7): seeded random
 // sphere packings of up to five materials stirred by curl noise. After every pass every
-// material's mesh is closed and manifold, nothing is NaN, and no material's surface lies
-// inside another material deeper than h/10.
+// material's mesh is closed and manifold, nothing is NaN, no material's surface lies inside
+// another material deeper than h/10, and no pass takes more than 1% of a liquid.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -59,6 +59,7 @@ TEST_P(TopologyProperty, InvariantsHoldAfterEveryPass) {
   TrackerOptions opt;
   opt.h = kH;
   SurfaceTracker tracker(packing(seed, materials), std::nullopt, opt);
+  const std::map<MaterialId, double> v0 = tracker.liquid_volumes();
   fluid::CurlNoiseOptions noise;
   noise.seed = seed;
   noise.amplitude = 0.3;
@@ -68,10 +69,15 @@ TEST_P(TopologyProperty, InvariantsHoldAfterEveryPass) {
   int remeshed = 0;
   for (int pass = 0; pass < 50; ++pass) {
     for (int s = 0; s < 2; ++s, t += dt) tracker.advance(u, t, dt);
+    tracker.take_volume_changes();
     const TopologyStats st = tracker.resolve_topology(&u, t);
     remeshed += st.remesh.cells;
     const std::string when = "seed " + std::to_string(seed) + ", pass " + std::to_string(pass);
     EXPECT_FALSE(st.remesh.reverted) << when << ": " << st.remesh.failure;
+    // What the pass erased past shed_erased is droplets: no liquid loses more than 1% to it.
+    for (const auto& [m, dv] : tracker.take_volume_changes()) {
+      EXPECT_GT(dv.topology, -0.01 * v0.at(m)) << when << ": material " << m;
+    }
     tracker.improve_and_convert();
     const MeshReport r = validate(tracker.mesh());
     ASSERT_TRUE(r.ok()) << when << ": " << r.first_defect();
