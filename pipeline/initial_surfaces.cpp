@@ -241,7 +241,14 @@ InitialSurfaces build_initial_surfaces(const SceneDesc& scene) {
   for (const BodyDesc& d : scene.bodies) {
     const MaterialDesc& mat = scene.materials.at(d.material);
     const bool all_rls = scene.tracker.representation == Representation::rls && mat.kind != MaterialKind::solid;
-    if (d.representation == Representation::rls || all_rls) {
+    const bool rls = d.representation == Representation::rls || all_rls;
+    if (d.start > 0) {
+      if (auto b = make_body(d, mat, dom, d.edge_length > 0 ? d.edge_length : scene.h(), diag)) {
+        out.later.push_back({d.start, std::move(b->mesh), rls});
+      }
+      continue;
+    }
+    if (rls) {
       if (d.shape != BodyShape::mesh) {
         rls_bodies.emplace_back(mat.id, region_sdf(d, dom));
       } else if (auto mesh = load_body_mesh(d, mat, dom, diag)) {

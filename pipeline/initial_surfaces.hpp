@@ -26,6 +26,14 @@ struct InitialSurfaces {
   /// an RLS region inside a mesh liquid does not carve it: M_R decides inside the region.
   std::optional<tracker::RegionalLevelSet> rls;
   std::vector<SolidMesh> solids; ///< static containers and obstacles
+  /// Bodies with a start time (BodyDesc::start > 0), in scene order: each one's closed mesh,
+  /// uncarved, joins S (or the RLS) at its frame.
+  struct Later {
+    double start = 0.0;
+    tracker::SurfaceMesh mesh;
+    bool rls = false;  ///< it joins as an RLS region ("representation": "rls")
+  };
+  std::vector<Later> later;
   std::vector<std::string> warnings;  ///< one line each, located by JSON pointer
 };
 

@@ -245,6 +245,10 @@ void parse_bodies(ObjectReader& top, SceneDesc& scene, Diagnostics& diag, const 
                                    "dumbbell", "hemisphere"});
     const MaterialDesc* material = parse_body_material(r, scene, b);
     b.edge_length = r.number("edge_length", 0.0, non_negative());
+    b.start = r.number("start", 0.0, non_negative());
+    if (b.start > 0 && material && material->kind != MaterialKind::liquid) {
+      r.error("start", "a body that appears later is a liquid body; expected 0 for this one");
+    }
     Aabb bounds;
     if (shape == "sphere" || shape == "slotted_sphere" || shape == "hemisphere") {
       bounds = parse_round_body(r, *shape, b);
@@ -373,6 +377,23 @@ void parse_time(ObjectReader& top, SceneDesc& scene) {
   t.substeps = r.integer("substeps", t.substeps, 1, 100000);
   t.cfl = r.number("cfl", 0.0, non_negative());
   r.finish();
+}
+
+// A later body needs its scene to run past its start.
+void check_later_bodies(const SceneDesc& scene, Diagnostics& diag) {
+  const auto format_number = [](double x) {
+    std::ostringstream s;
+    s << x;
+    return s.str();
+  };
+  const double end = scene.time.fps > 0 ? scene.time.frames / scene.time.fps : 0.0;
+  for (const BodyDesc& b : scene.bodies) {
+    if (!(b.start > 0)) continue;
+    if (b.start > end) {
+      diag.error(b.pointer + "/start", format_number(b.start) + " s is after the scene's end (" + format_number(end) +
+                                           " s); expected a time within it");
+    }
+  }
 }
 
 void parse_tracker(ObjectReader& top, SceneDesc& scene) {
@@ -658,6 +679,7 @@ SceneDesc parse_scene(const std::string& text, const std::string& source,
   parse_velocity(top, scene, diag);
   parse_time(top, scene);
   parse_tracker(top, scene);
+  check_later_bodies(scene, diag);
   parse_camera(top, scene);
   parse_environment(top, scene, base_dir);
   parse_output(top, scene);

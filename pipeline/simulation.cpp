@@ -2,6 +2,7 @@
 // frame's surfaces and statistics handed out for the sinks.
 #include "pipeline/simulation.hpp"
 
+#include <cmath>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -11,6 +12,7 @@
 #include "base/stopwatch.hpp"
 #include "pipeline/render_bridge.hpp"
 #include "tracker/mesh_validate.hpp"
+#include "tracker/volume_ledger.hpp"
 
 namespace meniscus::pipeline {
 namespace {
@@ -46,7 +48,8 @@ Simulation::Simulation(const SceneDesc& scene, InitialSurfaces initial, const Si
       check_(options.check),
       solids_(std::make_shared<const std::vector<SolidMesh>>(std::move(initial.solids))),
       tracker_(make_tracker(scene, initial, options.check)),
-      velocity_(scene, *solids_) {
+      velocity_(scene, *solids_),
+      later_(std::move(initial.later)) {
   // Particles bounce off the fluid's containers (velocity_ lives as long as the tracker).
   if (const fluid::SolidFractions* walls = velocity_.solids()) {
     tracker_.set_particle_solids([walls](const Vec3& x) { return walls->distance(x); },
@@ -68,8 +71,19 @@ void Simulation::step() {
   particle_stats_ = tracker_.take_particle_stats();
   conversions_ = tracker_.take_conversion_stats();
   advance_.seconds.emplace_back("improve", watch.lap());
+  add_later_bodies();
   volume_changes_ = tracker_.take_volume_changes();
   if (check_) check_mesh(tracker_.mesh(), "advection to frame " + std::to_string(frame_));
+}
+
+// A body with a start time joins S, at rest, at the first frame at or after it, so that a run
+// resumed from any checkpoint adds it at the same frame.
+void Simulation::add_later_bodies() {
+  for (const InitialSurfaces::Later& b : later_) {
+    if (static_cast<int>(std::ceil(b.start * scene_.time.fps - 1e-9)) != frame_) continue;
+    tracker_.add_liquid(b.mesh, b.rls);
+    for (const auto& [m, v] : tracker::material_volumes(b.mesh)) velocity_.add_liquid_volume(m, v);
+  }
 }
 
 void Simulation::save_state(BinaryWriter& out) const {

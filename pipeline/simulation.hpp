@@ -61,12 +61,14 @@ class Simulation {
 
  private:
   FrameStats stats_of(const tracker::FrameSurfaces& surfaces) const;
+  void add_later_bodies();
 
   const SceneDesc& scene_;
   bool check_;
   std::shared_ptr<const std::vector<SolidMesh>> solids_;
   tracker::SurfaceTracker tracker_;
   VelocitySource velocity_;
+  std::vector<InitialSurfaces::Later> later_;  // bodies that join S at their start frame
   int frame_ = 0;
   double time_ = 0.0;  // frame_ * (1 / fps), from frame_ so that no rounding error accumulates
   FrameAdvance advance_;                            // what the last step's substeps did

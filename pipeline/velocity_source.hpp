@@ -35,6 +35,10 @@ class VelocitySource {
   const fluid::SolidFractions* solids() const {
     return solver_ && solver_->solids().has_solids() ? &solver_->solids() : nullptr;
   }
+  /// A body of `volume` joined liquid m (a later body): the volume control keeps it.
+  void add_liquid_volume(tracker::MaterialId m, double volume) {
+    if (volume_control_) volume_control_->add_volume(m, volume);
+  }
   /// The solver's and the volume control's state (nothing for an analytic field, which is a
   /// function of time alone), for checkpoints.
   void save_state(BinaryWriter& out) const;

@@ -167,6 +167,20 @@ void SurfaceTracker::improve_and_convert(const VelocityField* u, double t) {
   if (options_.interconversion.enabled && options_.topology) blocks_to_regions();
 }
 
+void SurfaceTracker::add_liquid(const SurfaceMesh& body, bool as_region) {
+  if (as_region) {
+    if (!rls_) rls_.emplace(options_.rls_domain, options_.h, options_.rls_band);
+    for (const MaterialId material : body.materials()) {
+      const MaterialMesh m = body.material_mesh(material);
+      rls_->region(rls_->add_mesh_region(material, m, volume_matching_offset(*rls_, m))).adjacent = {kAir};
+    }
+    return;
+  }
+  memory_.surface.keep(SurfaceMesh(mesh_));  // the next pass estimates from S as the last one left it
+  mesh_.append(body);
+  ledger_.reset(mesh_);
+}
+
 // The RLS events of §7: small regions to particles, redistancing, rearrangement, L_R, and
 // regions back to mesh.
 void SurfaceTracker::update_regions(const VelocityField* u, double t) {

@@ -117,6 +117,9 @@ class SurfaceTracker {
   const MeshQualityStats& last_quality() const { return last_quality_; }
   int topology_passes() const { return passes_; }
   const std::vector<Particle>& particles() const { return particles_; }
+  /// A closed body of liquid joins S, or the RLS as a region in the air (a scene's later body).
+  /// Its volume is booked to no stage.
+  void add_liquid(const SurfaceMesh& body, bool as_region = false);
   /// Adds particles (scenes that seed them, tests).
   void add_particles(const std::vector<Particle>& p) { particles_.insert(particles_.end(), p.begin(), p.end()); }
   /// The containers particles bounce off (ParticleOptions::solid_distance, solid_normal).

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "base/binary_stream.hpp"
 #include "pipeline/frame_sink.hpp"
 #include "pipeline/initial_surfaces.hpp"
 #include "pipeline/run_scene.hpp"
@@ -153,6 +154,44 @@ TEST(RunScene, ACustomSinkReceivesEveryFrameInTheRange) {
   EXPECT_FALSE(std::filesystem::exists(dir.path() / "preview" / "frame_0000.png"));
   EXPECT_TRUE(std::filesystem::exists(dir.path() / "preview" / "frame_0003.png"));
   EXPECT_FALSE(std::filesystem::exists(dir.path() / "preview" / "frame_0004.png"));
+}
+
+
+// A second water sphere with a start time joins S at the first frame at or after it, in a run
+// and in a run resumed from a state saved before it: the same mesh.
+TEST(Simulation, ABodyWithAStartTimeJoinsAtItsFrame) {
+  auto j = testing::small_scene();
+  j["time"]["frames"] = 4;
+  j["bodies"].push_back({{"shape", "sphere"}, {"center", {0.5, 0.8, 0.5}}, {"radius", 0.08}, {"material", "water"},
+                         {"start", 2.0 / 24}});
+  const SceneDesc scene = parse_scene(j.dump(), "small.json", ".");
+  Simulation sim(scene, build_initial_surfaces(scene), {.check = true});
+  const double water0 = volume_of(sim.frame().stats, "water"), drop = 4.0 / 3.0 * std::numbers::pi * std::pow(0.08, 3);
+  sim.step();
+  EXPECT_NEAR(volume_of(sim.frame().stats, "water"), water0, 0.01 * water0) << "frame 1: not yet";
+  BinaryWriter saved;
+  sim.save_state(saved);
+  sim.step();
+  EXPECT_NEAR(volume_of(sim.frame().stats, "water"), water0 + drop, 0.05 * drop) << "frame 2: joined (a sphere 2.5 cells across, meshed at h)";
+  sim.step();
+  EXPECT_NEAR(volume_of(sim.frame().stats, "water"), water0 + drop, 0.05 * drop) << "frame 3: once";
+  Simulation resumed(scene, build_initial_surfaces(scene));
+  BinaryReader in(saved.bytes());
+  resumed.load_state(in);
+  resumed.step();
+  resumed.step();
+  EXPECT_EQ(resumed.frame().surfaces.materials[0].positions, sim.frame().surfaces.materials[0].positions);
+
+  // An RLS body joins the RLS as a region.
+  j["bodies"].back()["representation"] = "rls";
+  const SceneDesc with_region = parse_scene(j.dump(), "small.json", ".");
+  Simulation regions(with_region, build_initial_surfaces(with_region));
+  regions.step();
+  regions.step();
+  EXPECT_NEAR(volume_of(regions.frame().stats, "water"), water0 + drop, 0.05 * drop) << "frame 2: the region joined";
+  const tracker::FrameSurfaces joined = regions.frame().surfaces;
+  ASSERT_GT(joined.rls_h, 0.0);
+  EXPECT_LT(joined.rls_first_vertex[0], static_cast<int>(joined.materials[0].positions.size())) << "water from the RLS";
 }
 
 }  // namespace

@@ -28,6 +28,11 @@ class VolumeControl {
   /// from each liquid's volume now, for a step of dt. The first volume seen of a liquid is its
   /// target.
   std::vector<double> targets(const std::map<tracker::MaterialId, double>& volumes, int material_count, double dt);
+  /// A body of `volume` joined liquid m: its target grows by as much (a liquid not seen yet
+  /// takes its first volume as its target anyway).
+  void add_volume(tracker::MaterialId m, double volume) {
+    if (auto it = target_.find(m); it != target_.end()) it->second += volume;
+  }
   /// Targets and integrals, for checkpoints (fluid_state.cpp).
   void save_state(BinaryWriter& out) const;
   void load_state(BinaryReader& in);
