@@ -26,6 +26,7 @@ std::string FrameStats::to_json_line() const {
   for (const auto& m : materials) {
     mats[m.name] = {{"triangles", m.triangles}, {"volume", m.volume}, {"area", m.area}};
     if (m.particles > 0) mats[m.name]["particles"] = m.particles, mats[m.name]["particle_volume"] = m.particle_volume;
+    if (m.rls_area > 0) mats[m.name]["rls_area"] = m.rls_area;
     if (m.volume_change) mats[m.name]["volume_change"] = object_of(m.volume_change->fields());
   }
   j["materials"] = mats;

@@ -29,6 +29,7 @@ struct MaterialStats {
   double particle_volume = 0.0;
   /// The mesh volume's change over the step that led here, by stage (not for frame 0).
   std::optional<tracker::StageVolumes> volume_change;
+  double rls_area = 0.0;  ///< of `area`, what was contoured from RLS regions (S+)
 };
 
 struct FrameStats {

@@ -41,6 +41,15 @@ tracker::SurfaceTracker make_tracker(const SceneDesc& scene, InitialSurfaces& in
   return tracker::SurfaceTracker(std::move(initial.liquids), std::move(initial.rls), options);
 }
 
+// The area of the triangles of `mesh` contoured from RLS regions: those on vertices from `first` on.
+double rls_area(const tracker::MaterialMesh& mesh, int first) {
+  std::vector<std::array<int, 3>> from_rls;
+  for (const auto& t : mesh.triangles) {
+    if (t[0] >= first && t[1] >= first && t[2] >= first) from_rls.push_back(t);
+  }
+  return from_rls.empty() ? 0.0 : tracker::surface_area(mesh.positions, from_rls);
+}
+
 }  // namespace
 
 Simulation::Simulation(const SceneDesc& scene, InitialSurfaces initial, const SimulationOptions& options)
@@ -126,7 +135,12 @@ FrameStats Simulation::stats_of(const tracker::FrameSurfaces& surfaces) const {
   st.substeps = advance_.substeps;
   // Every liquid with a mesh or particles, in id order.
   std::map<tracker::MaterialId, const tracker::MaterialMesh*> liquids;
-  for (const auto& m : surfaces.materials) liquids[m.material] = &m;
+  std::map<tracker::MaterialId, int> first_rls;  // each mesh's first vertex contoured from the RLS
+  for (size_t i = 0; i < surfaces.materials.size(); ++i) {
+    const tracker::MaterialMesh& m = surfaces.materials[i];
+    liquids[m.material] = &m;
+    if (i < surfaces.rls_first_vertex.size()) first_rls[m.material] = surfaces.rls_first_vertex[i];
+  }
   for (const tracker::Particle& p : surfaces.particles) liquids.try_emplace(p.material, nullptr);
   for (const auto& [id, mesh] : liquids) {
     MaterialStats ms;
@@ -135,6 +149,7 @@ FrameStats Simulation::stats_of(const tracker::FrameSurfaces& surfaces) const {
       ms.triangles = static_cast<int>(mesh->triangles.size());
       ms.volume = tracker::enclosed_volume(mesh->positions, mesh->triangles);
       ms.area = tracker::surface_area(mesh->positions, mesh->triangles);
+      ms.rls_area = rls_area(*mesh, first_rls.count(id) ? first_rls.at(id) : static_cast<int>(mesh->positions.size()));
     }
     for (const tracker::Particle& p : surfaces.particles) {
       if (p.material != id) continue;

@@ -192,6 +192,11 @@ TEST(Simulation, ABodyWithAStartTimeJoinsAtItsFrame) {
   const tracker::FrameSurfaces joined = regions.frame().surfaces;
   ASSERT_GT(joined.rls_h, 0.0);
   EXPECT_LT(joined.rls_first_vertex[0], static_cast<int>(joined.materials[0].positions.size())) << "water from the RLS";
+  const MaterialStats& water = regions.frame().stats.materials[0];
+  const double sphere_area = 4 * std::numbers::pi * 0.08 * 0.08;
+  EXPECT_NEAR(water.rls_area, sphere_area, 0.05 * sphere_area) << "stats.jsonl's rls_area: the region's surface";
+  EXPECT_LT(water.rls_area, water.area);
+  EXPECT_EQ(sim.frame().stats.materials[0].rls_area, 0.0);
 }
 
 }  // namespace
