@@ -244,7 +244,7 @@ InitialSurfaces build_initial_surfaces(const SceneDesc& scene) {
     const bool rls = d.representation == Representation::rls || all_rls;
     if (d.start > 0) {
       if (auto b = make_body(d, mat, dom, d.edge_length > 0 ? d.edge_length : scene.h(), diag)) {
-        out.later.push_back({d.start, std::move(b->mesh), rls});
+        out.later.push_back({d.start_frame(scene.time.fps), std::move(b->mesh), rls});
       }
       continue;
     }

@@ -29,7 +29,7 @@ struct InitialSurfaces {
   /// Bodies with a start time (BodyDesc::start > 0), in scene order: each one's closed mesh,
   /// uncarved, joins S (or the RLS) at its frame.
   struct Later {
-    double start = 0.0;
+    int frame = 1;  ///< BodyDesc::start_frame
     tracker::SurfaceMesh mesh;
     bool rls = false;  ///< it joins as an RLS region ("representation": "rls")
   };

@@ -123,7 +123,7 @@ std::string echo_value(const std::string& value) {
   if (shown.size() <= kMax) return out.append(shown).append("\"");
   size_t cut = kMax;
   while (cut > 0 && (static_cast<unsigned char>(shown[cut]) & 0xC0) == 0x80) --cut;  // not inside a UTF-8 character
-  const size_t escape = shown.rfind("\\u", cut - 1);  // nor inside a \u00XX of printable()
+  const size_t escape = cut > 0 ? shown.rfind("\\u", cut - 1) : std::string::npos;  // nor inside a \u00XX
   if (escape != std::string::npos && escape + 6 > cut) cut = escape;
   return out.append(shown, 0, cut).append("...\" (").append(std::to_string(value.size())).append(" characters)");
 }

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <map>
 #include <string>
@@ -65,9 +66,10 @@ struct BodyDesc {
   double scale = 1.0;                           ///< mesh
   Vec3 translate = Vec3::Zero();                ///< mesh
   double edge_length = 0.0;  ///< target triangle edge; 0 means the grid spacing h
-  /// Seconds; > 0: a mesh liquid body that joins S at the first frame at or after this time
-  /// (Fig. 12's semispheres, dropped once the oil balls have risen).
+  /// Seconds; > 0: a liquid body that joins at the first frame at or after this time, frame 1
+  /// at the earliest (Fig. 12's semispheres, dropped once the oil balls have risen).
   double start = 0.0;
+  int start_frame(double fps) const { return std::max(1, static_cast<int>(std::ceil(start * fps - 1e-9))); }
   /// box, layer: vertices at y = perturb_height move up by
   /// amplitude * cos(2 pi x' / wavelength) * cos(2 pi z' / wavelength), x', z' from the domain's minimum
   /// (a single-mode interface perturbation, e.g. for Rayleigh-Taylor).

@@ -386,12 +386,12 @@ void check_later_bodies(const SceneDesc& scene, Diagnostics& diag) {
     s << x;
     return s.str();
   };
-  const double end = scene.time.fps > 0 ? scene.time.frames / scene.time.fps : 0.0;
+  if (!(scene.time.fps > 0) || scene.time.frames < 1) return;
+  const int last = scene.time.frames - 1;
   for (const BodyDesc& b : scene.bodies) {
-    if (!(b.start > 0)) continue;
-    if (b.start > end) {
-      diag.error(b.pointer + "/start", format_number(b.start) + " s is after the scene's end (" + format_number(end) +
-                                           " s); expected a time within it");
+    if (b.start > 0 && b.start_frame(scene.time.fps) > last) {
+      diag.error(b.pointer + "/start", format_number(b.start) + " s is after the scene's last frame (" +
+                                           format_number(last / scene.time.fps) + " s); expected at most that");
     }
   }
 }

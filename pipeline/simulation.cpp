@@ -2,7 +2,6 @@
 // frame's surfaces and statistics handed out for the sinks.
 #include "pipeline/simulation.hpp"
 
-#include <cmath>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -89,7 +88,7 @@ void Simulation::step() {
 // resumed from any checkpoint adds it at the same frame.
 void Simulation::add_later_bodies() {
   for (const InitialSurfaces::Later& b : later_) {
-    if (static_cast<int>(std::ceil(b.start * scene_.time.fps - 1e-9)) != frame_) continue;
+    if (b.frame != frame_) continue;
     tracker_.add_liquid(b.mesh, b.rls);
     for (const auto& [m, v] : tracker::material_volumes(b.mesh)) velocity_.add_liquid_volume(m, v);
   }

@@ -176,8 +176,11 @@ void SurfaceTracker::add_liquid(const SurfaceMesh& body, bool as_region) {
     }
     return;
   }
-  memory_.surface.keep(SurfaceMesh(mesh_));  // the next pass estimates from S as the last one left it
+  if (options_.topology) memory_.surface.keep(SurfaceMesh(mesh_));  // the next pass estimates from S as the last one left it
   mesh_.append(body);
+  for (const auto& [m, v] : material_volumes(body)) {  // restore_drift's target grows by it
+    if (reference_.count(m)) reference_[m] += v;
+  }
   ledger_.reset(mesh_);
 }
 

@@ -91,11 +91,6 @@ std::vector<std::pair<std::vector<Ijk>, int>> seeded_regions(const Srg& grid, co
   return out;
 }
 
-// Seeded regions (necks, thin sheets) one by one, each with a limit on its size: a neck's
-// region stays small (its thin cells and the layers where it flares out), while from the rim of
-// a sheet thinner than a cell the region runs through the sheet, or from a sheet into thick
-// liquid, which contouring on the 2h cells would erase. Regions next to what was just remeshed
-// wait for the next pass (the voxelization there is out of date). `done` sees each attempt.
 // Moves what a remeshing recorded it erased (RemeshOptions::record_erased) into `into`.
 void take_erased(RemeshStats& from, RemeshStats& into) {
   for (const auto& [m, dv] : from.volume_change) into.volume_change[m] += dv;
@@ -104,6 +99,11 @@ void take_erased(RemeshStats& from, RemeshStats& into) {
   from.erased.clear();
 }
 
+// Seeded regions (necks, thin sheets) one by one, each with a limit on its size: a neck's
+// region stays small (its thin cells and the layers where it flares out), while from the rim of
+// a sheet thinner than a cell the region runs through the sheet, or from a sheet into thick
+// liquid, which contouring on the 2h cells would erase. Regions next to what was just remeshed
+// wait for the next pass (the voxelization there is out of date). `done` sees each attempt.
 template <typename Done>
 void remesh_seeded(SurfaceMesh& mesh, const Srg& grid, const Voxelization& vox, const MaterialField& field,
                    const std::vector<std::pair<std::vector<Ijk>, int>>& regions, RemeshOptions limited,
@@ -167,30 +167,65 @@ bool overlapped_there(const Srg& grid, const Voxelization& vox, const MarkedCell
   return false;
 }
 
+// Per liquid, the volume of the 2h nodes inside it twice (or more) that reach a corner of the
+// cells remeshed through such nodes: what the remeshing merged (not in refused or skipped regions).
+std::map<MaterialId, double> merged_twice(const Srg& grid, const Voxelization& vox, const std::vector<Ijk>& region) {
+  const double cell = grid.spacing(Srg::kMeshLevel), node_volume = cell * cell * cell;
+  const auto twice_at = [&](const Ijk& p) -> const NodeState* {
+    const int n = grid.find_node(Srg::kMeshLevel, p);
+    const NodeState* s = n >= 0 ? &vox.states[Srg::kMeshLevel][n] : nullptr;
+    return s && s->kind == NodeState::Kind::self_intersecting && s->counter > 1 ? s : nullptr;
+  };
+  std::set<Ijk> seen;
+  std::vector<Ijk> todo;
+  for (const Ijk& c : region) {
+    for (int k = 0; k < 8; ++k) {
+      const Ijk p{c[0] + (k & 1), c[1] + (k >> 1 & 1), c[2] + (k >> 2)};
+      if (twice_at(p) && seen.insert(p).second) todo.push_back(p);
+    }
+  }
+  std::map<MaterialId, double> twice;
+  while (!todo.empty()) {
+    const Ijk p = todo.back();
+    todo.pop_back();
+    const NodeState& s = *twice_at(p);
+    twice[s.material] += (s.counter - 1) * node_volume;
+    for (int a = 0; a < 6; ++a) {
+      Ijk q = p;
+      q[a / 2] += a % 2 ? 1 : -1;
+      if (twice_at(q) && seen.insert(q).second) todo.push_back(q);
+    }
+  }
+  return twice;
+}
+
 // What the remeshing erased of a liquid, when it is more than `limit` of its volume, becomes
 // droplets at the vertices it lost: smaller losses are contouring's rounding, larger ones liquid
 // the 2h cells could not hold. Erased is the loss less what S counted twice (the 2h nodes inside
-// the liquid more than once), whose merging is no loss (nor are the vertices there).
+// the liquid more than once), whose merging is no loss, in the share of the lost vertices that
+// lay away from such nodes (the 2h nodes undercount a thin lens; its vertices are not erased).
 void shed_erased(const RemeshStats& erased, const Srg& grid, const Voxelization& vox,
                  const std::map<MaterialId, double>& volumes, double limit, TopologyStats& stats,
                  std::vector<RemovedPiece>& droplets) {
-  const double cell = grid.spacing(Srg::kMeshLevel), node_volume = cell * cell * cell;
-  std::map<MaterialId, double> twice;
-  for (const NodeState& s : vox.states[Srg::kMeshLevel]) {
-    if (s.kind == NodeState::Kind::self_intersecting && s.counter > 1) twice[s.material] += (s.counter - 1) * node_volume;
-  }
+  const double cell = grid.spacing(Srg::kMeshLevel);
+  std::map<MaterialId, double> twice = merged_twice(grid, vox, stats.remesh.region);
+  // The vertices lost by each liquid, and those of them away from what was counted twice.
+  const MarkedCells lattice(grid.origin(), cell);
+  std::map<MaterialId, int> lost, apart;
   RemeshStats over;
+  for (const auto& [m, x] : erased.erased) {
+    ++lost[m];
+    if (overlapped_there(grid, vox, lattice, m, x)) continue;
+    ++apart[m];
+    over.erased.emplace_back(m, x);
+  }
   for (const auto& [m, dv] : erased.volume_change) {
     const auto v = volumes.find(m);
-    if (m < kFirstLiquid || v == volumes.end()) continue;
-    const double shed = -dv - twice[m];
+    if (m < kFirstLiquid || v == volumes.end() || !apart.count(m)) continue;
+    const double shed = (-dv - twice[m]) * apart.at(m) / lost.at(m);
     if (shed > limit * v->second) over.volume_change[m] = -shed;
   }
-  if (over.volume_change.empty()) return;
-  const MarkedCells lattice(grid.origin(), cell);
-  for (const auto& [m, x] : erased.erased) {
-    if (over.volume_change.count(m) && !overlapped_there(grid, vox, lattice, m, x)) over.erased.emplace_back(m, x);
-  }
+  std::erase_if(over.erased, [&](const auto& e) { return !over.volume_change.count(e.first); });
   for (const RemovedPiece& d : rupture_droplets(over, lattice)) {
     stats.shed_volume += d.volume;
     droplets.push_back(d);
