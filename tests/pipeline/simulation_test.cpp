@@ -188,11 +188,12 @@ TEST(Simulation, ABodyWithAStartTimeJoinsAtItsFrame) {
   Simulation regions(with_region, build_initial_surfaces(with_region));
   regions.step();
   regions.step();
-  EXPECT_NEAR(volume_of(regions.frame().stats, "water"), water0 + drop, 0.05 * drop) << "frame 2: the region joined";
-  const tracker::FrameSurfaces joined = regions.frame().surfaces;
+  const Frame two = regions.frame();  // frame() builds a Frame: hold it
+  EXPECT_NEAR(volume_of(two.stats, "water"), water0 + drop, 0.05 * drop) << "frame 2: the region joined";
+  const tracker::FrameSurfaces& joined = two.surfaces;
   ASSERT_GT(joined.rls_h, 0.0);
   EXPECT_LT(joined.rls_first_vertex[0], static_cast<int>(joined.materials[0].positions.size())) << "water from the RLS";
-  const MaterialStats& water = regions.frame().stats.materials[0];
+  const MaterialStats& water = two.stats.materials[0];
   const double sphere_area = 4 * std::numbers::pi * 0.08 * 0.08;
   EXPECT_NEAR(water.rls_area, sphere_area, 0.05 * sphere_area) << "stats.jsonl's rls_area: the region's surface";
   EXPECT_LT(water.rls_area, water.area);
