@@ -33,17 +33,12 @@ std::string type_name(const Json& v) {
   return "null";
 }
 
-std::string format(double x) {
-  std::ostringstream s;
-  s << x;
-  return s.str();
-}
 
 std::string describe(const Range& r) {
   const bool lo = std::isfinite(r.lo), hi = std::isfinite(r.hi);
-  if (lo && hi) return std::string("a number in ") + (r.lo_open ? "(" : "[") + format(r.lo) + ", " + format(r.hi) + "]";
-  if (lo) return std::string("a number ") + (r.lo_open ? "> " : ">= ") + format(r.lo);
-  if (hi) return "a number <= " + format(r.hi);
+  if (lo && hi) return std::string("a number in ") + (r.lo_open ? "(" : "[") + format_number(r.lo) + ", " + format_number(r.hi) + "]";
+  if (lo) return std::string("a number ") + (r.lo_open ? "> " : ">= ") + format_number(r.lo);
+  if (hi) return "a number <= " + format_number(r.hi);
   return "a finite number";
 }
 
@@ -116,6 +111,12 @@ std::string quoted_list(const std::vector<std::string>& v) {
 
 }  // namespace
 
+std::string format_number(double x) {
+  std::ostringstream s;
+  s << x;
+  return s.str();
+}
+
 std::string echo_value(const std::string& value) {
   constexpr size_t kMax = 24;
   const std::string shown = printable(value);
@@ -181,7 +182,7 @@ std::optional<double> ObjectReader::to_number(const Json& v, const std::string& 
   const double x = v.get<double>();
   const bool below = r.lo_open ? !(x > r.lo) : !(x >= r.lo);
   if (!std::isfinite(x) || below || !(x <= r.hi)) {
-    diag_.error(where, "expected " + describe(r) + ", got " + format(x));
+    diag_.error(where, "expected " + describe(r) + ", got " + format_number(x));
     return std::nullopt;
   }
   return x;
@@ -211,12 +212,12 @@ std::optional<int> ObjectReader::required_integer(const std::string& key, int lo
     return std::nullopt;
   }
   if (!v->is_number() || (!v->is_number_integer() && v->get<double>() != std::floor(v->get<double>()))) {
-    error(key, "expected " + expect + ", got " + (v->is_number() ? format(v->get<double>()) : type_name(*v)));
+    error(key, "expected " + expect + ", got " + (v->is_number() ? format_number(v->get<double>()) : type_name(*v)));
     return std::nullopt;
   }
   const double x = v->get<double>();
   if (x < lo || x > hi) {
-    error(key, "expected " + expect + ", got " + format(x));
+    error(key, "expected " + expect + ", got " + format_number(x));
     return std::nullopt;
   }
   return static_cast<int>(x);

@@ -18,6 +18,8 @@ using Json = nlohmann::json;
 
 /// Closest candidate to `word` by edit distance, or "" when none is close enough to be a typo.
 std::string suggest(const std::string& word, const std::vector<std::string>& candidates);
+/// A number as an error shows it (1e-3, 0.125).
+std::string format_number(double x);
 /// A value from the scene echoed in an error, quoted and cut to a short prefix ("abc...") so
 /// that no error line grows with the input.
 std::string echo_value(const std::string& value);

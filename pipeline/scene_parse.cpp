@@ -381,11 +381,6 @@ void parse_time(ObjectReader& top, SceneDesc& scene) {
 
 // A later body needs its scene to run past its start.
 void check_later_bodies(const SceneDesc& scene, Diagnostics& diag) {
-  const auto format_number = [](double x) {
-    std::ostringstream s;
-    s << x;
-    return s.str();
-  };
   if (!(scene.time.fps > 0) || scene.time.frames < 1) return;
   const int last = scene.time.frames - 1;
   for (const BodyDesc& b : scene.bodies) {

@@ -84,8 +84,8 @@ void Simulation::step() {
   if (check_) check_mesh(tracker_.mesh(), "advection to frame " + std::to_string(frame_));
 }
 
-// A body with a start time joins S, at rest, at the first frame at or after it, so that a run
-// resumed from any checkpoint adds it at the same frame.
+// A body with a start time joins S (or the RLS) at its frame, BodyDesc::start_frame, so that a
+// run resumed from any checkpoint adds it at the same frame.
 void Simulation::add_later_bodies() {
   for (const InitialSurfaces::Later& b : later_) {
     if (b.frame != frame_) continue;

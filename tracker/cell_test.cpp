@@ -219,7 +219,7 @@ std::vector<Ijk> thin_neck_cells(const SurfaceMesh& mesh, const Srg& grid, const
   for (const auto& [c, m] : candidates) {
     bool thin = true;
     for (int k = 0; k < 8 && thin; ++k) {
-      const int n = grid.find_node(kMeshLevel, {c[0] + (k & 1), c[1] + (k >> 1 & 1), c[2] + (k >> 2 & 1)});
+      const int n = grid.find_node(kMeshLevel, cell_corner(c, k));
       if (n < 0) {
         thin = false;
         break;

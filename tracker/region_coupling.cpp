@@ -12,8 +12,6 @@ namespace {
 
 constexpr int kMeshLevel = Srg::kMeshLevel;
 
-Ijk corner(const Ijk& c, int k) { return {c[0] + (k & 1), c[1] + (k >> 1 & 1), c[2] + (k >> 2 & 1)}; }
-
 bool invalid(const NodeState& s) {
   return s.kind == NodeState::Kind::self_intersecting || s.kind == NodeState::Kind::intra_intersecting;
 }
@@ -111,7 +109,7 @@ Coupling couple_regions(const Srg& grid, const Voxelization& vox, const RegionNo
   for (const Ijk& c : candidates) {
     Cell cell{c, {}, false};
     bool complete = true;
-    for (int k = 0; k < 8 && complete; ++k) complete = (cell.n[k] = grid.find_node(kMeshLevel, corner(c, k))) >= 0;
+    for (int k = 0; k < 8 && complete; ++k) complete = (cell.n[k] = grid.find_node(kMeshLevel, cell_corner(c, k))) >= 0;
     if (!complete) continue;
     cell.crossed = crossed_by_s(vox, cell.n);
     if (cell.crossed) {
@@ -155,7 +153,7 @@ void apply_region_materials(MaterialField& field, const RegionalLevelSet& rls, c
   const double film = 2 * grid.spacing(kMeshLevel);
   for (const Ijk& c : coupling.cells) {
     for (int k = 0; k < 8; ++k) {
-      const int n = grid.find_node(kMeshLevel, corner(c, k));
+      const int n = grid.find_node(kMeshLevel, cell_corner(c, k));
       const RlsValue& r = nodes.value[kMeshLevel][n];
       RlsValue& f = field[kMeshLevel][n];
       if (rupturing && r.code == 0 && f.code >= kFirstLiquid && r.d + f.d < film) {

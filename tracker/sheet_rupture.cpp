@@ -1,5 +1,5 @@
 // Thin-sheet detection by short rays from every triangle into its material, and the droplets a
-// rupture sheds.
+// rupture, or a remeshing that erased liquid, sheds.
 #include "tracker/sheet_rupture.hpp"
 
 #include <tbb/parallel_for.h>
@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <map>
 #include <optional>
+#include <set>
 
 #include "tracker/triangle_grid.hpp"
 
@@ -28,6 +29,52 @@ std::optional<double> ray_hit(const Vec3& o, const Vec3& d, const Vec3& a, const
   const double dist = e2.dot(q) / det;
   if (dist <= 0 || dist > reach) return std::nullopt;
   return dist;
+}
+
+
+// The 2h node at p if it lies inside its liquid twice or more (two drops of one liquid overlapping).
+const NodeState* counted_twice(const Srg& grid, const Voxelization& vox, const Ijk& p) {
+  const int n = grid.find_node(Srg::kMeshLevel, p);
+  const NodeState* s = n >= 0 ? &vox.states[Srg::kMeshLevel][n] : nullptr;
+  return s && s->kind == NodeState::Kind::self_intersecting && s->counter > 1 ? s : nullptr;
+}
+
+// Whether a corner of x's 2h cell was inside m twice.
+bool overlapped_there(const Srg& grid, const Voxelization& vox, const MarkedCells& lattice, MaterialId m, const Vec3& x) {
+  const Ijk c = lattice.cell_of(x);
+  for (int k = 0; k < 8; ++k) {
+    const NodeState* s = counted_twice(grid, vox, cell_corner(c, k));
+    if (s && s->material == m) return true;
+  }
+  return false;
+}
+
+// Per liquid, the volume of the 2h nodes inside it twice (or more) that reach a corner of the
+// cells remeshed through such nodes: what the remeshing merged (not in refused or skipped regions).
+std::map<MaterialId, double> merged_twice(const Srg& grid, const Voxelization& vox, const std::vector<Ijk>& region) {
+  const double cell = grid.spacing(Srg::kMeshLevel), node_volume = cell * cell * cell;
+  const auto twice_at = [&](const Ijk& p) { return counted_twice(grid, vox, p); };
+  std::set<Ijk> seen;
+  std::vector<Ijk> todo;
+  for (const Ijk& c : region) {
+    for (int k = 0; k < 8; ++k) {
+      const Ijk p = cell_corner(c, k);
+      if (twice_at(p) && seen.insert(p).second) todo.push_back(p);
+    }
+  }
+  std::map<MaterialId, double> twice;
+  while (!todo.empty()) {
+    const Ijk p = todo.back();
+    todo.pop_back();
+    const NodeState& s = *twice_at(p);
+    twice[s.material] += (s.counter - 1) * node_volume;
+    for (int a = 0; a < 6; ++a) {
+      Ijk q = p;
+      q[a / 2] += a % 2 ? 1 : -1;
+      if (twice_at(q) && seen.insert(q).second) todo.push_back(q);
+    }
+  }
+  return twice;
 }
 
 }  // namespace
@@ -91,6 +138,31 @@ std::vector<RemovedPiece> rupture_droplets(const RemeshStats& erased, const Mark
     }
   }
   return out;
+}
+
+std::vector<RemovedPiece> erased_droplets(const RemeshStats& erased, const std::vector<Ijk>& remeshed, const Srg& grid,
+                                          const Voxelization& vox, const std::map<MaterialId, double>& volumes,
+                                          double limit) {
+  const double cell = grid.spacing(Srg::kMeshLevel);
+  std::map<MaterialId, double> twice = merged_twice(grid, vox, remeshed);
+  // The vertices lost by each liquid, and those of them away from what was counted twice.
+  const MarkedCells lattice(grid.origin(), cell);
+  std::map<MaterialId, int> lost, apart;
+  RemeshStats over;
+  for (const auto& [m, x] : erased.erased) {
+    ++lost[m];
+    if (overlapped_there(grid, vox, lattice, m, x)) continue;
+    ++apart[m];
+    over.erased.emplace_back(m, x);
+  }
+  for (const auto& [m, dv] : erased.volume_change) {
+    const auto v = volumes.find(m);
+    if (m < kFirstLiquid || v == volumes.end() || !apart.count(m)) continue;
+    const double shed = (-dv - twice[m]) * apart.at(m) / lost.at(m);
+    if (shed > limit * v->second) over.volume_change[m] = -shed;
+  }
+  std::erase_if(over.erased, [&](const auto& e) { return !over.volume_change.count(e.first); });
+  return rupture_droplets(over, lattice);
 }
 
 }  // namespace meniscus::tracker

@@ -2,9 +2,11 @@
 // a sheet of liquid stretched thinner than a fraction of a cell is below what the grid and the
 // solver can see, and stirring thins it without limit (its area, and the mesh, grow
 // exponentially). Such sheets break: the topology pass remeshes their cells, which erases
-// them, and the liquid they held becomes droplets at the vertices the remeshing removed.
+// them, and the liquid they held becomes droplets at the vertices the remeshing removed. The
+// same droplets keep what any pass's remeshing erases past a limit (TopologyOptions::shed_erased).
 #pragma once
 
+#include <map>
 #include <vector>
 
 #include "tracker/marked_cells.hpp"
@@ -24,5 +26,14 @@ std::vector<Ijk> thin_sheet_cells(const SurfaceMesh& mesh, const MarkedCells& la
 /// that lost volume sheds one piece per cell of `lattice` holding vertices it lost, the loss
 /// shared by their count.
 std::vector<RemovedPiece> rupture_droplets(const RemeshStats& erased, const MarkedCells& lattice);
+
+/// The droplets of what a pass's remeshing erased (RemeshOptions::record_erased, summed over
+/// the cells `remeshed`): a liquid that lost more than `limit` of its volume in `volumes` sheds
+/// the loss, less what S counted twice (the 2h nodes inside it twice that reach those cells,
+/// whose merging is no loss), in the share of its lost vertices away from such nodes. Smaller
+/// losses are contouring's rounding and shed nothing (TopologyOptions::shed_erased).
+std::vector<RemovedPiece> erased_droplets(const RemeshStats& erased, const std::vector<Ijk>& remeshed, const Srg& grid,
+                                          const Voxelization& vox, const std::map<MaterialId, double>& volumes,
+                                          double limit);
 
 }  // namespace meniscus::tracker

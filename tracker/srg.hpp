@@ -16,6 +16,9 @@ namespace meniscus::tracker {
 
 using Ijk = std::array<int, 3>;
 
+/// Corner k (0..7, bit a for axis a) of the cell with minimum corner c.
+inline Ijk cell_corner(const Ijk& c, int k) { return {c[0] + (k & 1), c[1] + (k >> 1 & 1), c[2] + (k >> 2 & 1)}; }
+
 class Srg {
  public:
   static constexpr int kLevels = 3;   ///< 0: background 4h, 1: mesh level 2h, 2: RLS level h

@@ -155,83 +155,6 @@ void rupture_sheets(SurfaceMesh& mesh, const Srg& grid, const Voxelization& vox,
                 });
 }
 
-// Whether a corner of x's 2h cell was inside m twice (two drops of one liquid overlapping).
-bool overlapped_there(const Srg& grid, const Voxelization& vox, const MarkedCells& lattice, MaterialId m, const Vec3& x) {
-  const Ijk c = lattice.cell_of(x);
-  for (int k = 0; k < 8; ++k) {
-    const int n = grid.find_node(Srg::kMeshLevel, {c[0] + (k & 1), c[1] + (k >> 1 & 1), c[2] + (k >> 2)});
-    if (n < 0) continue;
-    const NodeState& s = vox.states[Srg::kMeshLevel][n];
-    if (s.kind == NodeState::Kind::self_intersecting && s.material == m && s.counter > 1) return true;
-  }
-  return false;
-}
-
-// Per liquid, the volume of the 2h nodes inside it twice (or more) that reach a corner of the
-// cells remeshed through such nodes: what the remeshing merged (not in refused or skipped regions).
-std::map<MaterialId, double> merged_twice(const Srg& grid, const Voxelization& vox, const std::vector<Ijk>& region) {
-  const double cell = grid.spacing(Srg::kMeshLevel), node_volume = cell * cell * cell;
-  const auto twice_at = [&](const Ijk& p) -> const NodeState* {
-    const int n = grid.find_node(Srg::kMeshLevel, p);
-    const NodeState* s = n >= 0 ? &vox.states[Srg::kMeshLevel][n] : nullptr;
-    return s && s->kind == NodeState::Kind::self_intersecting && s->counter > 1 ? s : nullptr;
-  };
-  std::set<Ijk> seen;
-  std::vector<Ijk> todo;
-  for (const Ijk& c : region) {
-    for (int k = 0; k < 8; ++k) {
-      const Ijk p{c[0] + (k & 1), c[1] + (k >> 1 & 1), c[2] + (k >> 2)};
-      if (twice_at(p) && seen.insert(p).second) todo.push_back(p);
-    }
-  }
-  std::map<MaterialId, double> twice;
-  while (!todo.empty()) {
-    const Ijk p = todo.back();
-    todo.pop_back();
-    const NodeState& s = *twice_at(p);
-    twice[s.material] += (s.counter - 1) * node_volume;
-    for (int a = 0; a < 6; ++a) {
-      Ijk q = p;
-      q[a / 2] += a % 2 ? 1 : -1;
-      if (twice_at(q) && seen.insert(q).second) todo.push_back(q);
-    }
-  }
-  return twice;
-}
-
-// What the remeshing erased of a liquid, when it is more than `limit` of its volume, becomes
-// droplets at the vertices it lost: smaller losses are contouring's rounding, larger ones liquid
-// the 2h cells could not hold. Erased is the loss less what S counted twice (the 2h nodes inside
-// the liquid more than once), whose merging is no loss, in the share of the lost vertices that
-// lay away from such nodes (the 2h nodes undercount a thin lens; its vertices are not erased).
-void shed_erased(const RemeshStats& erased, const Srg& grid, const Voxelization& vox,
-                 const std::map<MaterialId, double>& volumes, double limit, TopologyStats& stats,
-                 std::vector<RemovedPiece>& droplets) {
-  const double cell = grid.spacing(Srg::kMeshLevel);
-  std::map<MaterialId, double> twice = merged_twice(grid, vox, stats.remesh.region);
-  // The vertices lost by each liquid, and those of them away from what was counted twice.
-  const MarkedCells lattice(grid.origin(), cell);
-  std::map<MaterialId, int> lost, apart;
-  RemeshStats over;
-  for (const auto& [m, x] : erased.erased) {
-    ++lost[m];
-    if (overlapped_there(grid, vox, lattice, m, x)) continue;
-    ++apart[m];
-    over.erased.emplace_back(m, x);
-  }
-  for (const auto& [m, dv] : erased.volume_change) {
-    const auto v = volumes.find(m);
-    if (m < kFirstLiquid || v == volumes.end() || !apart.count(m)) continue;
-    const double shed = (-dv - twice[m]) * apart.at(m) / lost.at(m);
-    if (shed > limit * v->second) over.volume_change[m] = -shed;
-  }
-  std::erase_if(over.erased, [&](const auto& e) { return !over.volume_change.count(e.first); });
-  for (const RemovedPiece& d : rupture_droplets(over, lattice)) {
-    stats.shed_volume += d.volume;
-    droplets.push_back(d);
-  }
-}
-
 // The SRG of a pass: S (and the regions) padded by the band, refined around them; its origin on
 // a multiple of 4h, so that the lattice stays where it was from pass to pass.
 std::unique_ptr<Srg> pass_grid(const SurfaceMesh& mesh, const RegionalLevelSet* rls, double band, double h) {
@@ -417,7 +340,10 @@ TopologyStats resolve_topology(SurfaceMesh& mesh, double h, const TopologyOption
     contoured = stats.remesh.cells > 0 && !stats.remesh.reverted && !stats.remesh.skipped && !stats.remesh.refused;
     remesh_necks(mesh, *grid, vox, field, necks, limited, *bins, stats, erased);
     if (limited.remesh.record_erased) {
-      shed_erased(erased, *grid, vox, volumes, options.shed_erased, stats, *droplets);
+      for (const RemovedPiece& d : erased_droplets(erased, stats.remesh.region, *grid, vox, volumes, options.shed_erased)) {
+        stats.shed_volume += d.volume;
+        droplets->push_back(d);
+      }
     }
     if (!sheets.empty()) rupture_sheets(mesh, *grid, vox, field, sheets, limited, *bins, stats, *droplets);
   }
