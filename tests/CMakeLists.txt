@@ -34,7 +34,7 @@ meniscus_tests(tracker_tests
   LIBS meniscus_fluid)
 meniscus_tests(fluid_tests
   SOURCES fluid/analytic_fields_test.cpp fluid/fluid_solver_test.cpp fluid/volume_control_test.cpp
-          fluid/surface_velocity_test.cpp
+          fluid/surface_velocity_test.cpp fluid/wall_slip_test.cpp
   LIBS meniscus_fluid)
 meniscus_tests(render_tests
   SOURCES render/preview_test.cpp render/image_test.cpp render/path_tracer_test.cpp

@@ -13,6 +13,7 @@ long constrain_to_walls(MacVelocity& vel, const SolidFractions& solids,
                         const std::array<std::vector<std::uint8_t>, 3>& projected) {
   if (!solids.has_solids()) return 0;
   const BlockLayout& L = vel.layout;
+  const double dx = L.grid().dx;
   std::array<std::vector<double>, 3> out = vel.u;
   std::atomic<long> set{0};
   for (int a = 0; a < 3; ++a) {
@@ -21,10 +22,13 @@ long constrain_to_walls(MacVelocity& vel, const SolidFractions& solids,
       for (long o = long(s) * BlockLayout::kCells; o < long(s + 1) * BlockLayout::kCells; ++o) {
         if (projected[a][o]) continue;
         const Vec3 x = vel.face_position(a, L.point(o));
-        if (!(solids.distance(x) < 0)) continue;
+        const double d = solids.distance(x);
+        if (!(d < dx)) continue;
         const Vec3 n = solids.normal(x);
         const Vec3 v = vel.sample(x);
-        out[a][o] = (v - v.dot(n) * n)[a];
+        // Outside the wall, within a cell of it, the normal part falls linearly to 0 at the wall.
+        const double keep = d > 0 ? d / dx : 0.0;
+        out[a][o] = (v - (1.0 - keep) * v.dot(n) * n)[a];
         ++mine;
       }
       set += mine;

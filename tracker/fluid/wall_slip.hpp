@@ -16,7 +16,11 @@ namespace meniscus::fluid {
 
 /// Replaces every face that the projection did not set (`projected` is 0) and whose position
 /// lies inside a solid with the a-component of v - (v . n) n, v the sampled velocity there
-/// and n the wall's normal. Returns the number of faces set.
+/// and n the wall's normal; such a face outside the wall but within a cell of it keeps the
+/// fraction d / dx of the normal part (d its distance to the wall), so the normal velocity
+/// falls to 0 at the wall: the extrapolation alone gave a floor on a face plane the velocity of
+/// the cell above, which lifted a liquid off the floor where it welled up and left air under it.
+/// Returns the number of faces set.
 long constrain_to_walls(MacVelocity& vel, const SolidFractions& solids,
                         const std::array<std::vector<std::uint8_t>, 3>& projected);
 
