@@ -68,7 +68,21 @@ struct Patch {
   std::vector<int> slots;   // triangles of S, ascending
   std::vector<int> global;  // patch vertex -> vertex of S
   SurfaceMesh mesh;
-  std::vector<char> rim;    // patch vertices on the patch's own open boundary
+  /// The patch vertices on the patch's own open boundary, found when first asked for: only
+  /// hole filling and the erased-vertex record need them, and the search costs a pass over
+  /// every edge of the patch, every growth round.
+  const std::vector<char>& rim() const {
+    if (rim_.empty()) {
+      rim_.assign(mesh.vertex_count() + 1, 0);  // one more, so that the empty check means unset
+      std::vector<int> all(mesh.triangle_count());
+      for (int t = 0; t < mesh.triangle_count(); ++t) all[t] = t;
+      for (const BoundaryHalfEdge& h : boundary_half_edges(mesh.triangles(), all, all)) rim_[h.from] = rim_[h.to] = 1;
+    }
+    return rim_;
+  }
+
+ private:
+  mutable std::vector<char> rim_;
 };
 
 Patch extract_patch(const SurfaceMesh& s, const TriangleBins& bins, const MarkedCells& cells) {
@@ -88,10 +102,6 @@ Patch extract_patch(const SurfaceMesh& s, const TriangleBins& bins, const Marked
     }
     p.mesh.add_triangle(v[0], v[1], v[2], tri.material);
   }
-  p.rim.assign(p.mesh.vertex_count(), 0);
-  std::vector<int> all(p.mesh.triangle_count());
-  for (int t = 0; t < p.mesh.triangle_count(); ++t) all[t] = t;
-  for (const BoundaryHalfEdge& h : boundary_half_edges(p.mesh.triangles(), all, all)) p.rim[h.from] = p.rim[h.to] = 1;
   return p;
 }
 
@@ -131,8 +141,9 @@ class Remesher {
     return true;
   }
 
-  /// One try on the patch `s`; `rim` flags the patch's own open boundary (left open).
-  Attempt run(const SurfaceMesh& s, const std::vector<char>& rim, const MarkedCells& cells, bool fill_holes) const {
+  /// One try on the patch (its own open boundary, its rim, is left open).
+  Attempt run(const Patch& patch, const MarkedCells& cells, bool fill_holes) const {
+    const SurfaceMesh& s = patch.mesh;
     Attempt at;
     ClipResult clip = clip_out_cells(s, cells);
     at.removed = clip.triangles_removed;
@@ -208,7 +219,7 @@ class Remesher {
       }
     }
     at.stitch = stitch(at.mesh, boundary, polygons, cells, false);
-    if (fill_holes && at.stitch.unmatched > 0) at.stitch.holes_filled = fill_mesh_holes(at.mesh, &rim);
+    if (fill_holes && at.stitch.unmatched > 0) at.stitch.holes_filled = fill_mesh_holes(at.mesh, &patch.rim());
     at.grow.insert(at.stitch.grow.begin(), at.stitch.grow.end());
     at.added = at.mesh.triangle_count() - before;
     return at;
@@ -337,7 +348,7 @@ RemeshStats remesh_cells(SurfaceMesh& mesh, const Srg& grid, const Voxelization&
   for (int round = 0;; ++round) {
     const bool last = round >= options.max_growth;
     patch = extract_patch(mesh, *bins, cells);
-    at = remesher.run(patch.mesh, patch.rim, cells, last && options.fill_holes);
+    at = remesher.run(patch, cells, last && options.fill_holes);
     if ((at.stitch.unmatched == 0 && at.grow.empty()) || last) break;
     // Grow, then flood again: the new cells' other faces must be simple too.
     std::vector<Ijk> wanted = cells.sorted();
@@ -358,7 +369,7 @@ RemeshStats remesh_cells(SurfaceMesh& mesh, const Srg& grid, const Voxelization&
     if (grown == 0) {
       // Nothing left to grow into: go straight to the last resort.
       if (!options.fill_holes) break;
-      at = remesher.run(patch.mesh, patch.rim, cells, true);
+      at = remesher.run(patch, cells, true);
       break;
     }
     ++stats.growth_rounds;
@@ -392,8 +403,9 @@ RemeshStats remesh_cells(SurfaceMesh& mesh, const Srg& grid, const Voxelization&
     stats.volume_change = volume_change(patch.mesh, at.mesh);
     std::vector<char> used(at.mesh.vertex_count(), 0);
     for (const Triangle& t : at.mesh.triangles()) used[t.v[0]] = used[t.v[1]] = used[t.v[2]] = 1;
+    const std::vector<char>& rim = patch.rim();
     for (int v = 0; v < patch.mesh.vertex_count(); ++v) {
-      if (!used[v] && !patch.rim[v]) stats.erased.emplace_back(patch.mesh.vertex_materials()[v], patch.mesh.positions()[v]);
+      if (!used[v] && !rim[v]) stats.erased.emplace_back(patch.mesh.vertex_materials()[v], patch.mesh.positions()[v]);
     }
   }
   splice(mesh, *bins, patch, at.mesh);  // unused vertices stay until the caller drops them
