@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
 """Nine liquids stirred, then dropped, in the double bulb (issue "Liquids in containers behave
-...", part 3; the paper's Fig. 15): runs scenes/nine_liquids.json with --check and prints per
+...", part 3; the paper's Fig. 15): runs scenes/nine_liquids.json (or --scene) with --check and prints per
 frame the liquids' surface area and triangles, each liquid's volume (mesh plus particles)
 against frame 0 (the smallest and the largest), what the frame's topology pass took from the
 liquids' meshes and what the volume control's flow gave back (advection), the cells the pass
@@ -83,9 +83,9 @@ def main():
     ok = finished and worst_min >= 0.95 and worst_max <= 1.01
     print("smallest liquid %.2f%%, largest %.2f%% of frame 0 (targets >= 95%%, <= 101%%), %s at frame %d: %s" % (
         100 * worst_min, 100 * worst_max, "finished" if finished else "stopped", last, "met" if ok else "MISSED"))
-    if len(frame_seconds) > 1:
-        simulated = sorted(frame_seconds[1:])  # frame 0 only writes its outputs
-        slowest = max(frame_seconds[1:])
+    simulated = sorted(x for x in frame_seconds if x[1] != 0)  # frame 0 only writes its outputs
+    if simulated:
+        slowest = simulated[-1]
         print("seconds per frame over %d frames: median %.2f, slowest %.2f (frame %d), total %.0f" % (
             len(simulated), simulated[len(simulated) // 2][0], slowest[0], slowest[1], sum(t for t, _ in simulated)))
     print("frames in " + out)

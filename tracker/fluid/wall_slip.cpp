@@ -1,6 +1,6 @@
 // The slip constraint of Batty et al. 2007 (their "constrain velocity" step), on the faces
-// inside the solids after extrapolation; every face reads the extrapolated field, so the
-// result does not depend on the order the faces are visited in.
+// inside the solids and within a cell of them after extrapolation; every face reads the
+// extrapolated field, so the result does not depend on the order the faces are visited in.
 #include "tracker/fluid/wall_slip.hpp"
 
 #include <tbb/parallel_for.h>
@@ -21,7 +21,10 @@ long constrain_to_walls(MacVelocity& vel, const SolidFractions& solids,
       long mine = 0;
       for (long o = long(s) * BlockLayout::kCells; o < long(s + 1) * BlockLayout::kCells; ++o) {
         if (projected[a][o]) continue;
-        const Vec3 x = vel.face_position(a, L.point(o));
+        const Ijk p = L.point(o);
+        // The domain's own walls stay closed (a container standing on the domain's floor).
+        if ((p[a] <= 0 || p[a] >= L.grid().n[a]) && !(solids.open(a, p[0], p[1], p[2]) > 0)) continue;
+        const Vec3 x = vel.face_position(a, p);
         const double d = solids.distance(x);
         if (!(d < dx)) continue;
         const Vec3 n = solids.normal(x);

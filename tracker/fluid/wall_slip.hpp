@@ -20,6 +20,7 @@ namespace meniscus::fluid {
 /// fraction d / dx of the normal part (d its distance to the wall), so the normal velocity
 /// falls to 0 at the wall: the extrapolation alone gave a floor on a face plane the velocity of
 /// the cell above, which lifted a liquid off the floor where it welled up and left air under it.
+/// Faces on the domain's own walls are left as they are (closed), but for an open top.
 /// Returns the number of faces set.
 long constrain_to_walls(MacVelocity& vel, const SolidFractions& solids,
                         const std::array<std::vector<std::uint8_t>, 3>& projected);
