@@ -33,7 +33,6 @@ std::string type_name(const Json& v) {
   return "null";
 }
 
-
 std::string describe(const Range& r) {
   const bool lo = std::isfinite(r.lo), hi = std::isfinite(r.hi);
   if (lo && hi) return std::string("a number in ") + (r.lo_open ? "(" : "[") + format_number(r.lo) + ", " + format_number(r.hi) + "]";

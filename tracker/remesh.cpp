@@ -24,8 +24,6 @@ constexpr int kMeshLevel = Srg::kMeshLevel;
 
 MaterialId liquid_or_air(int code) { return code >= kFirstLiquid ? code : kAir; }
 
-Ijk corner_of(const Ijk& c, int corner) { return {c[0] + (corner & 1), c[1] + (corner >> 1 & 1), c[2] + (corner >> 2 & 1)}; }
-
 struct Attempt {
   SurfaceMesh mesh;
   StitchResult stitch;
@@ -136,7 +134,7 @@ class Remesher {
 
   bool remeshable(const Ijk& c) const {
     for (int k = 0; k < 8; ++k) {
-      if (grid_.find_node(kMeshLevel, corner_of(c, k)) < 0) return false;
+      if (grid_.find_node(kMeshLevel, cell_corner(c, k)) < 0) return false;
     }
     return true;
   }
@@ -159,7 +157,7 @@ class Remesher {
     for (const Ijk& c : cells.sorted()) {
       std::array<int, 8> nodes, codes;
       for (int k = 0; k < 8; ++k) {
-        nodes[k] = grid_.find_node(kMeshLevel, corner_of(c, k));
+        nodes[k] = grid_.find_node(kMeshLevel, cell_corner(c, k));
         codes[k] = liquid_or_air(field_[kMeshLevel][nodes[k]].code);
       }
       std::array<int, 8> liquids = codes;
@@ -176,7 +174,7 @@ class Remesher {
             const int e = loop.edges[i_e];
             const int ca = topo.edge_corners[e][0], cb = topo.edge_corners[e][1];
             const int axis = (ca ^ cb) == 1 ? 0 : ((ca ^ cb) == 2 ? 1 : 2);
-            const Ijk lower = corner_of(c, ca);
+            const Ijk lower = cell_corner(c, ca);
             const std::uint64_t id = MarkedCells::edge_id(lower, axis);
             key[e] = static_cast<std::int64_t>(id);
             vertex[e] = stencil(at, boundary, cells, interior, id, lower, axis, nodes[ca], nodes[cb], x);

@@ -31,7 +31,6 @@ std::optional<double> ray_hit(const Vec3& o, const Vec3& d, const Vec3& a, const
   return dist;
 }
 
-
 // The 2h node at p if it lies inside its liquid twice or more (two drops of one liquid overlapping).
 const NodeState* counted_twice(const Srg& grid, const Voxelization& vox, const Ijk& p) {
   const int n = grid.find_node(Srg::kMeshLevel, p);
@@ -53,25 +52,24 @@ bool overlapped_there(const Srg& grid, const Voxelization& vox, const MarkedCell
 // cells remeshed through such nodes: what the remeshing merged (not in refused or skipped regions).
 std::map<MaterialId, double> merged_twice(const Srg& grid, const Voxelization& vox, const std::vector<Ijk>& region) {
   const double cell = grid.spacing(Srg::kMeshLevel), node_volume = cell * cell * cell;
-  const auto twice_at = [&](const Ijk& p) { return counted_twice(grid, vox, p); };
   std::set<Ijk> seen;
   std::vector<Ijk> todo;
   for (const Ijk& c : region) {
     for (int k = 0; k < 8; ++k) {
       const Ijk p = cell_corner(c, k);
-      if (twice_at(p) && seen.insert(p).second) todo.push_back(p);
+      if (counted_twice(grid, vox, p) && seen.insert(p).second) todo.push_back(p);
     }
   }
   std::map<MaterialId, double> twice;
   while (!todo.empty()) {
     const Ijk p = todo.back();
     todo.pop_back();
-    const NodeState& s = *twice_at(p);
+    const NodeState& s = *counted_twice(grid, vox, p);
     twice[s.material] += (s.counter - 1) * node_volume;
     for (int a = 0; a < 6; ++a) {
       Ijk q = p;
       q[a / 2] += a % 2 ? 1 : -1;
-      if (twice_at(q) && seen.insert(q).second) todo.push_back(q);
+      if (counted_twice(grid, vox, q) && seen.insert(q).second) todo.push_back(q);
     }
   }
   return twice;
