@@ -69,11 +69,11 @@ bool inconsistent_order(const NodeState& from, It begin, It end) {
 
 }  // namespace
 
-EdgeClass classify_edge(const Voxelization& vox, int node, int next, int axis) {
+EdgeClass classify_edge(const Voxelization& vox, int node, int next, int axis, int level) {
   EdgeClass e;
-  const auto& states = vox.states[kMeshLevel];
-  const auto& start = vox.start[kMeshLevel][axis];
-  const auto& cross = vox.crossings[kMeshLevel][axis];
+  const auto& states = vox.states[level];
+  const auto& start = vox.start[level][axis];
+  const auto& cross = vox.crossings[level][axis];
   for (int k = start[node]; k < start[node + 1] && !e.multi_crossed; ++k) {
     for (int q = start[node]; q < k; ++q) e.multi_crossed |= cross[q].material == cross[k].material;
   }
@@ -81,7 +81,7 @@ EdgeClass classify_edge(const Voxelization& vox, int node, int next, int axis) {
     e.ridging = true;
     return e;
   }
-  if (inconsistent_order(vox.line_states[axis][node], cross.begin() + start[node], cross.begin() + start[node + 1])) {
+  if (inconsistent_order(vox.line_states[level][axis][node], cross.begin() + start[node], cross.begin() + start[node + 1])) {
     e.ridging = true;
     return e;
   }

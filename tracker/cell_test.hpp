@@ -19,8 +19,9 @@ struct EdgeClass {
   bool multi_crossed = false;  ///< crossed more than once by one material's surface
 };
 
-/// Classifies the 2h edge from level-1 node `node` to its +axis neighbour `next`.
-EdgeClass classify_edge(const Voxelization& vox, int node, int next, int axis);
+/// Classifies the edge from node `node` of a refined level (the 2h mesh level unless told) to
+/// its +axis neighbour `next`.
+EdgeClass classify_edge(const Voxelization& vox, int node, int next, int axis, int level = Srg::kMeshLevel);
 
 struct CellTestResult {
   std::vector<Ijk> complex_cells;         ///< level-1 cells (min corner) marked by ridging edges

@@ -83,10 +83,10 @@ MaterialField material_field(const SurfaceMesh& mesh, const Srg& grid, const Vox
 }
 
 void fill_distances(MaterialField& field, const SurfaceView& mesh, const Srg& grid, const std::vector<int>& nodes,
-                    double radius) {
+                    double radius, int level) {
   if (nodes.empty() || mesh.triangles.empty()) return;
   const DistanceBins bins(mesh, 2 * grid.h());
-  constexpr int L = 1;
+  const int L = level;
   tbb::parallel_for(size_t(0), nodes.size(), [&](size_t k) {
     const int i = nodes[k];
     const Vec3 p = grid.node_position(L, i);

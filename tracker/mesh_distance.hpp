@@ -28,11 +28,11 @@ using MaterialField = RegionalLevelSet::LevelValues;
 MaterialField material_field(const SurfaceMesh& mesh, const Srg& grid, const Voxelization& vox, double radius,
                              bool distances = true);
 
-/// Exact d_S (within `radius`) at the given mesh-level (level 1) nodes, to the mesh of each
+/// Exact d_S (within `radius`) at the given nodes of `level` (the 2h mesh level unless told), to the mesh of each
 /// node's material in `field` (the nearest mesh for air, undecided nodes and materials `mesh`
 /// no longer has): for the nodes where a topology pass needs it, since computing d_S
 /// everywhere would cost more than the rest of the pass.
 void fill_distances(MaterialField& field, const SurfaceView& mesh, const Srg& grid, const std::vector<int>& nodes,
-                    double radius);
+                    double radius, int level = Srg::kMeshLevel);
 
 }  // namespace meniscus::tracker

@@ -35,6 +35,20 @@ bool crossed_by_s(const Voxelization& vox, const std::array<int, 8>& n) {
   return false;
 }
 
+// The region codes at a 2h cell's nodes: its 27 h nodes where it is refined to h, else its
+// eight corners.
+template <class F>
+void for_codes(const Srg& grid, const RegionNodes& nodes, const Ijk& c, F&& f) {
+  if (grid.find_node(Srg::kFinest, {2 * c[0] + 1, 2 * c[1] + 1, 2 * c[2] + 1}) >= 0) {
+    for (int k = 0; k < 27; ++k) {
+      const int n = grid.find_node(Srg::kFinest, {2 * c[0] + k % 3, 2 * c[1] + k / 3 % 3, 2 * c[2] + k / 9});
+      if (n >= 0) f(nodes.value[Srg::kFinest][n].code);
+    }
+    return;
+  }
+  for (int k = 0; k < 8; ++k) f(nodes.value[kMeshLevel][grid.find_node(kMeshLevel, cell_corner(c, k))].code);
+}
+
 }  // namespace
 
 Aabb region_bounds(const RegionalLevelSet& rls) {
@@ -59,12 +73,15 @@ std::vector<std::uint8_t> region_band_levels(const RegionalLevelSet& rls, const 
     for (int i = 0; i < g.node_count(l); ++i) {
       if (v[i].code <= 0) continue;
       const Vec3 x = g.node_position(l, i);
+      // The RLS level near the isosurface, where type-2 remeshing contours a region that
+      // meets S (§6.1); the mesh level deeper inside.
+      const std::uint8_t wanted = v[i].d < grid.spacing(0) ? Srg::kFinest : kMeshLevel;
       const Ijk lo = grid.cell_of(x - reach), hi = grid.cell_of(x + reach);
       for (int z = lo[2]; z <= hi[2]; ++z) {
         for (int y = lo[1]; y <= hi[1]; ++y) {
           for (int c = lo[0]; c <= hi[0]; ++c) {
             auto& level = levels[grid.cell_index({c, y, z})];
-            level = std::max<std::uint8_t>(level, kMeshLevel);
+            level = std::max(level, wanted);
           }
         }
       }
@@ -92,12 +109,18 @@ RegionNodes sample_regions(const RegionalLevelSet& rls, const Srg& grid) {
 
 Coupling couple_regions(const Srg& grid, const Voxelization& vox, const RegionNodes& nodes) {
   const auto& r = nodes.value[kMeshLevel];
-  // Cells with a region node at a corner, with their corners.
+  const auto& fine = nodes.value[Srg::kFinest];
+  // Cells with a region node at a corner or, at the h level, inside or on them.
   std::set<Ijk> candidates;
   for (int i = 0; i < grid.node_count(kMeshLevel); ++i) {
     if (r[i].code <= 0) continue;
     const Ijk p = grid.node_coord(kMeshLevel, i);
     for (int k = 0; k < 8; ++k) candidates.insert({p[0] - (k & 1), p[1] - (k >> 1 & 1), p[2] - (k >> 2 & 1)});
+  }
+  for (int i = 0; i < grid.node_count(Srg::kFinest); ++i) {
+    if (fine[i].code <= 0) continue;
+    const Ijk p = grid.node_coord(Srg::kFinest, i);
+    for (int k = 0; k < 8; ++k) candidates.insert({(p[0] - (k & 1)) >> 1, (p[1] - (k >> 1 & 1)) >> 1, (p[2] - (k >> 2 & 1)) >> 1});
   }
   struct Cell {
     Ijk c;
@@ -113,20 +136,23 @@ Coupling couple_regions(const Srg& grid, const Voxelization& vox, const RegionNo
     if (!complete) continue;
     cell.crossed = crossed_by_s(vox, cell.n);
     if (cell.crossed) {
-      for (int k = 0; k < 8; ++k) {
-        if (r[cell.n[k]].code > 0) coupled.insert(r[cell.n[k]].code);
-      }
+      for_codes(grid, nodes, c, [&](int code) {
+        if (code > 0) coupled.insert(code);
+      });
     }
     cells.push_back(cell);
   }
   Coupling out;
   out.regions.assign(coupled.begin(), coupled.end());
   for (const Cell& cell : cells) {
-    int inside = 0;
-    for (int k = 0; k < 8; ++k) inside += coupled.count(r[cell.n[k]].code) > 0;
+    int inside = 0, all = 0;
+    for_codes(grid, nodes, cell.c, [&](int code) {
+      inside += coupled.count(code) > 0;
+      ++all;
+    });
     // The isosurface of a coupled region crosses the cell, or the cell lies inside one and S
     // crosses it (the extreme case of §5.3).
-    if ((inside > 0 && inside < 8) || (inside == 8 && cell.crossed)) out.cells.push_back(cell.c);
+    if ((inside > 0 && inside < all) || (inside == all && cell.crossed)) out.cells.push_back(cell.c);
   }
   return out;
 }
@@ -151,16 +177,21 @@ void apply_region_materials(MaterialField& field, const RegionalLevelSet& rls, c
   bool rupturing = false;
   for (int code : regions) rupturing = rupturing || (rls.region(code).film >= kFirstLiquid && rls.region(code).wrapping < kFirstLiquid);
   const double film = 2 * grid.spacing(kMeshLevel);
+  const auto ether = [&](int level, int n) {
+    if (n < 0) return;
+    const RlsValue& r = nodes.value[level][n];
+    RlsValue& f = field[level][n];
+    if (rupturing && r.code == 0 && f.code >= kFirstLiquid && r.d + f.d < film) {
+      f = {kAir, f.d};
+    } else if (!coupled(r.code) && r.d < f.d) {
+      f.d = r.d;
+    }
+  };
   for (const Ijk& c : coupling.cells) {
-    for (int k = 0; k < 8; ++k) {
-      const int n = grid.find_node(kMeshLevel, cell_corner(c, k));
-      const RlsValue& r = nodes.value[kMeshLevel][n];
-      RlsValue& f = field[kMeshLevel][n];
-      if (rupturing && r.code == 0 && f.code >= kFirstLiquid && r.d + f.d < film) {
-        f = {kAir, f.d};
-        continue;
-      }
-      if (!coupled(r.code) && r.d < f.d) f.d = r.d;
+    for (int k = 0; k < 8; ++k) ether(kMeshLevel, grid.find_node(kMeshLevel, cell_corner(c, k)));
+    // The h nodes of the cell, for type-2 remeshing on the h cells.
+    for (int k = 0; k < 27; ++k) {
+      ether(Srg::kFinest, grid.find_node(Srg::kFinest, {2 * c[0] + k % 3, 2 * c[1] + k / 3 % 3, 2 * c[2] + k / 9}));
     }
   }
 }

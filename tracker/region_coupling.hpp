@@ -1,10 +1,9 @@
 // Mesh/RLS coupling inside the topology pass (paper §3.3 Eq. 3-4, §5.3 "Cell Test with RLS",
 // §6.1 type-2 operation): RLS regions that touch or cross S are marked; the 2h cells their
 // isosurfaces cross, and the cells inside them that S crosses, become complex; their nodes take
-// (M_R, d_R) and their neighbours d = min(d_S, d_R), so the pass's remeshing contours them into S
-// with per-material marching cubes stitched to S along the region boundary; then they leave the
-// RLS. Isolated regions (far from S) are left alone. The contouring is on the 2h mesh cells,
-// not on h cells as the paper's Alg. 3 does (see the coupling issue's note).
+// (M_R, d_R) and their neighbours d = min(d_S, d_R), so the pass's type-2 remeshing contours
+// them into S on the h cells (Alg. 3) with per-material marching cubes stitched to S along the
+// region boundary; then they leave the RLS. Isolated regions (far from S) are left alone.
 #pragma once
 
 #include <cstdint>
@@ -19,8 +18,9 @@ namespace meniscus::tracker {
 /// Bounding box of the nodes inside some region (empty when no node is).
 Aabb region_bounds(const RegionalLevelSet& rls);
 
-/// `levels` (background cells of the pass's `grid`; empty: all 0) raised to the mesh level
-/// wherever a region's node lies within one background cell.
+/// `levels` (background cells of the pass's `grid`; empty: all 0) raised wherever a region's
+/// node lies within one background cell: to the RLS level h where the node is that near the
+/// region's isosurface, else to the mesh level.
 std::vector<std::uint8_t> region_band_levels(const RegionalLevelSet& rls, const Srg& grid,
                                              std::vector<std::uint8_t> levels);
 
@@ -36,11 +36,13 @@ struct Coupling {
 };
 
 /// The cell test with RLS: a region is coupled when a 2h cell with one of its nodes at a corner
-/// is crossed by S (or has corners in an invalid state, or in different materials of S).
+/// (or at one of its h nodes) is crossed by S (or has corners in an invalid state, or in
+/// different materials of S). Its cells are those its isosurface crosses, read on the h nodes.
 Coupling couple_regions(const Srg& grid, const Voxelization& vox, const RegionNodes& nodes);
 
 /// Eq. 3-4 for the coupled regions: their nodes take m = M_R(r) and d = d_R on every level;
-/// the ether corners of the coupling's cells d = min(d_S, d_R), so Eq. 16 finds the isosurface.
+/// the ether nodes of the coupling's cells (2h corners and h nodes) d = min(d_S, d_R), so
+/// Eq. 16 finds the isosurface.
 void apply_region_materials(MaterialField& field, const RegionalLevelSet& rls, const RegionNodes& nodes,
                             const Coupling& coupling, const Srg& grid);
 

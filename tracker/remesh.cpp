@@ -1,5 +1,6 @@
-// Type-1 remeshing: node materials -> per-material marching cubes loops with Eq. 16 stencil
-// points -> clipped S + new triangles, stitched; the region grows until the stitch closes.
+// Type-1 and type-2 remeshing: node materials -> per-material marching cubes loops with Eq. 16
+// stencil points -> clipped S + new triangles, stitched; the region grows until the stitch
+// closes. Type-2 runs the same on the h cells inside 2h cells, growing by whole 2h cells.
 #include "tracker/remesh.hpp"
 
 #include <algorithm>
@@ -21,6 +22,17 @@ namespace meniscus::tracker {
 namespace {
 
 constexpr int kMeshLevel = Srg::kMeshLevel;
+
+// The 2h cells that hold some cells of `level` (floor halving: `>>` on negative coordinates).
+std::vector<Ijk> mesh_cells_of(const std::vector<Ijk>& cells, int level) {
+  std::vector<Ijk> out;
+  out.reserve(cells.size());
+  const int shift = level - kMeshLevel;
+  for (const Ijk& c : cells) out.push_back({c[0] >> shift, c[1] >> shift, c[2] >> shift});
+  std::sort(out.begin(), out.end());
+  out.erase(std::unique(out.begin(), out.end()), out.end());
+  return out;
+}
 
 MaterialId liquid_or_air(int code) { return code >= kFirstLiquid ? code : kAir; }
 
@@ -83,6 +95,7 @@ struct Patch {
   mutable std::vector<char> rim_;
 };
 
+// `cells` on the bins' own (2h) lattice.
 Patch extract_patch(const SurfaceMesh& s, const TriangleBins& bins, const MarkedCells& cells) {
   Patch p;
   p.slots = bins.near(cells, kPatchReach);
@@ -130,11 +143,11 @@ void splice(SurfaceMesh& s, TriangleBins& bins, const Patch& p, const SurfaceMes
 class Remesher {
  public:
   Remesher(const Srg& grid, const Voxelization& vox, const MaterialField& field, const RemeshOptions& opt)
-      : grid_(grid), vox_(vox), field_(field), opt_(opt) {}
+      : grid_(grid), vox_(vox), field_(field), opt_(opt), level_(opt.level) {}
 
   bool remeshable(const Ijk& c) const {
     for (int k = 0; k < 8; ++k) {
-      if (grid_.find_node(kMeshLevel, cell_corner(c, k)) < 0) return false;
+      if (grid_.find_node(level_, cell_corner(c, k)) < 0) return false;
     }
     return true;
   }
@@ -157,8 +170,8 @@ class Remesher {
     for (const Ijk& c : cells.sorted()) {
       std::array<int, 8> nodes, codes;
       for (int k = 0; k < 8; ++k) {
-        nodes[k] = grid_.find_node(kMeshLevel, cell_corner(c, k));
-        codes[k] = liquid_or_air(field_[kMeshLevel][nodes[k]].code);
+        nodes[k] = grid_.find_node(level_, cell_corner(c, k));
+        codes[k] = liquid_or_air(field_[level_][nodes[k]].code);
       }
       std::array<int, 8> liquids = codes;
       std::sort(liquids.begin(), liquids.end());
@@ -245,16 +258,17 @@ class Remesher {
     }
     auto [it, inserted] = interior.try_emplace(id * 64 + x, -1);
     if (!inserted) return it->second;
-    const RlsValue& fa = field_[kMeshLevel][na];
-    const RlsValue& fb = field_[kMeshLevel][nb];
+    const RlsValue& fa = field_[level_][na];
+    const RlsValue& fb = field_[level_][nb];
     const MaterialId other = liquid_or_air(fa.code) == x ? liquid_or_air(fb.code) : liquid_or_air(fa.code);
     double t = -1.0;
-    if (other == kAir && !classify_edge(vox_, na, nb, axis).ridging) {
-      // x against air with one crossing of x: the crossing itself.
-      const auto& st = vox_.start[kMeshLevel][axis];
+    if (other == kAir && !classify_edge(vox_, na, nb, axis, level_).ridging) {
+      // x against air with one crossing of x: the crossing itself (Alg. 3: where an RLS
+      // isosurface crosses instead, x is the region's material, which S does not cross here).
+      const auto& st = vox_.start[level_][axis];
       int count = 0;
       for (int k = st[na]; k < st[na + 1]; ++k) {
-        const EdgeCrossing& e = vox_.crossings[kMeshLevel][axis][k];
+        const EdgeCrossing& e = vox_.crossings[level_][axis][k];
         if (e.material == x) {
           ++count;
           t = e.t;
@@ -269,7 +283,7 @@ class Remesher {
       t = sum > 0 ? fa.d / sum : 0.5;
     }
     t = std::clamp(t, opt_.min_fraction, 1.0 - opt_.min_fraction);
-    const Vec3 pa = grid_.node_position(kMeshLevel, na), pb = grid_.node_position(kMeshLevel, nb);
+    const Vec3 pa = grid_.node_position(level_, na), pb = grid_.node_position(level_, nb);
     it->second = at.mesh.add_vertex(pa + t * (pb - pa), x);
     return it->second;
   }
@@ -278,9 +292,20 @@ class Remesher {
   const Voxelization& vox_;
   const MaterialField& field_;
   const RemeshOptions& opt_;
+  const int level_;
 };
 
 }  // namespace
+
+std::vector<Ijk> level_cells_of(const std::vector<Ijk>& mesh_cells, int level) {
+  if (level == kMeshLevel) return mesh_cells;
+  std::vector<Ijk> out;
+  out.reserve(8 * mesh_cells.size());
+  for (const Ijk& c : mesh_cells) {
+    for (int k = 0; k < 8; ++k) out.push_back(cell_corner({2 * c[0], 2 * c[1], 2 * c[2]}, k));
+  }
+  return out;
+}
 
 RemeshStats& RemeshStats::operator+=(const RemeshStats& o) {
   cells += o.cells;
@@ -335,17 +360,24 @@ RemeshStats remesh_cells(SurfaceMesh& mesh, const Srg& grid, const Voxelization&
   RemeshStats stats;
   if (marked.empty()) return stats;
   const Remesher remesher(grid, vox, field, options);
-  MarkedCells cells(grid.origin(), grid.spacing(kMeshLevel));
+  const int level = options.level;
+  MarkedCells cells(grid.origin(), grid.spacing(level));
   for (const Ijk& c : marked) {
     if (remesher.remeshable(c)) cells.insert(c);
   }
+  // The 2h cells around the region, for the bins (on the 2h lattice) and the flood fill.
+  const auto on_mesh_lattice = [&] {
+    MarkedCells out(grid.origin(), grid.spacing(kMeshLevel));
+    for (const Ijk& c : mesh_cells_of(cells.sorted(), level)) out.insert(c);
+    return out;
+  };
   std::optional<TriangleBins> own;
-  if (!bins) bins = &own.emplace(mesh, cells);
+  if (!bins) bins = &own.emplace(mesh, on_mesh_lattice());
   Attempt at;
   Patch patch;
   for (int round = 0;; ++round) {
     const bool last = round >= options.max_growth;
-    patch = extract_patch(mesh, *bins, cells);
+    patch = extract_patch(mesh, *bins, level == kMeshLevel ? cells : on_mesh_lattice());
     at = remesher.run(patch, cells, last && options.fill_holes);
     if ((at.stitch.unmatched == 0 && at.grow.empty()) || last) break;
     // Grow, then flood again: the new cells' other faces must be simple too.
@@ -354,7 +386,7 @@ RemeshStats remesh_cells(SurfaceMesh& mesh, const Srg& grid, const Voxelization&
       if (!cells.contains(c) && remesher.remeshable(c)) wanted.push_back(c);
     }
     int grown = 0;
-    for (const Ijk& c : grow_to_simple_faces(grid, vox, wanted)) {
+    for (const Ijk& c : level_cells_of(grow_to_simple_faces(grid, vox, mesh_cells_of(wanted, level)), level)) {
       if (!cells.contains(c) && remesher.remeshable(c)) {
         cells.insert(c);
         ++grown;
@@ -372,8 +404,8 @@ RemeshStats remesh_cells(SurfaceMesh& mesh, const Srg& grid, const Voxelization&
     }
     ++stats.growth_rounds;
   }
-  stats.cells = cells.size();
-  stats.region = cells.sorted();
+  stats.region = mesh_cells_of(cells.sorted(), level);  // sorted as std::binary_search reads it
+  stats.cells = static_cast<int>(stats.region.size());
   stats.holes_filled = at.stitch.holes_filled;
   stats.triangles_removed = at.removed;
   stats.triangles_added = at.added;

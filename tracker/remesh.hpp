@@ -19,6 +19,10 @@ namespace meniscus::tracker {
 class TriangleBins;
 
 struct RemeshOptions {
+  /// The lattice level of the cells: the 2h mesh cells (type-1), or the h cells of type-2
+  /// remeshing (Srg::kFinest; §6.1: the cells RLS isosurfaces cross, contoured at the RLS's own
+  /// resolution), which grow by whole 2h cells, whose faces the flood fill keeps simple.
+  int level = Srg::kMeshLevel;
   int max_growth = 6;  ///< times a region may grow because its stitch did not close
   bool fill_holes = true;     ///< last resort: triangulate holes that still do not close
   /// New stencil points stay at least this fraction of an edge away from its nodes, so no
@@ -39,7 +43,7 @@ struct RemeshOptions {
 };
 
 struct RemeshStats {
-  int cells = 0;            ///< 2h cells remeshed, after growth
+  int cells = 0;            ///< 2h cells remeshed (or holding the h cells remeshed), after growth
   int growth_rounds = 0;    ///< tries that grew the region
   int holes_filled = 0;     ///< last-resort hole triangulations
   int triangles_removed = 0;
@@ -48,7 +52,9 @@ struct RemeshStats {
   std::string failure;      ///< why, when reverted
   int skipped = 0;          ///< regions left alone because they outgrew max_cells
   int refused = 0;          ///< regions left alone because of max_volume_change
-  std::vector<Ijk> region;  ///< the cells remeshed (sorted), after growth; empty if S was left as it was
+  /// The 2h cells remeshed (or holding the h cells remeshed), after growth, in std::array's
+  /// order; empty if S was left as it was.
+  std::vector<Ijk> region;
   /// With RemeshOptions::record_erased, once spliced: each material's volume change, and the
   /// vertices of S the remeshing no longer uses, with their material.
   std::map<MaterialId, double> volume_change;
@@ -58,9 +64,13 @@ struct RemeshStats {
   RemeshStats& operator+=(const RemeshStats& o);
 };
 
-/// Remeshes the level-1 cells `marked` (min-corner coordinates) of `grid`; vertices that no
-/// triangle uses any more stay in `mesh` (SurfaceMesh::remove_unused_vertices drops them). `field` holds every
-/// level-1 node's material (after material estimation) and d_S.
+/// The cells of `level` (the h level unless told) that some 2h cells hold.
+std::vector<Ijk> level_cells_of(const std::vector<Ijk>& mesh_cells, int level = Srg::kFinest);
+
+/// Remeshes the cells `marked` (min-corner coordinates on the lattice of RemeshOptions::level) of
+/// `grid`; vertices that no triangle uses any more stay in `mesh`
+/// (SurfaceMesh::remove_unused_vertices drops them). `field` holds the level's nodes' materials
+/// (after material estimation) and distances; `bins` are on the 2h lattice.
 /// Each attempt works on the patch of S around the cells (found in `bins`, which follows the
 /// splice; without it one is built), so its cost follows the region, not S.
 RemeshStats remesh_cells(SurfaceMesh& mesh, const Srg& grid, const Voxelization& vox, const MaterialField& field,

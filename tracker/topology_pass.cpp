@@ -2,6 +2,7 @@
 #include "tracker/topology_pass.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <map>
 #include <optional>
@@ -35,16 +36,19 @@ void estimate_invalid_nodes(MaterialField& field, const SurfaceMesh& mesh, const
   const auto identity = [](const Vec3& x) { return x; };
   const std::function<Vec3(const Vec3&)>& trace = back_trace ? back_trace : identity;
   if (memory.grid) {
-    std::vector<char> wanted(memory.grid->node_count(Srg::kMeshLevel), 0);
+    std::array<std::vector<char>, Srg::kLevels> wanted;  // per refined level of the previous grid
+    for (int l = Srg::kMeshLevel; l < Srg::kLevels; ++l) wanted[l].assign(memory.grid->node_count(l), 0);
     for (int l = 0; l < Srg::kLevels; ++l) {
       for (int i = 0; i < grid.node_count(l); ++i) {
         if (field[l][i].code >= 0) continue;
         const Srg::Stencil st = memory.grid->locate(trace(grid.node_position(l, i)));
-        if (st.level != Srg::kMeshLevel) continue;
-        for (int n : st.nodes) wanted[n] = 1;
+        if (st.level < Srg::kMeshLevel) continue;
+        for (int n : st.nodes) wanted[st.level][n] = 1;
       }
     }
-    fill_distances(memory.field, memory.surface.view(mesh), *memory.grid, flagged(wanted), radius);
+    for (int l = Srg::kMeshLevel; l < Srg::kLevels; ++l) {
+      fill_distances(memory.field, memory.surface.view(mesh), *memory.grid, flagged(wanted[l]), radius, l);
+    }
   }
   const PreviousMaterials previous{memory.grid.get(), memory.grid ? &memory.field : nullptr};
   estimate_materials(field, grid, vox, trace, previous, rls);
@@ -65,6 +69,47 @@ void distances_near(MaterialField& field, const SurfaceMesh& mesh, const Srg& gr
     }
   }
   fill_distances(field, mesh.view(), grid, flagged(wanted), radius);
+}
+
+// Exact d_S at the h nodes of type-2 regions' 2h cells and of the cells around them (growth).
+void fine_distances_near(MaterialField& field, const SurfaceMesh& mesh, const Srg& grid, double radius,
+                         const std::vector<std::vector<Ijk>>& regions) {
+  if (regions.empty()) return;
+  std::vector<char> wanted(grid.node_count(Srg::kFinest), 0);
+  for (const auto& cells : regions) {
+    for (const Ijk& c : cells) {
+      for (int d = 0; d < 7 * 7 * 7; ++d) {
+        const Ijk p{2 * c[0] + d % 7 - 2, 2 * c[1] + d / 7 % 7 - 2, 2 * c[2] + d / 49 - 2};
+        if (const int n = grid.find_node(Srg::kFinest, p); n >= 0) wanted[n] = 1;
+      }
+    }
+  }
+  fill_distances(field, mesh.view(), grid, flagged(wanted), radius, Srg::kFinest);
+}
+
+// Splits the marked cells' connected regions: those that contour coupled regions (they hold a
+// cell of `coupled`, sorted) on the h cells (type-2, §6.1), where the pass's grid has them
+// everywhere, and the rest, which stay in `marked` (type-1).
+std::vector<std::vector<Ijk>> take_type2(std::vector<Ijk>& marked, const std::vector<Ijk>& coupled, const Srg& grid) {
+  std::vector<std::vector<Ijk>> type2;
+  if (coupled.empty()) return type2;
+  std::vector<Ijk> rest;
+  for (auto& region : connected_regions(marked)) {
+    const bool couples = std::any_of(region.begin(), region.end(), [&](const Ijk& c) {
+      return std::binary_search(coupled.begin(), coupled.end(), c);
+    });
+    const bool fine = std::all_of(region.begin(), region.end(), [&](const Ijk& c) {
+      return grid.find_node(Srg::kFinest, {2 * c[0] + 1, 2 * c[1] + 1, 2 * c[2] + 1}) >= 0;
+    });
+    if (couples && fine) {
+      type2.push_back(std::move(region));
+    } else {
+      rest.insert(rest.end(), region.begin(), region.end());
+    }
+  }
+  std::sort(rest.begin(), rest.end());
+  marked = std::move(rest);
+  return type2;
 }
 
 // Whether a region touches (26-neighbourhood) the sorted cells `remeshed`.
@@ -216,6 +261,7 @@ TopologyStats& TopologyStats::operator+=(const TopologyStats& o) {
   coupled_regions += o.coupled_regions;
   absorbed_regions += o.absorbed_regions;
   coupled_cells += o.coupled_cells;
+  type2_cells += o.type2_cells;
   crossing_cells += o.crossing_cells;
   ruptured_sheets += o.ruptured_sheets;
   thin_sheet_cells += o.thin_sheet_cells;
@@ -247,7 +293,7 @@ std::vector<std::pair<std::string, double>> TopologyStats::fields() const {
           {"absorbed_regions", absorbed_regions}, {"coupled_cells", coupled_cells},
           {"ruptured_sheets", ruptured_sheets}, {"thin_sheet_cells", thin_sheet_cells},
           {"ruptured_volume", ruptured_volume}, {"crossing_cells", crossing_cells},
-          {"shed_volume", shed_volume}};
+          {"shed_volume", shed_volume}, {"type2_cells", type2_cells}};
 }
 
 TopologyStats resolve_topology(SurfaceMesh& mesh, double h, const TopologyOptions& options,
@@ -313,16 +359,20 @@ TopologyStats resolve_topology(SurfaceMesh& mesh, double h, const TopologyOption
   stats.ditching_edges = test.ditching_edges;
   stats.cell_test_seconds = clock.lap();
 
+  const std::vector<std::vector<Ijk>> type2 =
+      options.type2_on_h ? take_type2(marked, coupling.cells, *grid) : std::vector<std::vector<Ijk>>{};
   std::vector<std::vector<Ijk>> to_remesh = {marked};
   for (const auto& [region, n] : necks) to_remesh.push_back(region);
   for (const auto& [region, n] : sheets) to_remesh.push_back(region);
+  to_remesh.insert(to_remesh.end(), type2.begin(), type2.end());
   distances_near(field, mesh, *grid, radius, to_remesh);
+  fine_distances_near(field, mesh, *grid, radius, type2);
   if (!coupling.regions.empty()) apply_region_materials(field, *rls, *region_nodes, coupling, *grid);
   stats.distance_seconds += clock.lap();
   std::optional<TriangleBins> bins;
   std::map<MaterialId, double> volumes;  // before remeshing, for the volume limit
-  bool contoured = false;                // the marked cells were remeshed
-  if (!marked.empty() || !necks.empty() || !sheets.empty()) {
+  bool contoured = false;                // the coupled regions' cells were remeshed
+  if (!marked.empty() || !type2.empty() || !necks.empty() || !sheets.empty()) {
     // Room for what the splices add, so that no splice copies S to grow it.
     mesh.reserve(mesh.vertex_count() + mesh.vertex_count() / 8 + 1024,
                  mesh.triangle_count() + mesh.triangle_count() / 8 + 1024);
@@ -333,11 +383,28 @@ TopologyStats resolve_topology(SurfaceMesh& mesh, double h, const TopologyOption
     limited.remesh.volumes = &volumes;
     limited.remesh.record_erased = options.shed_erased > 0 && droplets;
     RemeshStats erased;  // what the marked cells' and the necks' remeshing took
-    if (!marked.empty()) {
-      stats.remesh = remesh_marked(mesh, *grid, vox, field, marked, limited.remesh, *bins);
-      take_erased(stats.remesh, erased);
+    // Type-2 first, region by region on the h cells: they are apart from each other and from
+    // the type-1 cells (connected regions), so each works on S as it was in its own cells.
+    contoured = !coupling.regions.empty();
+    RemeshOptions fine = limited.remesh;
+    fine.level = Srg::kFinest;
+    for (const auto& region : type2) {
+      RemeshStats r = remesh_cells(mesh, *grid, vox, field, level_cells_of(region), fine, &*bins);
+      take_erased(r, erased);
+      contoured = contoured && !r.region.empty();
+      stats.type2_cells += r.cells;
+      stats.remesh += r;
     }
-    contoured = stats.remesh.cells > 0 && !stats.remesh.reverted && !stats.remesh.skipped && !stats.remesh.refused;
+    if (!marked.empty()) {
+      RemeshStats r = remesh_marked(mesh, *grid, vox, field, marked, limited.remesh, *bins);
+      take_erased(r, erased);
+      // Coupled regions that type-1 contours (where the grid has no h cells).
+      const bool holds_coupled = std::any_of(marked.begin(), marked.end(), [&](const Ijk& c) {
+        return std::binary_search(coupling.cells.begin(), coupling.cells.end(), c);
+      });
+      if (holds_coupled) contoured = contoured && r.cells > 0 && !r.reverted && !r.skipped && !r.refused;
+      stats.remesh += r;
+    }
     remesh_necks(mesh, *grid, vox, field, necks, limited, *bins, stats, erased);
     if (limited.remesh.record_erased) {
       for (const RemovedPiece& d : erased_droplets(erased, stats.remesh.region, *grid, vox, volumes, options.shed_erased)) {

@@ -1,6 +1,7 @@
-// One topology pass of the explicit surface (paper §5 and §6.1, Alg. 1 without RLS coupling):
-// voxelize S on an SRG refined around it, estimate the materials of invalid nodes (Eq. 11),
-// run the cell test with its flood fill, and remesh the marked regions (type-1).
+// One topology pass of the explicit surface (paper §5 and §6.1, Alg. 1): voxelize S on an SRG
+// refined around it (to h around RLS regions), estimate the materials of invalid nodes (Eq. 11),
+// run the cell test with its flood fill and with RLS, and remesh the marked regions: type-2 on
+// the h cells where they contour coupled regions, type-1 on the 2h cells elsewhere.
 #pragma once
 
 #include <functional>
@@ -34,6 +35,9 @@ struct TopologyOptions {
   /// Mark the cells where two materials' surfaces cross between the 2h nodes
   /// (tracker/crossing_materials), which the cell test alone leaves.
   bool mark_crossings = true;
+  /// Contour RLS regions that meet S on the h cells (type-2, §6.1); false: on the 2h cells with
+  /// the type-1 cells, as the tracker did before type-2 remeshing (for comparisons).
+  bool type2_on_h = true;
   RemeshOptions remesh;
 };
 
@@ -54,6 +58,9 @@ struct TopologyStats {
   int coupled_regions = 0;   ///< RLS regions that touched or crossed S (§5.3)
   int absorbed_regions = 0;  ///< of those, contoured into S and removed from the RLS (§6.1)
   int coupled_cells = 0;     ///< 2h cells marked for them (the type-2 share of the marked cells)
+  /// 2h cells whose h cells type-2 remeshing contoured (§6.1; the rest of cells_remeshed is
+  /// type-1 on the 2h cells)
+  int type2_cells = 0;
   int crossing_cells = 0;    ///< 2h cells marked where two materials' surfaces cross (mark_crossings)
   int ruptured_sheets = 0;   ///< regions of thin sheets remeshed (TopologyOptions::rupture_thickness)
   int thin_sheet_cells = 0;  ///< 2h cells holding thin sheets, before the flood fill

@@ -163,7 +163,7 @@ void scan_level(const SurfaceMesh& mesh, const Srg& grid, const ProjectedBins& b
   }
   line_first.push_back(n);
   if (axis == 0) out.states[l].assign(n, {});
-  if (l == Srg::kMeshLevel) out.line_states[axis].assign(n, {});
+  if (l >= Srg::kMeshLevel) out.line_states[l][axis].assign(n, {});
   const int lines = static_cast<int>(line_first.size()) - 1;
   std::vector<std::vector<std::pair<int, EdgeCrossing>>> line_hits(lines);
   std::atomic<int> tested{0}, disagreements{0};
@@ -205,7 +205,7 @@ void scan_level(const SurfaceMesh& mesh, const Srg& grid, const ProjectedBins& b
         const double x = grid.origin()[axis] + s * double(along);
         for (; h < hits.size() && hits[h].coord < x; ++h) apply(queue, hits[h].material, hits[h].sign);
         const NodeState st = state_of(queue);
-        if (l == Srg::kMeshLevel) out.line_states[axis][node] = st;
+        if (l >= Srg::kMeshLevel) out.line_states[l][axis][node] = st;
         if (axis == 0) {
           out.states[l][node] = st;
         } else if (!(out.states[l][node] == st)) {

@@ -44,10 +44,10 @@ struct Voxelization {
   std::array<std::array<std::vector<EdgeCrossing>, 3>, Srg::kLevels> crossings;
   /// Nodes whose state differs between the three axes' scans (0 for a valid closed S).
   int axis_disagreements = 0;
-  /// Mesh level (2h) only: each node's state as the scan along each axis saw it (axis 0 is
-  /// `states`). A node on a surface can be on one side for one scan and on the other for
-  /// another; along an edge, that axis's state agrees with the edge's crossings.
-  std::array<std::vector<NodeState>, 3> line_states;
+  /// Refined levels (2h and h) only: each node's state as the scan along each axis saw it
+  /// (axis 0 is `states`). A node on a surface can be on one side for one scan and on the other
+  /// for another; along an edge, that axis's state agrees with the edge's crossings.
+  std::array<std::array<std::vector<NodeState>, 3>, Srg::kLevels> line_states;
   int triangles_tested = 0;  ///< ray-triangle candidate tests, for the cost figures
 };
 

@@ -208,5 +208,56 @@ TEST(RegionCoupling, RegionsAwayFromSStayAndTakeTheirEtherFromS) {
   EXPECT_NEAR(volumes.at(kOil), oil, 1e-12);
 }
 
+// Type-2 remeshing (§6.1, Alg. 3): a region that meets S is contoured on the h cells, at the
+// RLS's own resolution, so a small oil drop at the water's surface keeps the shape and volume
+// its region had; on the 2h cells (as the tracker did before) it comes out coarse and smaller.
+struct Contoured {
+  TopologyStats stats;
+  MeshReport report;
+  double region = 0;     ///< the oil's volume before, as the region's own contour holds it
+  double oil = 0;        ///< the oil's volume in S after
+  double longest = 0;    ///< the longest edge of the oil's triangles, in h
+  double overlap = 0;    ///< of water and oil
+};
+
+Contoured contour_drop(bool on_h, double r) {
+  int code = 0;
+  TrackerOptions o = options();
+  o.topology_options.type2_on_h = on_h;
+  SurfaceTracker tracker(pool(0.51), one_drop(kOil, {0.5, 0.5, 0.5}, r, &code), o);
+  Contoured out;
+  out.region = tracker.liquid_volumes().at(kOil);
+  out.stats = tracker.resolve_topology(nullptr, 0.0);
+  out.report = validate(tracker.mesh());
+  const MaterialMesh oil = tracker.mesh().material_mesh(kOil);
+  out.oil = enclosed_volume(oil.positions, oil.triangles);
+  for (const auto& t : oil.triangles) {
+    for (int k = 0; k < 3; ++k) out.longest = std::max(out.longest, (oil.positions[t[k]] - oil.positions[t[(k + 1) % 3]]).norm() / kH);
+  }
+  out.overlap = measure_overlap(tracker.mesh(), unit_box(), kH, kH / 10).volume;
+  return out;
+}
+
+TEST(RegionCoupling, TypeTwoContoursTheRegionOnTheHCells) {
+  const double r = 3.2 * kH;
+  const Contoured fine = contour_drop(true, r), coarse = contour_drop(false, r);
+  for (const Contoured* c : {&fine, &coarse}) {
+    ASSERT_TRUE(c->report.ok()) << c->report.first_defect();
+    EXPECT_EQ(c->stats.absorbed_regions, 1);
+    EXPECT_LT(c->overlap, 1e-3 * sphere_volume(r));
+  }
+  EXPECT_GT(fine.stats.type2_cells, 0);
+  EXPECT_EQ(coarse.stats.type2_cells, 0);
+  const double v = sphere_volume(r);
+  std::printf("oil drop r = 3.2 h, region contour %.2f%% of the sphere; after the pass %.2f%% on h cells, %.2f%% on 2h "
+              "cells; longest edge %.2f h and %.2f h\n",
+              100 * fine.region / v, 100 * fine.oil / v, 100 * coarse.oil / v, fine.longest, coarse.longest);
+  // S takes the region's own contour (the paper: the constructed meshes are consistent with
+  // the RLS isosurfaces), which the 2h cells cannot hold.
+  EXPECT_NEAR(fine.oil, fine.region, 0.01 * fine.region);
+  EXPECT_LT(std::abs(fine.oil - fine.region), 0.2 * std::abs(coarse.oil - coarse.region));
+  EXPECT_LT(fine.longest, 2.0);  // marching cubes on h cells (on 2h cells: up to 2.8 h)
+}
+
 }  // namespace
 }  // namespace meniscus::tracker
