@@ -431,6 +431,7 @@ void parse_tracker(ObjectReader& top, SceneDesc& scene) {
     to.rupture_thickness = tr.number("rupture_thickness", to.rupture_thickness, {0.0, 2.0, false});
     to.shed_erased = tr.number("shed_erased", to.shed_erased, {0.0, 1.0, false});
     to.mark_crossings = tr.boolean("mark_crossings", to.mark_crossings);
+    to.type2_on_h = tr.boolean("type2_on_h", to.type2_on_h);
     t.options.rupture_droplets = tr.boolean("rupture_droplets", t.options.rupture_droplets);
     t.options.restore_volume = tr.boolean("restore_volume", t.options.restore_volume);
     t.options.restore_drift = tr.boolean("restore_drift", t.options.restore_drift);

@@ -92,6 +92,8 @@ const BadCase kCases[] = {
      "/tracker/topology/rupture_thickness: expected a number in [0, 2], got -0.1"},
     {"mark crossings not a boolean", [](json& j) { j["tracker"] = {{"topology", {{"mark_crossings", 1}}}}; },
      "/tracker/topology/mark_crossings: expected true or false, got a number"},
+    {"type-2 switch not a boolean", [](json& j) { j["tracker"] = {{"topology", {{"type2_on_h", "yes"}}}}; },
+     "/tracker/topology/type2_on_h: expected true or false, got a string"},
     {"restore drift not a boolean", [](json& j) { j["tracker"] = {{"topology", {{"restore_drift", "yes"}}}}; },
      "/tracker/topology/restore_drift: expected true or false, got a string"},
     {"rupture droplets not a boolean", [](json& j) { j["tracker"] = {{"topology", {{"rupture_droplets", "no"}}}}; },
