@@ -35,11 +35,11 @@ bool crossed_by_s(const Voxelization& vox, const std::array<int, 8>& n) {
   return false;
 }
 
-// The region codes at a 2h cell's nodes: its 27 h nodes where it is refined to h, else its
-// eight corners.
+// The region codes at a 2h cell's nodes: its 27 h nodes where it is refined to h (and `on_h`),
+// else its eight corners.
 template <class F>
-void for_codes(const Srg& grid, const RegionNodes& nodes, const Ijk& c, F&& f) {
-  if (grid.find_node(Srg::kFinest, {2 * c[0] + 1, 2 * c[1] + 1, 2 * c[2] + 1}) >= 0) {
+void for_codes(const Srg& grid, const RegionNodes& nodes, const Ijk& c, bool on_h, F&& f) {
+  if (on_h && grid.find_node(Srg::kFinest, {2 * c[0] + 1, 2 * c[1] + 1, 2 * c[2] + 1}) >= 0) {
     for (int k = 0; k < 27; ++k) {
       const int n = grid.find_node(Srg::kFinest, {2 * c[0] + k % 3, 2 * c[1] + k / 3 % 3, 2 * c[2] + k / 9});
       if (n >= 0) f(nodes.value[Srg::kFinest][n].code);
@@ -107,7 +107,7 @@ RegionNodes sample_regions(const RegionalLevelSet& rls, const Srg& grid) {
   return out;
 }
 
-Coupling couple_regions(const Srg& grid, const Voxelization& vox, const RegionNodes& nodes) {
+Coupling couple_regions(const Srg& grid, const Voxelization& vox, const RegionNodes& nodes, bool on_h) {
   const auto& r = nodes.value[kMeshLevel];
   const auto& fine = nodes.value[Srg::kFinest];
   // Cells with a region node at a corner or, at the h level, inside or on them.
@@ -117,7 +117,7 @@ Coupling couple_regions(const Srg& grid, const Voxelization& vox, const RegionNo
     const Ijk p = grid.node_coord(kMeshLevel, i);
     for (int k = 0; k < 8; ++k) candidates.insert({p[0] - (k & 1), p[1] - (k >> 1 & 1), p[2] - (k >> 2 & 1)});
   }
-  for (int i = 0; i < grid.node_count(Srg::kFinest); ++i) {
+  for (int i = 0; on_h && i < grid.node_count(Srg::kFinest); ++i) {
     if (fine[i].code <= 0) continue;
     const Ijk p = grid.node_coord(Srg::kFinest, i);
     for (int k = 0; k < 8; ++k) candidates.insert({(p[0] - (k & 1)) >> 1, (p[1] - (k >> 1 & 1)) >> 1, (p[2] - (k >> 2 & 1)) >> 1});
@@ -136,7 +136,7 @@ Coupling couple_regions(const Srg& grid, const Voxelization& vox, const RegionNo
     if (!complete) continue;
     cell.crossed = crossed_by_s(vox, cell.n);
     if (cell.crossed) {
-      for_codes(grid, nodes, c, [&](int code) {
+      for_codes(grid, nodes, c, on_h, [&](int code) {
         if (code > 0) coupled.insert(code);
       });
     }
@@ -146,7 +146,7 @@ Coupling couple_regions(const Srg& grid, const Voxelization& vox, const RegionNo
   out.regions.assign(coupled.begin(), coupled.end());
   for (const Cell& cell : cells) {
     int inside = 0, all = 0;
-    for_codes(grid, nodes, cell.c, [&](int code) {
+    for_codes(grid, nodes, cell.c, on_h, [&](int code) {
       inside += coupled.count(code) > 0;
       ++all;
     });
@@ -177,8 +177,12 @@ void apply_region_materials(MaterialField& field, const RegionalLevelSet& rls, c
   bool rupturing = false;
   for (int code : regions) rupturing = rupturing || (rls.region(code).film >= kFirstLiquid && rls.region(code).wrapping < kFirstLiquid);
   const double film = 2 * grid.spacing(kMeshLevel);
+  // Each node once (neighbouring cells share nodes, and a film node turns to air).
+  std::array<std::vector<char>, Srg::kLevels> seen;
+  for (int l = kMeshLevel; l < Srg::kLevels; ++l) seen[l].assign(field[l].size(), 0);
   const auto ether = [&](int level, int n) {
-    if (n < 0) return;
+    if (n < 0 || seen[level][n]) return;
+    seen[level][n] = 1;
     const RlsValue& r = nodes.value[level][n];
     RlsValue& f = field[level][n];
     if (rupturing && r.code == 0 && f.code >= kFirstLiquid && r.d + f.d < film) {

@@ -37,8 +37,9 @@ struct Coupling {
 
 /// The cell test with RLS: a region is coupled when a 2h cell with one of its nodes at a corner
 /// (or at one of its h nodes) is crossed by S (or has corners in an invalid state, or in
-/// different materials of S). Its cells are those its isosurface crosses, read on the h nodes.
-Coupling couple_regions(const Srg& grid, const Voxelization& vox, const RegionNodes& nodes);
+/// different materials of S). Its cells are those its isosurface crosses, read on the h nodes
+/// (without `on_h`, on the 2h corners alone, for contouring on the 2h cells).
+Coupling couple_regions(const Srg& grid, const Voxelization& vox, const RegionNodes& nodes, bool on_h = true);
 
 /// Eq. 3-4 for the coupled regions: their nodes take m = M_R(r) and d = d_R on every level;
 /// the ether nodes of the coupling's cells (2h corners and h nodes) d = min(d_S, d_R), so

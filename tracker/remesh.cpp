@@ -298,11 +298,11 @@ class Remesher {
 }  // namespace
 
 std::vector<Ijk> level_cells_of(const std::vector<Ijk>& mesh_cells, int level) {
-  if (level == kMeshLevel) return mesh_cells;
+  const int shift = level - kMeshLevel, n = 1 << shift;
   std::vector<Ijk> out;
-  out.reserve(8 * mesh_cells.size());
+  out.reserve(size_t(n * n * n) * mesh_cells.size());
   for (const Ijk& c : mesh_cells) {
-    for (int k = 0; k < 8; ++k) out.push_back(cell_corner({2 * c[0], 2 * c[1], 2 * c[2]}, k));
+    for (int k = 0; k < n * n * n; ++k) out.push_back({(c[0] << shift) + k % n, (c[1] << shift) + k / n % n, (c[2] << shift) + k / (n * n)});
   }
   return out;
 }
@@ -392,7 +392,7 @@ RemeshStats remesh_cells(SurfaceMesh& mesh, const Srg& grid, const Voxelization&
         ++grown;
       }
     }
-    if (options.max_cells > 0 && cells.size() > options.max_cells) {
+    if (options.max_cells > 0 && static_cast<int>(mesh_cells_of(cells.sorted(), level).size()) > options.max_cells) {
       stats.skipped = 1;
       return stats;
     }

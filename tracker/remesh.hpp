@@ -1,8 +1,9 @@
-// Type-1 remeshing (paper §6.1, Alg. 1-2, Eq. 16): inside the marked 2h cells, S is replaced
-// by marching cubes surfaces of each material built from the node materials; stencil points
-// are S's crossings where they are valid and the interface position of Eq. 16 on ridging
-// edges, ditching edges and edges S does not cross once. The clipped S and the new surface
-// are stitched along the region boundary; a region whose stitch does not close grows.
+// Type-1 and type-2 remeshing (paper §6.1, Alg. 1-3, Eq. 16): inside the marked 2h cells
+// (type-2: their h cells), S is replaced by marching cubes surfaces of each material built from
+// the node materials; stencil points are S's crossings where they are valid and the interface
+// position of Eq. 16 (with d_R where an RLS isosurface crosses) on ridging edges, ditching edges
+// and edges S does not cross once. The clipped S and the new surface are stitched along the
+// region boundary; a region whose stitch does not close grows.
 #pragma once
 
 #include <map>
@@ -28,7 +29,7 @@ struct RemeshOptions {
   /// New stencil points stay at least this fraction of an edge away from its nodes, so no
   /// triangle collapses onto a node.
   double min_fraction = 0.02;
-  /// 0: no limit. Otherwise a region that would grow beyond this many cells is left as it is
+  /// 0: no limit. Otherwise a region that would grow beyond this many 2h cells is left as it is
   /// (the caller's guess that it is small was wrong).
   int max_cells = 0;
   /// A region whose remeshing would take more than this fraction of a material's volume in

@@ -1,4 +1,4 @@
-// Alg. 1's detection and type-1 operation stages in order, each timed.
+// Alg. 1's detection and type-1 and type-2 operation stages in order, each timed.
 #include "tracker/topology_pass.hpp"
 
 #include <algorithm>
@@ -71,15 +71,16 @@ void distances_near(MaterialField& field, const SurfaceMesh& mesh, const Srg& gr
   fill_distances(field, mesh.view(), grid, flagged(wanted), radius);
 }
 
-// Exact d_S at the h nodes of type-2 regions' 2h cells and of the cells around them (growth).
+// Exact d_S at the h nodes of type-2 regions' 2h cells and of two layers of 2h cells around
+// them (growth), as distances_near does on the 2h nodes.
 void fine_distances_near(MaterialField& field, const SurfaceMesh& mesh, const Srg& grid, double radius,
                          const std::vector<std::vector<Ijk>>& regions) {
   if (regions.empty()) return;
   std::vector<char> wanted(grid.node_count(Srg::kFinest), 0);
   for (const auto& cells : regions) {
     for (const Ijk& c : cells) {
-      for (int d = 0; d < 7 * 7 * 7; ++d) {
-        const Ijk p{2 * c[0] + d % 7 - 2, 2 * c[1] + d / 7 % 7 - 2, 2 * c[2] + d / 49 - 2};
+      for (int d = 0; d < 11 * 11 * 11; ++d) {
+        const Ijk p{2 * c[0] + d % 11 - 4, 2 * c[1] + d / 11 % 11 - 4, 2 * c[2] + d / 121 - 4};
         if (const int n = grid.find_node(Srg::kFinest, p); n >= 0) wanted[n] = 1;
       }
     }
@@ -110,6 +111,24 @@ std::vector<std::vector<Ijk>> take_type2(std::vector<Ijk>& marked, const std::ve
   std::sort(rest.begin(), rest.end());
   marked = std::move(rest);
   return type2;
+}
+
+// The region codes (ascending) that the remeshing put into S: at the h nodes of the 2h cells
+// type-2 contoured (sorted), and at the 2h corners of the other remeshed cells. A region smaller
+// than 2h that no 2h node samples is not in S after type-1, and stays in the RLS.
+std::vector<int> contoured_codes(const Srg& grid, const RegionNodes& nodes, const std::vector<Ijk>& remeshed,
+                                 const std::vector<Ijk>& type2) {
+  std::set<int> codes;
+  for (const Ijk& c : remeshed) {
+    const bool fine = std::binary_search(type2.begin(), type2.end(), c);
+    const int level = fine ? Srg::kFinest : Srg::kMeshLevel, n = fine ? 3 : 2;
+    const Ijk base = fine ? Ijk{2 * c[0], 2 * c[1], 2 * c[2]} : c;
+    for (int k = 0; k < n * n * n; ++k) {
+      const int node = grid.find_node(level, {base[0] + k % n, base[1] + k / n % n, base[2] + k / (n * n)});
+      if (node >= 0 && nodes.value[level][node].code > 0) codes.insert(nodes.value[level][node].code);
+    }
+  }
+  return {codes.begin(), codes.end()};
 }
 
 // Whether a region touches (26-neighbourhood) the sorted cells `remeshed`.
@@ -315,7 +334,10 @@ TopologyStats resolve_topology(SurfaceMesh& mesh, double h, const TopologyOption
     stats.overlap_nodes += n.kind == NodeState::Kind::intra_intersecting;
     stats.self_intersecting_nodes += n.kind == NodeState::Kind::self_intersecting;
   }
-  if (stats.invalid_nodes > 0) estimate_invalid_nodes(field, mesh, *grid, vox, radius, back_trace, memory, rls);
+  // Invalid h nodes too (around regions): an overlap thinner than 2h leaves the 2h nodes valid.
+  const bool invalid_fine = std::any_of(field[Srg::kFinest].begin(), field[Srg::kFinest].end(),
+                                        [](const RlsValue& v) { return v.code < 0; });
+  if (stats.invalid_nodes > 0 || invalid_fine) estimate_invalid_nodes(field, mesh, *grid, vox, radius, back_trace, memory, rls);
   stats.estimate_seconds = clock.lap();
 
   const CellTestResult test = cell_test(*grid, vox);
@@ -338,7 +360,7 @@ TopologyStats resolve_topology(SurfaceMesh& mesh, double h, const TopologyOption
   Coupling coupling;
   if (rls) {
     region_nodes = sample_regions(*rls, *grid);
-    coupling = couple_regions(*grid, vox, *region_nodes);
+    coupling = couple_regions(*grid, vox, *region_nodes, options.type2_on_h);
     stats.coupled_regions = static_cast<int>(coupling.regions.size());
     stats.coupled_cells = static_cast<int>(coupling.cells.size());
     join(coupling.cells);
@@ -372,6 +394,7 @@ TopologyStats resolve_topology(SurfaceMesh& mesh, double h, const TopologyOption
   std::optional<TriangleBins> bins;
   std::map<MaterialId, double> volumes;  // before remeshing, for the volume limit
   bool contoured = false;                // the coupled regions' cells were remeshed
+  std::vector<Ijk> type2_done;           // the 2h cells whose h cells type-2 contoured
   if (!marked.empty() || !type2.empty() || !necks.empty() || !sheets.empty()) {
     // Room for what the splices add, so that no splice copies S to grow it.
     mesh.reserve(mesh.vertex_count() + mesh.vertex_count() / 8 + 1024,
@@ -382,23 +405,29 @@ TopologyStats resolve_topology(SurfaceMesh& mesh, double h, const TopologyOption
     TopologyOptions limited = options;
     limited.remesh.volumes = &volumes;
     limited.remesh.record_erased = options.shed_erased > 0 && droplets;
-    RemeshStats erased;  // what the marked cells' and the necks' remeshing took
-    // Type-2 first, region by region on the h cells: they are apart from each other and from
-    // the type-1 cells (connected regions), so each works on S as it was in its own cells.
+    RemeshStats erased;  // what the marked cells', the type-2 regions' and the necks' remeshing took
     contoured = !coupling.regions.empty();
+    // Type-2 first, region by region on the h cells (one next to another just remeshed waits
+    // for the next pass, as the voxelization there is out of date, and its regions stay in the
+    // RLS); the type-1 cells are other connected regions, remeshed after them.
     RemeshOptions fine = limited.remesh;
     fine.level = Srg::kFinest;
     for (const auto& region : type2) {
+      if (next_to(region, stats.remesh.region)) {
+        contoured = false;
+        continue;
+      }
       RemeshStats r = remesh_cells(mesh, *grid, vox, field, level_cells_of(region), fine, &*bins);
       take_erased(r, erased);
       contoured = contoured && !r.region.empty();
-      stats.type2_cells += r.cells;
+      stats.type2_cells += static_cast<int>(r.region.size());
+      type2_done.insert(type2_done.end(), r.region.begin(), r.region.end());
       stats.remesh += r;
     }
     if (!marked.empty()) {
       RemeshStats r = remesh_marked(mesh, *grid, vox, field, marked, limited.remesh, *bins);
       take_erased(r, erased);
-      // Coupled regions that type-1 contours (where the grid has no h cells).
+      // Coupled regions that type-1 contours (where the grid has no h cells, or type2_on_h is off).
       const bool holds_coupled = std::any_of(marked.begin(), marked.end(), [&](const Ijk& c) {
         return std::binary_search(coupling.cells.begin(), coupling.cells.end(), c);
       });
@@ -417,9 +446,13 @@ TopologyStats resolve_topology(SurfaceMesh& mesh, double h, const TopologyOption
   // Contoured into S: the regions leave the RLS, unless S was left as it was; wrapped regions
   // (§6.2) stay inside the film S now has around them.
   if (!coupling.regions.empty() && contoured) {
+    std::sort(type2_done.begin(), type2_done.end());
+    const std::vector<int> in_s = contoured_codes(*grid, *region_nodes, stats.remesh.region, type2_done);
     std::vector<int> absorbed;
     for (int code : coupling.regions) {
-      if (rls->region(code).wrapping < kFirstLiquid) absorbed.push_back(code);
+      if (rls->region(code).wrapping < kFirstLiquid && std::binary_search(in_s.begin(), in_s.end(), code)) {
+        absorbed.push_back(code);
+      }
     }
     remove_regions(*rls, absorbed);
     stats.absorbed_regions = static_cast<int>(absorbed.size());

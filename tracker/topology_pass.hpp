@@ -35,8 +35,9 @@ struct TopologyOptions {
   /// Mark the cells where two materials' surfaces cross between the 2h nodes
   /// (tracker/crossing_materials), which the cell test alone leaves.
   bool mark_crossings = true;
-  /// Contour RLS regions that meet S on the h cells (type-2, §6.1); false: on the 2h cells with
-  /// the type-1 cells, as the tracker did before type-2 remeshing (for comparisons).
+  /// Contour RLS regions that meet S on the h cells (type-2, §6.1); false: their cells found on
+  /// the 2h corners and contoured on the 2h cells with the type-1 cells, as the tracker did
+  /// before type-2 remeshing (for comparisons; the pass's grid still has h cells near regions).
   bool type2_on_h = true;
   RemeshOptions remesh;
 };
@@ -57,7 +58,7 @@ struct TopologyStats {
   int ridging_edges = 0, ditching_edges = 0;
   int coupled_regions = 0;   ///< RLS regions that touched or crossed S (§5.3)
   int absorbed_regions = 0;  ///< of those, contoured into S and removed from the RLS (§6.1)
-  int coupled_cells = 0;     ///< 2h cells marked for them (the type-2 share of the marked cells)
+  int coupled_cells = 0;     ///< 2h cells marked for them (their isosurfaces cross them)
   /// 2h cells whose h cells type-2 remeshing contoured (§6.1; the rest of cells_remeshed is
   /// type-1 on the 2h cells)
   int type2_cells = 0;
