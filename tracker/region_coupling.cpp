@@ -66,27 +66,35 @@ Aabb region_bounds(const RegionalLevelSet& rls) {
 std::vector<std::uint8_t> region_band_levels(const RegionalLevelSet& rls, const Srg& grid,
                                              std::vector<std::uint8_t> levels) {
   if (levels.empty()) levels.assign(grid.cell_count(), 0);
+  const std::vector<std::uint8_t> around_s = levels;
   const Srg& g = rls.grid();
   const Vec3 reach = Vec3::Constant(grid.spacing(0));
-  for (int l = 0; l < Srg::kLevels; ++l) {
-    const auto& v = rls.values()[l];
-    for (int i = 0; i < g.node_count(l); ++i) {
-      if (v[i].code <= 0) continue;
-      const Vec3 x = g.node_position(l, i);
-      // The RLS level near the isosurface, where type-2 remeshing contours a region that
-      // meets S (§6.1); the mesh level deeper inside.
-      const std::uint8_t wanted = v[i].d < grid.spacing(0) ? Srg::kFinest : kMeshLevel;
-      const Ijk lo = grid.cell_of(x - reach), hi = grid.cell_of(x + reach);
-      for (int z = lo[2]; z <= hi[2]; ++z) {
-        for (int y = lo[1]; y <= hi[1]; ++y) {
-          for (int c = lo[0]; c <= hi[0]; ++c) {
-            auto& level = levels[grid.cell_index({c, y, z})];
-            level = std::max(level, wanted);
+  // Calls f(node's value, background cell) for the cells within `reach` of every region node.
+  const auto for_cells = [&](auto&& f) {
+    for (int l = 0; l < Srg::kLevels; ++l) {
+      const auto& v = rls.values()[l];
+      for (int i = 0; i < g.node_count(l); ++i) {
+        if (v[i].code <= 0) continue;
+        const Vec3 x = g.node_position(l, i);
+        const Ijk lo = grid.cell_of(x - reach), hi = grid.cell_of(x + reach);
+        for (int z = lo[2]; z <= hi[2]; ++z) {
+          for (int y = lo[1]; y <= hi[1]; ++y) {
+            for (int c = lo[0]; c <= hi[0]; ++c) f(v[i], grid.cell_index({c, y, z}));
           }
         }
       }
     }
-  }
+  };
+  // The regions that reach into S's band may meet S: type-2 remeshing contours them on the h
+  // cells (§6.1), so they have the RLS level near their isosurface; the mesh level elsewhere.
+  std::set<int> near_s;
+  for_cells([&](const RlsValue& v, int cell) {
+    if (around_s[cell] >= kMeshLevel) near_s.insert(v.code);
+  });
+  for_cells([&](const RlsValue& v, int cell) {
+    const bool fine = v.d < grid.spacing(0) && near_s.count(v.code);
+    levels[cell] = std::max<std::uint8_t>(levels[cell], fine ? Srg::kFinest : kMeshLevel);
+  });
   return levels;
 }
 

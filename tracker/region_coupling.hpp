@@ -18,9 +18,10 @@ namespace meniscus::tracker {
 /// Bounding box of the nodes inside some region (empty when no node is).
 Aabb region_bounds(const RegionalLevelSet& rls);
 
-/// `levels` (background cells of the pass's `grid`; empty: all 0) raised wherever a region's
-/// node lies within one background cell: to the RLS level h where the node is that near the
-/// region's isosurface, else to the mesh level.
+/// `levels` (background cells of the pass's `grid`, refined around S; empty: all 0) raised
+/// wherever a region's node lies within one background cell: to the RLS level h where the node
+/// is that near its region's isosurface and the region reaches into S's band (so it may meet S),
+/// else to the mesh level.
 std::vector<std::uint8_t> region_band_levels(const RegionalLevelSet& rls, const Srg& grid,
                                              std::vector<std::uint8_t> levels);
 

@@ -229,7 +229,9 @@ std::unique_ptr<Srg> pass_grid(const SurfaceMesh& mesh, const RegionalLevelSet* 
   domain.max += Vec3::Constant(pad);
   for (int a = 0; a < 3; ++a) domain.min[a] = 4 * h * std::floor(domain.min[a] / (4 * h));
   auto grid = std::make_unique<Srg>(domain, h);
-  grid->refine(mesh_band_levels(mesh, *grid, band, rls ? region_band_levels(*rls, *grid, {}) : std::vector<std::uint8_t>{}));
+  std::vector<std::uint8_t> levels = mesh_band_levels(mesh, *grid, band, {});
+  if (rls) levels = region_band_levels(*rls, *grid, std::move(levels));
+  grid->refine(levels);
   return grid;
 }
 
