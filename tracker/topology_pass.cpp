@@ -131,6 +131,22 @@ std::vector<int> contoured_codes(const Srg& grid, const RegionNodes& nodes, cons
   return {codes.begin(), codes.end()};
 }
 
+// Contoured into S: the coupled regions leave the RLS (when S was remeshed in all their cells),
+// except wrapped regions (§6.2), which stay inside the film S now has around them. Returns how many left.
+int absorb_regions(RegionalLevelSet& rls, const Srg& grid, const RegionNodes& nodes, const std::vector<int>& coupled,
+                   const std::vector<Ijk>& remeshed, std::vector<Ijk> type2) {
+  std::sort(type2.begin(), type2.end());
+  const std::vector<int> in_s = contoured_codes(grid, nodes, remeshed, type2);
+  std::vector<int> absorbed;
+  for (int code : coupled) {
+    if (rls.region(code).wrapping < kFirstLiquid && std::binary_search(in_s.begin(), in_s.end(), code)) {
+      absorbed.push_back(code);
+    }
+  }
+  remove_regions(rls, absorbed);
+  return static_cast<int>(absorbed.size());
+}
+
 // Whether a region touches (26-neighbourhood) the sorted cells `remeshed`.
 bool next_to(const std::vector<Ijk>& region, const std::vector<Ijk>& remeshed) {
   for (const Ijk& c : region) {
@@ -233,6 +249,46 @@ std::unique_ptr<Srg> pass_grid(const SurfaceMesh& mesh, const RegionalLevelSet* 
   if (rls) levels = region_band_levels(*rls, *grid, std::move(levels));
   grid->refine(levels);
   return grid;
+}
+
+// The marked cells in one remesh; if that took too much of a material, region by region.
+RemeshStats remesh_marked(SurfaceMesh& mesh, const Srg& grid, const Voxelization& vox, const MaterialField& field,
+                          const std::vector<Ijk>& marked, const RemeshOptions& options, TriangleBins& bins);
+
+// Type-2 first, region by region on the h cells (one next to another just remeshed waits for
+// the next pass, as the voxelization there is out of date, and its regions stay in the RLS);
+// the type-1 cells are other connected regions, remeshed after them. Returns whether every
+// coupled region's cells were remeshed; `type2_done` gets the 2h cells type-2 contoured.
+bool remesh_type2_then_type1(SurfaceMesh& mesh, const Srg& grid, const Voxelization& vox, const MaterialField& field,
+                             const std::vector<std::vector<Ijk>>& type2, const std::vector<Ijk>& marked,
+                             const Coupling& coupling, const RemeshOptions& options, TriangleBins& bins,
+                             TopologyStats& stats, RemeshStats& erased, std::vector<Ijk>& type2_done) {
+  bool contoured = !coupling.regions.empty();
+  RemeshOptions fine = options;
+  fine.level = Srg::kFinest;
+  for (const auto& region : type2) {
+    if (next_to(region, stats.remesh.region)) {
+      contoured = false;
+      continue;
+    }
+    RemeshStats r = remesh_cells(mesh, grid, vox, field, level_cells_of(region), fine, &bins);
+    take_erased(r, erased);
+    contoured = contoured && !r.region.empty();
+    stats.type2_cells += static_cast<int>(r.region.size());
+    type2_done.insert(type2_done.end(), r.region.begin(), r.region.end());
+    stats.remesh += r;
+  }
+  if (!marked.empty()) {
+    RemeshStats r = remesh_marked(mesh, grid, vox, field, marked, options, bins);
+    take_erased(r, erased);
+    // Coupled regions that type-1 contours (where the grid has no h cells, or type2_on_h is off).
+    const bool holds_coupled = std::any_of(marked.begin(), marked.end(), [&](const Ijk& c) {
+      return std::binary_search(coupling.cells.begin(), coupling.cells.end(), c);
+    });
+    if (holds_coupled) contoured = contoured && r.cells > 0 && !r.reverted && !r.skipped && !r.refused;
+    stats.remesh += r;
+  }
+  return contoured;
 }
 
 // The marked cells in one remesh; if that took too much of a material, region by region.
@@ -408,34 +464,8 @@ TopologyStats resolve_topology(SurfaceMesh& mesh, double h, const TopologyOption
     limited.remesh.volumes = &volumes;
     limited.remesh.record_erased = options.shed_erased > 0 && droplets;
     RemeshStats erased;  // what the marked cells', the type-2 regions' and the necks' remeshing took
-    contoured = !coupling.regions.empty();
-    // Type-2 first, region by region on the h cells (one next to another just remeshed waits
-    // for the next pass, as the voxelization there is out of date, and its regions stay in the
-    // RLS); the type-1 cells are other connected regions, remeshed after them.
-    RemeshOptions fine = limited.remesh;
-    fine.level = Srg::kFinest;
-    for (const auto& region : type2) {
-      if (next_to(region, stats.remesh.region)) {
-        contoured = false;
-        continue;
-      }
-      RemeshStats r = remesh_cells(mesh, *grid, vox, field, level_cells_of(region), fine, &*bins);
-      take_erased(r, erased);
-      contoured = contoured && !r.region.empty();
-      stats.type2_cells += static_cast<int>(r.region.size());
-      type2_done.insert(type2_done.end(), r.region.begin(), r.region.end());
-      stats.remesh += r;
-    }
-    if (!marked.empty()) {
-      RemeshStats r = remesh_marked(mesh, *grid, vox, field, marked, limited.remesh, *bins);
-      take_erased(r, erased);
-      // Coupled regions that type-1 contours (where the grid has no h cells, or type2_on_h is off).
-      const bool holds_coupled = std::any_of(marked.begin(), marked.end(), [&](const Ijk& c) {
-        return std::binary_search(coupling.cells.begin(), coupling.cells.end(), c);
-      });
-      if (holds_coupled) contoured = contoured && r.cells > 0 && !r.reverted && !r.skipped && !r.refused;
-      stats.remesh += r;
-    }
+    contoured = remesh_type2_then_type1(mesh, *grid, vox, field, type2, marked, coupling, limited.remesh, *bins,
+                                        stats, erased, type2_done);
     remesh_necks(mesh, *grid, vox, field, necks, limited, *bins, stats, erased);
     if (limited.remesh.record_erased) {
       for (const RemovedPiece& d : erased_droplets(erased, stats.remesh.region, *grid, vox, volumes, options.shed_erased)) {
@@ -445,19 +475,8 @@ TopologyStats resolve_topology(SurfaceMesh& mesh, double h, const TopologyOption
     }
     if (!sheets.empty()) rupture_sheets(mesh, *grid, vox, field, sheets, limited, *bins, stats, *droplets);
   }
-  // Contoured into S: the regions leave the RLS, unless S was left as it was; wrapped regions
-  // (§6.2) stay inside the film S now has around them.
   if (!coupling.regions.empty() && contoured) {
-    std::sort(type2_done.begin(), type2_done.end());
-    const std::vector<int> in_s = contoured_codes(*grid, *region_nodes, stats.remesh.region, type2_done);
-    std::vector<int> absorbed;
-    for (int code : coupling.regions) {
-      if (rls->region(code).wrapping < kFirstLiquid && std::binary_search(in_s.begin(), in_s.end(), code)) {
-        absorbed.push_back(code);
-      }
-    }
-    remove_regions(*rls, absorbed);
-    stats.absorbed_regions = static_cast<int>(absorbed.size());
+    stats.absorbed_regions = absorb_regions(*rls, *grid, *region_nodes, coupling.regions, stats.remesh.region, type2_done);
   }
   memory.coupled_regions = coupling.regions;
   stats.remesh_seconds = clock.lap();
