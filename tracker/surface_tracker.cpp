@@ -143,6 +143,11 @@ MaterialId SurfaceTracker::pass_material_at(const Vec3& x) const {
   return code >= kFirstLiquid ? code : kAir;
 }
 
+MaterialId SurfaceTracker::ether_at(const Vec3& x) const {
+  const auto& solid = options_.particles.solid_distance;
+  return solid && solid(x) < 0 ? kSolid : pass_material_at(x);
+}
+
 void SurfaceTracker::improve_and_convert(const VelocityField* u, double t) {
   const auto medium = [this](const Vec3& x) { return pass_material_at(x); };
   // Particles that entered their own liquid since the last frame rejoin it (before this
@@ -187,7 +192,7 @@ void SurfaceTracker::add_liquid(const SurfaceMesh& body, bool as_region) {
 // The RLS events of §7: small regions to particles, redistancing, rearrangement, L_R, and
 // regions back to mesh.
 void SurfaceTracker::update_regions(const VelocityField* u, double t) {
-  const auto medium = [this](const Vec3& x) { return pass_material_at(x); };
+  const auto medium = [this](const Vec3& x) { return ether_at(x); };
   if (!rls_ || rls_->region_count() <= 1) return;
   // Before redistancing, which moves a region's interface by a fraction of h: the particle
   // takes the volume the region had.
@@ -195,9 +200,9 @@ void SurfaceTracker::update_regions(const VelocityField* u, double t) {
   if (options_.rls_redistance) redistance_rls(*rls_);
   rearrange_regions(*rls_);
   // L_R (Eq. 5): the ether next to a region is filled by what S holds there, as the last
-  // pass's field says at its nearest node; air where no pass ran.
+  // pass's field says at its nearest node (air where no pass ran), or by a container's solid.
   rls_->update_adjacent_materials(
-      [&](int level, int node) -> MaterialId { return pass_material_at(rls_->grid().node_position(level, node)); });
+      [&](int level, int node) -> MaterialId { return ether_at(rls_->grid().node_position(level, node)); });
   if (!options_.wrapping && !options_.interconversion.enabled) return;
   const std::vector<RegionMesh> contours = contour_regions(*rls_);  // the regions as they now stand
   if (options_.wrapping) choose_wrapping(contours);
@@ -260,7 +265,7 @@ void SurfaceTracker::film_droplets(const std::vector<FilmCap>& caps, const Veloc
 
 // §6.2: each region's film is the liquid with most contact, until its lifetime is over.
 void SurfaceTracker::choose_wrapping(std::span<const RegionMesh> contours) {
-  const auto medium = [this](const Vec3& x) { return pass_material_at(x); };
+  const auto medium = [this](const Vec3& x) { return ether_at(x); };
   for (const RegionMesh& r : contours) {
     RegionInfo& info = rls_->region(r.code);
     const bool alive = options_.wrap_lifetime <= 0 || info.wrapped_time < options_.wrap_lifetime;
@@ -315,7 +320,9 @@ namespace {
 MaterialId cavity_of(const RegionalLevelSet& rls, const RegionMesh& r) {
   const RegionInfo& info = rls.region(r.code);
   if (info.wrapping >= kFirstLiquid && info.wrapping != r.mesh.material) return info.wrapping;  // its film's liquid (§6.2)
-  const auto& around = info.adjacent;
+  // A container's wall beside it is no liquid to carve (what lies inside the wall is no export's).
+  std::vector<MaterialId> around = info.adjacent;
+  std::erase(around, kSolid);
   return around.size() == 1 && around[0] >= kFirstLiquid && around[0] != r.mesh.material ? around[0] : kAir;
 }
 

@@ -154,6 +154,9 @@ class SurfaceTracker {
   /// The material around x as the last topology pass's field has it at the nearest node (air
   /// where no pass has run or no liquid is).
   MaterialId pass_material_at(const Vec3& x) const;
+  /// What fills the ether at x for L_R and the wrapping material (Eq. 5, §6.2): solid inside the
+  /// containers (set_particle_solids), else pass_material_at.
+  MaterialId ether_at(const Vec3& x) const;
   void regions_to_particles(const VelocityField* u, double t);
   void update_regions(const VelocityField* u, double t);
   void blocks_to_regions();

@@ -259,5 +259,32 @@ TEST(RegionCoupling, TypeTwoContoursTheRegionOnTheHCells) {
   EXPECT_LT(fine.longest, 2.0);  // marching cubes on h cells (on 2h cells: up to 2.8 h)
 }
 
+// A region against a container's wall (§3.3 Eq. 5: L_R holds what touches the region): an oil
+// drop in a pool, pressed against the solid wall x < 0.3, has solid and water in its ether. The
+// water's export keeps the drop's cavity (the wall is no liquid to carve), so the two exports do
+// not overlap, and the drop, mostly in water, stays a region.
+TEST(RegionCoupling, ARegionAgainstASolidWallHasTheSolidInItsEther) {
+  const double r = 0.08;
+  RegionalLevelSet rls(unit_box(), kH);
+  const int code = rls.add_region(kOil);
+  const Vec3 c(0.3 + r - kH, 0.4, 0.5);  // a cap of one h inside the wall
+  rls.initialize({{code, [&](const Vec3& x) { return (x - c).norm() - r; }}});
+  TrackerOptions o = options();
+  o.interconversion.enabled = true;
+  SurfaceTracker tracker(make_box({0.2, 0.1, 0.2}, {0.8, 0.62, 0.8}, kH, kWater), std::move(rls), o);
+  tracker.set_particle_solids([](const Vec3& x) { return x.x() - 0.3; }, [](const Vec3&) { return Vec3(1, 0, 0); });
+  tracker.resolve_topology(nullptr, 0.0);
+  tracker.improve_and_convert();
+  ASSERT_TRUE(has_code(*tracker.rls(), code)) << "a drop mostly in water stays a region";
+  EXPECT_EQ(tracker.rls()->region(code).adjacent, (std::vector<MaterialId>{kSolid, kWater}));
+  const FrameSurfaces frame = tracker.extract();
+  ASSERT_EQ(frame.materials.size(), 2u);
+  const SurfaceMesh both = frame.as_mesh();
+  ASSERT_TRUE(validate(both).ok()) << validate(both).first_defect();
+  const double oil = enclosed_volume(frame.materials[1].positions, frame.materials[1].triangles);
+  EXPECT_NEAR(oil, sphere_volume(r), 0.1 * sphere_volume(r));
+  EXPECT_LT(measure_overlap(both, unit_box(), kH, kH / 10).volume, 1e-3 * oil);
+}
+
 }  // namespace
 }  // namespace meniscus::tracker
