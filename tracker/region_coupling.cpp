@@ -39,9 +39,9 @@ bool crossed_by_s(const Voxelization& vox, const std::array<int, 8>& n) {
 // else its eight corners.
 template <class F>
 void for_codes(const Srg& grid, const RegionNodes& nodes, const Ijk& c, bool on_h, F&& f) {
-  if (on_h && grid.find_node(Srg::kFinest, {2 * c[0] + 1, 2 * c[1] + 1, 2 * c[2] + 1}) >= 0) {
+  if (on_h && grid.has_fine_nodes(c)) {
     for (int k = 0; k < 27; ++k) {
-      const int n = grid.find_node(Srg::kFinest, {2 * c[0] + k % 3, 2 * c[1] + k / 3 % 3, 2 * c[2] + k / 9});
+      const int n = grid.find_node(Srg::kFinest, fine_node_of_cell(c, k));
       if (n >= 0) f(nodes.value[Srg::kFinest][n].code);
     }
     return;
@@ -202,9 +202,7 @@ void apply_region_materials(MaterialField& field, const RegionalLevelSet& rls, c
   for (const Ijk& c : coupling.cells) {
     for (int k = 0; k < 8; ++k) ether(kMeshLevel, grid.find_node(kMeshLevel, cell_corner(c, k)));
     // The h nodes of the cell, for type-2 remeshing on the h cells.
-    for (int k = 0; k < 27; ++k) {
-      ether(Srg::kFinest, grid.find_node(Srg::kFinest, {2 * c[0] + k % 3, 2 * c[1] + k / 3 % 3, 2 * c[2] + k / 9}));
-    }
+    for (int k = 0; k < 27; ++k) ether(Srg::kFinest, grid.find_node(Srg::kFinest, fine_node_of_cell(c, k)));
   }
 }
 

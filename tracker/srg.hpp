@@ -19,6 +19,10 @@ using Ijk = std::array<int, 3>;
 /// Corner k (0..7, bit a for axis a) of the cell with minimum corner c.
 inline Ijk cell_corner(const Ijk& c, int k) { return {c[0] + (k & 1), c[1] + (k >> 1 & 1), c[2] + (k >> 2 & 1)}; }
 
+/// Node k (0..26, x fastest) of the 3x3x3 finest-level (h) nodes on and inside the mesh-level
+/// (2h) cell with minimum corner c.
+inline Ijk fine_node_of_cell(const Ijk& c, int k) { return {2 * c[0] + k % 3, 2 * c[1] + k / 3 % 3, 2 * c[2] + k / 9}; }
+
 class Srg {
  public:
   static constexpr int kLevels = 3;   ///< 0: background 4h, 1: mesh level 2h, 2: RLS level h
@@ -71,6 +75,9 @@ class Srg {
   }
   /// Index of the node at integer coordinates of `level`, or -1 if that level has no node there.
   int find_node(int level, const Ijk& ijk) const;
+  /// Whether the mesh-level cell with minimum corner c has h nodes (its centre node exists only
+  /// when its background cell is refined to the finest level).
+  bool has_fine_nodes(const Ijk& c) const { return find_node(kFinest, fine_node_of_cell(c, 13)) >= 0; }
   /// Index at `level` of the node that coincides with node `index` of a finer level, or -1.
   int coarser_twin(int fine_level, int index, int coarse_level) const;
 

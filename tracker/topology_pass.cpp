@@ -99,9 +99,7 @@ std::vector<std::vector<Ijk>> take_type2(std::vector<Ijk>& marked, const std::ve
     const bool couples = std::any_of(region.begin(), region.end(), [&](const Ijk& c) {
       return std::binary_search(coupled.begin(), coupled.end(), c);
     });
-    const bool fine = std::all_of(region.begin(), region.end(), [&](const Ijk& c) {
-      return grid.find_node(Srg::kFinest, {2 * c[0] + 1, 2 * c[1] + 1, 2 * c[2] + 1}) >= 0;
-    });
+    const bool fine = std::all_of(region.begin(), region.end(), [&](const Ijk& c) { return grid.has_fine_nodes(c); });
     if (couples && fine) {
       type2.push_back(std::move(region));
     } else {
@@ -119,13 +117,15 @@ std::vector<std::vector<Ijk>> take_type2(std::vector<Ijk>& marked, const std::ve
 std::vector<int> contoured_codes(const Srg& grid, const RegionNodes& nodes, const std::vector<Ijk>& remeshed,
                                  const std::vector<Ijk>& type2) {
   std::set<int> codes;
+  const auto take = [&](int level, const Ijk& p) {
+    const int node = grid.find_node(level, p);
+    if (node >= 0 && nodes.value[level][node].code > 0) codes.insert(nodes.value[level][node].code);
+  };
   for (const Ijk& c : remeshed) {
-    const bool fine = std::binary_search(type2.begin(), type2.end(), c);
-    const int level = fine ? Srg::kFinest : Srg::kMeshLevel, n = fine ? 3 : 2;
-    const Ijk base = fine ? Ijk{2 * c[0], 2 * c[1], 2 * c[2]} : c;
-    for (int k = 0; k < n * n * n; ++k) {
-      const int node = grid.find_node(level, {base[0] + k % n, base[1] + k / n % n, base[2] + k / (n * n)});
-      if (node >= 0 && nodes.value[level][node].code > 0) codes.insert(nodes.value[level][node].code);
+    if (std::binary_search(type2.begin(), type2.end(), c)) {
+      for (int k = 0; k < 27; ++k) take(Srg::kFinest, fine_node_of_cell(c, k));
+    } else {
+      for (int k = 0; k < 8; ++k) take(Srg::kMeshLevel, cell_corner(c, k));
     }
   }
   return {codes.begin(), codes.end()};
@@ -253,7 +253,17 @@ std::unique_ptr<Srg> pass_grid(const SurfaceMesh& mesh, const RegionalLevelSet* 
 
 // The marked cells in one remesh; if that took too much of a material, region by region.
 RemeshStats remesh_marked(SurfaceMesh& mesh, const Srg& grid, const Voxelization& vox, const MaterialField& field,
-                          const std::vector<Ijk>& marked, const RemeshOptions& options, TriangleBins& bins);
+                          const std::vector<Ijk>& marked, const RemeshOptions& options, TriangleBins& bins) {
+  RemeshStats all = remesh_cells(mesh, grid, vox, field, marked, options, &bins);
+  if (!all.refused) return all;
+  // The others go on their own, each on S as the ones before left it (those next to a
+  // remeshed one wait for the next pass).
+  RemeshStats each;
+  for (const auto& region : connected_regions(marked)) {
+    if (!next_to(region, each.region)) each += remesh_cells(mesh, grid, vox, field, region, options, &bins);
+  }
+  return each;
+}
 
 // Type-2 first, region by region on the h cells (one next to another just remeshed waits for
 // the next pass, as the voxelization there is out of date, and its regions stay in the RLS);
@@ -289,20 +299,6 @@ bool remesh_type2_then_type1(SurfaceMesh& mesh, const Srg& grid, const Voxelizat
     stats.remesh += r;
   }
   return contoured;
-}
-
-// The marked cells in one remesh; if that took too much of a material, region by region.
-RemeshStats remesh_marked(SurfaceMesh& mesh, const Srg& grid, const Voxelization& vox, const MaterialField& field,
-                          const std::vector<Ijk>& marked, const RemeshOptions& options, TriangleBins& bins) {
-  RemeshStats all = remesh_cells(mesh, grid, vox, field, marked, options, &bins);
-  if (!all.refused) return all;
-  // The others go on their own, each on S as the ones before left it (those next to a
-  // remeshed one wait for the next pass).
-  RemeshStats each;
-  for (const auto& region : connected_regions(marked)) {
-    if (!next_to(region, each.region)) each += remesh_cells(mesh, grid, vox, field, region, options, &bins);
-  }
-  return each;
 }
 
 }  // namespace
