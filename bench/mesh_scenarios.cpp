@@ -6,6 +6,7 @@
 // out/bench/.
 //   build/bench/mesh_scenarios [enright|zalesak|enright3|curl|all] [--quick | --res N] [--every N] [--threads N]
 //   [--no-necks] [--shed F]   (TopologyOptions::shed_erased, 0: erased liquid is lost)
+//   [--no-tangled]            (TopologyOptions::tangled_on_h off: tangled sheets on the 2h cells)
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -78,6 +79,7 @@ struct Run {
 
 bool g_split_necks = true;  // --no-necks turns off the thin-neck marking of the cell test
 double g_shed_erased = tracker::TopologyOptions{}.shed_erased;  // --shed F
+bool g_tangled_on_h = true;  // --no-tangled: tangled sheets' marked cells on the 2h cells too
 
 tracker::TrackerOptions tracker_options(double h) {
   tracker::TrackerOptions o;
@@ -85,6 +87,7 @@ tracker::TrackerOptions tracker_options(double h) {
   o.quality.passes = 1;
   o.topology_options.split_thin_necks = g_split_necks;
   o.topology_options.shed_erased = g_shed_erased;
+  o.topology_options.tangled_on_h = g_tangled_on_h;
   return o;
 }
 
@@ -310,6 +313,8 @@ int main(int argc, char** argv) {
       g_shed_erased = std::atof(argv[++i]);
     } else if (a == "--no-necks") {
       g_split_necks = false;
+    } else if (a == "--no-tangled") {
+      g_tangled_on_h = false;
     } else if (a == "--threads" && i + 1 < argc) {
       threads = std::max(1, std::atoi(argv[++i]));
     } else {
@@ -318,7 +323,7 @@ int main(int argc, char** argv) {
     }
   }
   if (what != "all" && what != "enright" && what != "zalesak" && what != "enright3" && what != "curl") {
-    std::fprintf(stderr, "usage: mesh_scenarios [enright|zalesak|enright3|curl|all] [--quick | --res N] [--every N] [--threads N] [--no-necks] [--shed F]\n");
+    std::fprintf(stderr, "usage: mesh_scenarios [enright|zalesak|enright3|curl|all] [--quick | --res N] [--every N] [--threads N] [--no-necks] [--no-tangled] [--shed F]\n");
     return 2;
   }
   std::optional<tbb::global_control> limit;

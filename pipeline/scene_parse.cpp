@@ -432,6 +432,15 @@ void parse_tracker(ObjectReader& top, SceneDesc& scene) {
     to.shed_erased = tr.number("shed_erased", to.shed_erased, {0.0, 1.0, false});
     to.mark_crossings = tr.boolean("mark_crossings", to.mark_crossings);
     to.type2_on_h = tr.boolean("type2_on_h", to.type2_on_h);
+    ObjectReader sr = tr.object("tangled_sheets");
+    if (sr.valid()) {
+      to.tangled_on_h = sr.boolean("enabled", to.tangled_on_h);
+      to.tangled.reach = sr.number("reach", to.tangled.reach, {0.5, 16.0, false});
+      to.tangled.crossings = sr.integer("crossings", to.tangled.crossings, 2, 16);
+      to.tangled.medial = sr.number("medial", to.tangled.medial, {0.25, 8.0, false});
+      to.tangled.max_vertices = sr.integer("max_vertices", to.tangled.max_vertices, 1, 10000000);
+      sr.finish();
+    }
     t.options.rupture_droplets = tr.boolean("rupture_droplets", t.options.rupture_droplets);
     t.options.restore_volume = tr.boolean("restore_volume", t.options.restore_volume);
     t.options.restore_drift = tr.boolean("restore_drift", t.options.restore_drift);

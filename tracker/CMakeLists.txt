@@ -29,6 +29,7 @@ add_library(meniscus_tracker STATIC
   stitch.cpp
   triangle_bins.cpp
   sheet_rupture.cpp
+  tangled_sheets.cpp
   volume_restoration.cpp
   remesh.cpp
   topology_pass.cpp

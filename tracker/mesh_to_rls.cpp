@@ -17,21 +17,6 @@ namespace meniscus::tracker {
 
 namespace {
 
-// Distance along the ray o + s dir (s > 0) to triangle abc, or infinity (Moller-Trumbore).
-double ray_hit(const Vec3& o, const Vec3& dir, const Vec3& a, const Vec3& b, const Vec3& c) {
-  const Vec3 e1 = b - a, e2 = c - a, p = dir.cross(e2);
-  const double det = e1.dot(p);
-  if (std::abs(det) < 1e-300) return std::numeric_limits<double>::infinity();
-  const Vec3 t = o - a;
-  const double u = t.dot(p) / det;
-  if (u < 0 || u > 1) return std::numeric_limits<double>::infinity();
-  const Vec3 q = t.cross(e1);
-  const double v = dir.dot(q) / det;
-  if (v < 0 || u + v > 1) return std::numeric_limits<double>::infinity();
-  const double s = e2.dot(q) / det;
-  return s > 0 ? s : std::numeric_limits<double>::infinity();
-}
-
 // D(X_i), the distance from vertex i to the medial axis, as the radius of the largest ball
 // tangent to the surface at X_i (centre along the inward normal) with no vertex inside: the
 // shrinking-ball estimate. From r (half the inward chord), the ball shrinks to pass through the
@@ -155,7 +140,7 @@ double feature_size(const MaterialMesh& block, double h) {
     double across = std::numeric_limits<double>::infinity();
     for (const auto& t : block.triangles) {
       if (t[0] == static_cast<int>(i) || t[1] == static_cast<int>(i) || t[2] == static_cast<int>(i)) continue;
-      across = std::min(across, ray_hit(p[i], inward, p[t[0]], p[t[1]], p[t[2]]));
+      if (const auto s = ray_triangle(p[i], inward, p[t[0]], p[t[1]], p[t[2]])) across = std::min(across, *s);
     }
     if (!std::isfinite(across)) continue;  // a ray through a gap of the mesh: no estimate here
     const double d = medial_radius(p, static_cast<int>(i), inward, 0.5 * across);

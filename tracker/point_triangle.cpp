@@ -1,6 +1,8 @@
 // Closest point on a triangle by Voronoi-region tests on barycentric parameters.
 #include "tracker/point_triangle.hpp"
 
+#include <cmath>
+
 namespace meniscus::tracker {
 
 Vec3 closest_point_on_triangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c) {
@@ -25,6 +27,22 @@ Vec3 closest_point_on_triangle(const Vec3& p, const Vec3& a, const Vec3& b, cons
   if (!(denom > 0)) return a;  // degenerate triangle
   const double v = vb / denom, w = vc / denom;
   return a + ab * v + ac * w;
+}
+
+std::optional<double> ray_triangle(const Vec3& o, const Vec3& d, const Vec3& a, const Vec3& b, const Vec3& c,
+                                   double reach) {
+  const Vec3 e1 = b - a, e2 = c - a, p = d.cross(e2);
+  const double det = e1.dot(p);
+  if (std::abs(det) < 1e-30) return std::nullopt;
+  const Vec3 s = o - a;
+  const double u = s.dot(p) / det;
+  if (u < 0 || u > 1) return std::nullopt;
+  const Vec3 q = s.cross(e1);
+  const double v = d.dot(q) / det;
+  if (v < 0 || u + v > 1) return std::nullopt;
+  const double dist = e2.dot(q) / det;
+  if (dist <= 0 || dist > reach) return std::nullopt;
+  return dist;
 }
 
 }  // namespace meniscus::tracker

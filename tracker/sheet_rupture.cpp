@@ -9,27 +9,11 @@
 #include <optional>
 #include <set>
 
+#include "tracker/point_triangle.hpp"
 #include "tracker/triangle_grid.hpp"
 
 namespace meniscus::tracker {
 namespace {
-
-// Distance along the ray o + s d (|d| = 1) to triangle abc, if it is hit at s in (0, reach].
-std::optional<double> ray_hit(const Vec3& o, const Vec3& d, const Vec3& a, const Vec3& b, const Vec3& c,
-                              double reach) {
-  const Vec3 e1 = b - a, e2 = c - a, p = d.cross(e2);
-  const double det = e1.dot(p);
-  if (std::abs(det) < 1e-30) return std::nullopt;
-  const Vec3 s = o - a;
-  const double u = s.dot(p) / det;
-  if (u < 0 || u > 1) return std::nullopt;
-  const Vec3 q = s.cross(e1);
-  const double v = d.dot(q) / det;
-  if (v < 0 || u + v > 1) return std::nullopt;
-  const double dist = e2.dot(q) / det;
-  if (dist <= 0 || dist > reach) return std::nullopt;
-  return dist;
-}
 
 // The 2h node at p if it lies inside its liquid twice or more (two drops of one liquid overlapping).
 const NodeState* counted_twice(const Srg& grid, const Voxelization& vox, const Ijk& p) {
@@ -96,7 +80,7 @@ std::vector<Ijk> thin_sheet_cells(const SurfaceMesh& mesh, const MarkedCells& la
       const Triangle& u = tris[j];
       if (u.material != t.material || static_cast<size_t>(j) == i) continue;
       if (std::find_first_of(u.v.begin(), u.v.end(), t.v.begin(), t.v.end()) != u.v.end()) continue;
-      const auto s = ray_hit(o, d, p[u.v[0]], p[u.v[1]], p[u.v[2]], nearest);
+      const auto s = ray_triangle(o, d, p[u.v[0]], p[u.v[1]], p[u.v[2]], nearest);
       if (!s) continue;
       nearest = *s;
       const Vec3 m = (p[u.v[1]] - p[u.v[0]]).cross(p[u.v[2]] - p[u.v[0]]);

@@ -88,19 +88,22 @@ void fine_distances_near(MaterialField& field, const SurfaceMesh& mesh, const Sr
   fill_distances(field, mesh.view(), grid, flagged(wanted), radius, Srg::kFinest);
 }
 
-// Splits the marked cells' connected regions: those that contour coupled regions (they hold a
-// cell of `coupled`, sorted) on the h cells (type-2, §6.1), where the pass's grid has them
-// everywhere, and the rest, which stay in `marked` (type-1).
-std::vector<std::vector<Ijk>> take_type2(std::vector<Ijk>& marked, const std::vector<Ijk>& coupled, const Srg& grid) {
+// Whether a region holds one of the sorted cells `cells`.
+bool holds_any(const std::vector<Ijk>& region, const std::vector<Ijk>& cells) {
+  return std::any_of(region.begin(), region.end(),
+                     [&](const Ijk& c) { return std::binary_search(cells.begin(), cells.end(), c); });
+}
+
+// Splits the marked cells' connected regions: those that hold a cell of `on_h` (sorted: the
+// cells of coupled regions or of tangled sheets) go on the h cells (type-2, §6.1), where the
+// pass's grid has them everywhere, and the rest stay in `marked` (type-1).
+std::vector<std::vector<Ijk>> take_type2(std::vector<Ijk>& marked, const std::vector<Ijk>& on_h, const Srg& grid) {
   std::vector<std::vector<Ijk>> type2;
-  if (coupled.empty()) return type2;
+  if (on_h.empty()) return type2;
   std::vector<Ijk> rest;
   for (auto& region : connected_regions(marked)) {
-    const bool couples = std::any_of(region.begin(), region.end(), [&](const Ijk& c) {
-      return std::binary_search(coupled.begin(), coupled.end(), c);
-    });
     const bool fine = std::all_of(region.begin(), region.end(), [&](const Ijk& c) { return grid.has_fine_nodes(c); });
-    if (couples && fine) {
+    if (fine && holds_any(region, on_h)) {
       type2.push_back(std::move(region));
     } else {
       rest.insert(rest.end(), region.begin(), region.end());
@@ -235,9 +238,11 @@ void rupture_sheets(SurfaceMesh& mesh, const Srg& grid, const Voxelization& vox,
                 });
 }
 
-// The SRG of a pass: S (and the regions) padded by the band, refined around them; its origin on
-// a multiple of 4h, so that the lattice stays where it was from pass to pass.
-std::unique_ptr<Srg> pass_grid(const SurfaceMesh& mesh, const RegionalLevelSet* rls, double band, double h) {
+// The SRG of a pass: S (and the regions) padded by the band, refined around them, and to h in
+// the background cells `fine`; its origin on a multiple of 4h, so that the lattice stays where
+// it was from pass to pass.
+std::unique_ptr<Srg> pass_grid(const SurfaceMesh& mesh, const RegionalLevelSet* rls, double band, double h,
+                               const std::vector<int>& fine) {
   Aabb domain = mesh.bounds();
   if (rls) domain.extend(region_bounds(*rls));
   const double pad = (band + 8.0) * h;
@@ -247,8 +252,100 @@ std::unique_ptr<Srg> pass_grid(const SurfaceMesh& mesh, const RegionalLevelSet* 
   auto grid = std::make_unique<Srg>(domain, h);
   std::vector<std::uint8_t> levels = mesh_band_levels(mesh, *grid, band, {});
   if (rls) levels = region_band_levels(*rls, *grid, std::move(levels));
+  for (const int c : fine) levels[c] = Srg::kFinest;
   grid->refine(levels);
   return grid;
+}
+
+// What a pass detects on its grid (§5): the voxelization, the node samples with the invalid
+// ones estimated, the cell test, and its marked cells with the crossings joined.
+struct Detection {
+  std::unique_ptr<Srg> grid;
+  Voxelization vox;
+  MaterialField field;
+  CellTestResult test;
+  std::vector<Ijk> marked;
+};
+
+// More cells join the marked ones, and the flood fill takes the union to simple faces again.
+void join(std::vector<Ijk>& marked, const std::vector<Ijk>& cells, const Srg& grid, const Voxelization& vox) {
+  if (cells.empty()) return;
+  marked.insert(marked.end(), cells.begin(), cells.end());
+  marked = grow_to_simple_faces(grid, vox, marked);
+}
+
+Detection detect(const SurfaceMesh& mesh, double h, const TopologyOptions& options,
+                 const std::function<Vec3(const Vec3&)>& back_trace, TopologyMemory& memory, const RegionalLevelSet* rls,
+                 const std::vector<int>& fine, TopologyStats& stats, Stopwatch& clock) {
+  Detection d;
+  d.grid = pass_grid(mesh, rls, options.band, h, fine);
+  d.vox = voxelize(mesh, *d.grid);
+  stats.voxelize_seconds += clock.lap();
+  const double radius = 4.0 * h;
+  d.field = material_field(mesh, *d.grid, d.vox, radius, /*distances=*/false);
+  stats.distance_seconds += clock.lap();
+  stats.invalid_nodes = stats.overlap_nodes = stats.self_intersecting_nodes = 0;
+  for (const RlsValue& v : d.field[Srg::kMeshLevel]) stats.invalid_nodes += v.code < 0;
+  for (const NodeState& n : d.vox.states[Srg::kMeshLevel]) {
+    stats.overlap_nodes += n.kind == NodeState::Kind::intra_intersecting;
+    stats.self_intersecting_nodes += n.kind == NodeState::Kind::self_intersecting;
+  }
+  // Invalid h nodes too (around regions): an overlap thinner than 2h leaves the 2h nodes valid.
+  const bool invalid_fine = std::any_of(d.field[Srg::kFinest].begin(), d.field[Srg::kFinest].end(),
+                                        [](const RlsValue& v) { return v.code < 0; });
+  if (stats.invalid_nodes > 0 || invalid_fine) {
+    estimate_invalid_nodes(d.field, mesh, *d.grid, d.vox, radius, back_trace, memory, rls);
+  }
+  stats.estimate_seconds += clock.lap();
+  d.test = cell_test(*d.grid, d.vox);
+  for (const auto& r : d.test.regions) d.marked.insert(d.marked.end(), r.begin(), r.end());
+  if (options.mark_crossings) {
+    const std::vector<Ijk> crossings =
+        crossing_material_cells(mesh, MarkedCells(d.grid->origin(), d.grid->spacing(Srg::kMeshLevel)));
+    stats.crossing_cells = static_cast<int>(crossings.size());
+    join(d.marked, crossings, *d.grid, d.vox);
+  }
+  stats.cell_test_seconds += clock.lap();
+  return d;
+}
+
+// Tangled interior sheets (§3.2) among the vertices in and next to the marked cells: their 2h
+// cells (sorted), and in `fine` the background cells (and their neighbours) of the marked
+// regions that hold one and lack h cells, which the pass's grid must refine to contour them on
+// the h cells.
+std::vector<Ijk> tangled_cells(const SurfaceMesh& mesh, double h, const TangledSheetOptions& options,
+                               const Detection& d, TopologyStats& stats, std::vector<int>& fine) {
+  const MarkedCells lattice(d.grid->origin(), d.grid->spacing(Srg::kMeshLevel));
+  std::vector<Ijk> marked = d.marked;
+  std::sort(marked.begin(), marked.end());
+  std::vector<char> near_marked(mesh.vertex_count(), 0);
+  for (int v = 0; v < mesh.vertex_count(); ++v) {
+    const Ijk c = lattice.cell_of(mesh.positions()[v]);
+    for (int k = 0; k < 27 && !near_marked[v]; ++k) {
+      const Ijk q{c[0] + k % 3 - 1, c[1] + k / 3 % 3 - 1, c[2] + k / 9 - 1};
+      near_marked[v] = std::binary_search(marked.begin(), marked.end(), q);
+    }
+  }
+  const auto sheets = tangled_sheets(mesh, h, options, &near_marked);
+  for (const auto& sheet : sheets) stats.tangled_vertices += static_cast<int>(sheet.size());
+  std::vector<Ijk> cells = sheet_cells(mesh, sheets, lattice);
+  stats.tangled_cells = static_cast<int>(cells.size());
+  const Ijk n = d.grid->cells();
+  std::set<int> wanted;
+  for (const auto& region : connected_regions(marked)) {
+    if (!holds_any(region, cells)) continue;
+    for (const Ijk& c : region) {
+      if (d.grid->has_fine_nodes(c)) continue;
+      for (int k = 0; k < 27; ++k) {
+        const Ijk q{c[0] / 2 + k % 3 - 1, c[1] / 2 + k / 3 % 3 - 1, c[2] / 2 + k / 9 - 1};
+        if (q[0] >= 0 && q[1] >= 0 && q[2] >= 0 && q[0] < n[0] && q[1] < n[1] && q[2] < n[2]) {
+          wanted.insert(d.grid->cell_index(q));
+        }
+      }
+    }
+  }
+  fine.assign(wanted.begin(), wanted.end());
+  return cells;
 }
 
 // The marked cells in one remesh; if that took too much of a material, region by region.
@@ -266,29 +363,37 @@ RemeshStats remesh_marked(SurfaceMesh& mesh, const Srg& grid, const Voxelization
 }
 
 // Type-2 first, region by region on the h cells (one next to another just remeshed waits for
-// the next pass, as the voxelization there is out of date, and its regions stay in the RLS);
-// the type-1 cells are other connected regions, remeshed after them. Returns whether every
+// the next pass, as the voxelization there is out of date, and its regions stay in the RLS),
+// those of coupled regions, then those of tangled sheets; the type-1 cells are other connected
+// regions, remeshed after them, with the tangled sheets' regions whose h cells were reverted. Returns whether every
 // coupled region's cells were remeshed; `type2_done` gets the 2h cells type-2 contoured.
 bool remesh_type2_then_type1(SurfaceMesh& mesh, const Srg& grid, const Voxelization& vox, const MaterialField& field,
-                             const std::vector<std::vector<Ijk>>& type2, const std::vector<Ijk>& marked,
+                             const std::vector<std::vector<Ijk>>& type2, std::vector<Ijk> marked,
                              const Coupling& coupling, const RemeshOptions& options, TriangleBins& bins,
                              TopologyStats& stats, RemeshStats& erased, std::vector<Ijk>& type2_done) {
   bool contoured = !coupling.regions.empty();
   RemeshOptions fine = options;
   fine.level = Srg::kFinest;
   for (const auto& region : type2) {
+    const bool couples = holds_any(region, coupling.cells);  // else a tangled sheet's
     if (next_to(region, stats.remesh.region)) {
-      contoured = false;
+      contoured = contoured && !couples;
       continue;
     }
     RemeshStats r = remesh_cells(mesh, grid, vox, field, level_cells_of(region), fine, &bins);
+    if (r.reverted && !couples) {  // S is as it was: the sheet's cells go on the 2h cells
+      marked.insert(marked.end(), region.begin(), region.end());
+      ++stats.tangled_fallbacks;
+      continue;
+    }
     take_erased(r, erased);
-    contoured = contoured && !r.region.empty();
+    contoured = contoured && (!couples || !r.region.empty());
     stats.type2_cells += static_cast<int>(r.region.size());
     type2_done.insert(type2_done.end(), r.region.begin(), r.region.end());
     stats.remesh += r;
   }
   if (!marked.empty()) {
+    std::sort(marked.begin(), marked.end());
     RemeshStats r = remesh_marked(mesh, grid, vox, field, marked, options, bins);
     take_erased(r, erased);
     // Coupled regions that type-1 contours (where the grid has no h cells, or type2_on_h is off).
@@ -340,6 +445,10 @@ TopologyStats& TopologyStats::operator+=(const TopologyStats& o) {
   thin_sheet_cells += o.thin_sheet_cells;
   ruptured_volume += o.ruptured_volume;
   shed_volume += o.shed_volume;
+  tangled_vertices += o.tangled_vertices;
+  tangled_cells += o.tangled_cells;
+  tangled_type2_cells += o.tangled_type2_cells;
+  tangled_fallbacks += o.tangled_fallbacks;
   thin_necks += o.thin_necks;
   regions += o.regions;
   invalid_nodes += o.invalid_nodes;
@@ -366,7 +475,9 @@ std::vector<std::pair<std::string, double>> TopologyStats::fields() const {
           {"absorbed_regions", absorbed_regions}, {"coupled_cells", coupled_cells},
           {"ruptured_sheets", ruptured_sheets}, {"thin_sheet_cells", thin_sheet_cells},
           {"ruptured_volume", ruptured_volume}, {"crossing_cells", crossing_cells},
-          {"shed_volume", shed_volume}, {"type2_cells", type2_cells}};
+          {"shed_volume", shed_volume}, {"type2_cells", type2_cells}, {"tangled_vertices", tangled_vertices},
+          {"tangled_cells", tangled_cells}, {"tangled_type2_cells", tangled_type2_cells},
+          {"tangled_fallbacks", tangled_fallbacks}};
 }
 
 TopologyStats resolve_topology(SurfaceMesh& mesh, double h, const TopologyOptions& options,
@@ -376,39 +487,21 @@ TopologyStats resolve_topology(SurfaceMesh& mesh, double h, const TopologyOption
   if (mesh.triangle_count() == 0) return stats;
   Stopwatch clock;
   if (rls && rls->region_count() <= 1) rls = nullptr;
-  std::unique_ptr<Srg> grid = pass_grid(mesh, rls, options.band, h);
-  const Voxelization vox = voxelize(mesh, *grid);
-  stats.voxelize_seconds = clock.lap();
+  Detection d = detect(mesh, h, options, back_trace, memory, rls, {}, stats, clock);
+  std::vector<Ijk> tangled;  // 2h cells of tangled interior sheets, sorted
+  if (options.tangled_on_h && !d.marked.empty()) {
+    std::vector<int> fine;
+    tangled = tangled_cells(mesh, h, options.tangled, d, stats, fine);
+    stats.cell_test_seconds += clock.lap();
+    // Again, on a grid with h cells there (the marked 2h cells, in the band, stay as they were).
+    if (!fine.empty()) d = detect(mesh, h, options, back_trace, memory, rls, fine, stats, clock);
+  }
+  std::unique_ptr<Srg>& grid = d.grid;
+  const Voxelization& vox = d.vox;
+  MaterialField& field = d.field;
+  const CellTestResult& test = d.test;
+  std::vector<Ijk>& marked = d.marked;
   const double radius = 4.0 * h;
-  MaterialField field = material_field(mesh, *grid, vox, radius, /*distances=*/false);
-  stats.distance_seconds = clock.lap();
-
-  for (const RlsValue& v : field[Srg::kMeshLevel]) stats.invalid_nodes += v.code < 0;
-  for (const NodeState& n : vox.states[Srg::kMeshLevel]) {
-    stats.overlap_nodes += n.kind == NodeState::Kind::intra_intersecting;
-    stats.self_intersecting_nodes += n.kind == NodeState::Kind::self_intersecting;
-  }
-  // Invalid h nodes too (around regions): an overlap thinner than 2h leaves the 2h nodes valid.
-  const bool invalid_fine = std::any_of(field[Srg::kFinest].begin(), field[Srg::kFinest].end(),
-                                        [](const RlsValue& v) { return v.code < 0; });
-  if (stats.invalid_nodes > 0 || invalid_fine) estimate_invalid_nodes(field, mesh, *grid, vox, radius, back_trace, memory, rls);
-  stats.estimate_seconds = clock.lap();
-
-  const CellTestResult test = cell_test(*grid, vox);
-  std::vector<Ijk> marked;
-  for (const auto& r : test.regions) marked.insert(marked.end(), r.begin(), r.end());
-  // More cells join the marked ones, and the flood fill takes the union to simple faces again.
-  const auto join = [&](const std::vector<Ijk>& cells) {
-    if (cells.empty()) return;
-    marked.insert(marked.end(), cells.begin(), cells.end());
-    marked = grow_to_simple_faces(*grid, vox, marked);
-  };
-  if (options.mark_crossings) {
-    const std::vector<Ijk> crossings =
-        crossing_material_cells(mesh, MarkedCells(grid->origin(), grid->spacing(Srg::kMeshLevel)));
-    stats.crossing_cells = static_cast<int>(crossings.size());
-    join(crossings);
-  }
   // The cell test with RLS (§5.3): the cells of regions that meet S.
   std::optional<RegionNodes> region_nodes;
   Coupling coupling;
@@ -417,7 +510,7 @@ TopologyStats resolve_topology(SurfaceMesh& mesh, double h, const TopologyOption
     coupling = couple_regions(*grid, vox, *region_nodes, options.type2_on_h);
     stats.coupled_regions = static_cast<int>(coupling.regions.size());
     stats.coupled_cells = static_cast<int>(coupling.cells.size());
-    join(coupling.cells);
+    join(marked, coupling.cells, *grid, vox);
   }
   std::vector<std::pair<std::vector<Ijk>, int>> necks;  // flood-filled region, thin cells in it
   if (options.split_thin_necks) necks = seeded_regions(*grid, vox, thin_neck_cells(mesh, *grid, vox));
@@ -433,10 +526,14 @@ TopologyStats resolve_topology(SurfaceMesh& mesh, double h, const TopologyOption
   stats.regions = static_cast<int>(test.regions.size());
   stats.ridging_edges = test.ridging_edges;
   stats.ditching_edges = test.ditching_edges;
-  stats.cell_test_seconds = clock.lap();
+  stats.cell_test_seconds += clock.lap();
 
-  const std::vector<std::vector<Ijk>> type2 =
+  std::vector<std::vector<Ijk>> type2 =
       options.type2_on_h ? take_type2(marked, coupling.cells, *grid) : std::vector<std::vector<Ijk>>{};
+  for (auto& region : take_type2(marked, tangled, *grid)) {
+    stats.tangled_type2_cells += static_cast<int>(region.size());
+    type2.push_back(std::move(region));
+  }
   std::vector<std::vector<Ijk>> to_remesh = {marked};
   for (const auto& [region, n] : necks) to_remesh.push_back(region);
   for (const auto& [region, n] : sheets) to_remesh.push_back(region);

@@ -14,6 +14,7 @@
 #include "tracker/mesh_quality.hpp"
 #include "tracker/mesh_distance.hpp"
 #include "tracker/remesh.hpp"
+#include "tracker/tangled_sheets.hpp"
 
 namespace meniscus::tracker {
 
@@ -39,6 +40,10 @@ struct TopologyOptions {
   /// the 2h corners and contoured on the 2h cells with the type-1 cells, as the tracker did
   /// before type-2 remeshing (for comparisons; the pass's grid still has h cells near regions).
   bool type2_on_h = true;
+  /// Contour the marked cells of tangled interior sheets (tracker/tangled_sheets, §3.2) on the
+  /// h cells, where the 2h cells would erase layers thinner than a cell; false: on the 2h cells.
+  bool tangled_on_h = true;
+  TangledSheetOptions tangled;
   RemeshOptions remesh;
 };
 
@@ -67,6 +72,11 @@ struct TopologyStats {
   int thin_sheet_cells = 0;  ///< 2h cells holding thin sheets, before the flood fill
   double ruptured_volume = 0;  ///< liquid the ruptures took out of S (their droplets hold it)
   double shed_volume = 0;      ///< liquid past TopologyOptions::shed_erased that became droplets
+  int tangled_vertices = 0;    ///< vertices of tangled interior sheets (TopologyOptions::tangled_on_h)
+  int tangled_cells = 0;       ///< 2h cells holding them
+  /// 2h cells of tangled sheets' marked regions contoured on their h cells (part of type2_cells)
+  int tangled_type2_cells = 0;
+  int tangled_fallbacks = 0;  ///< of their regions, reverted on the h cells and remeshed on the 2h cells
   RemeshStats remesh;
   double fraction_remeshed() const { return cells_tested ? double(remesh.cells) / cells_tested : 0.0; }
   /// Sums the figures of another pass (the tracker reports the passes of a frame together).

@@ -120,6 +120,7 @@ TEST(SheetRupture, WhatAFloodedRegionErasesBecomesDroplets) {
     const auto before = material_volumes(s);
     TopologyOptions options;
     options.shed_erased = limit;
+    options.tangled_on_h = false;  // else the h cells keep the sheet (tests/tracker/tangled_sheets_test.cpp)
     TopologyMemory memory;
     std::vector<RemovedPiece> droplets;
     const TopologyStats stats = resolve_topology(s, kH, options, {}, memory, nullptr, &droplets);
