@@ -254,6 +254,8 @@ void enright3(bool quick, int only, int every) {
   for (const tracker::Particle& p : tr.particles()) in_particles[p.material - tracker::kFirstLiquid] += tracker::particle_volume(p);
   std::printf("held by particles at T: %.2f / %.2f / %.2f %% of each material\n", 100 * in_particles[0] / v0[0],
               100 * in_particles[1] / v0[1], 100 * in_particles[2] / v0[2]);
+  std::printf("s/step: advect %.4f, voxelize %.4f, cell test %.4f, remesh %.4f, quality %.4f (the overlap measure not counted)\n",
+              run.advect / 300, run.voxelize / 300, run.cell_test / 300, run.remesh / 300, run.quality / 300);
   write_preview(tr.mesh(), "out/bench/enright3_end.png", Vec3(0.5, 0.6, 2.6), Vec3(0.5, 0.5, 0.5));
 }
 

@@ -9,7 +9,6 @@
 #include <deque>
 #include <limits>
 
-#include "tracker/mesh_connectivity.hpp"
 #include "tracker/point_triangle.hpp"
 #include "tracker/triangle_grid.hpp"
 
@@ -54,7 +53,7 @@ VertexRays shoot(const SurfaceMesh& mesh, const TriangleGrid& bins, const std::v
   // Against the normal first: D decides whether the vertex can be one at all.
   for (const double sign : {-1.0, 1.0}) {
     const Vec3 d = sign * normals[i];
-    for (int j : bins.near(p[i] + 0.5 * reach * d, 0.5 * reach)) {
+    for (int j : bins.along(p[i], p[i] + reach * d)) {
       const Triangle& u = tris[j];
       if (std::find(u.v.begin(), u.v.end(), i) != u.v.end()) continue;
       const auto s = ray_triangle(p[i], d, p[u.v[0]], p[u.v[1]], p[u.v[2]], reach);
@@ -86,7 +85,7 @@ std::vector<std::vector<int>> tangled_sheets(const SurfaceMesh& mesh, double h, 
   std::vector<std::vector<int>> sheets;
   if (n == 0) return sheets;
   const std::vector<std::array<int, 3>> corners = triangle_corners(mesh);
-  const TriangleGrid bins(mesh.positions(), corners, 2 * h);  // a ray's sphere holds few bins
+  const TriangleGrid bins(mesh.positions(), corners, 2 * h);
   const std::vector<Vec3> normals = vertex_normals(mesh);
   std::vector<VertexRays> rays(n);
   tbb::parallel_for(0, n, [&](int i) {
@@ -94,7 +93,17 @@ std::vector<std::vector<int>> tangled_sheets(const SurfaceMesh& mesh, double h, 
   });
   if (std::none_of(rays.begin(), rays.end(), [](const VertexRays& r) { return r.seed; })) return sheets;
 
-  const MeshConnectivity conn(mesh);
+  // Vertex -> triangles in CSR form, for the one-rings (lighter than MeshConnectivity's lists).
+  const auto& tris = mesh.triangles();
+  std::vector<int> start(n + 1, 0), at(3 * tris.size());
+  for (const Triangle& t : tris) {
+    for (int v : t.v) ++start[v + 1];
+  }
+  for (int v = 0; v < n; ++v) start[v + 1] += start[v];
+  std::vector<int> fill(start.begin(), start.end() - 1);
+  for (int t = 0; t < static_cast<int>(tris.size()); ++t) {
+    for (int v : tris[t].v) at[fill[v]++] = t;
+  }
   std::vector<char> taken(n, 0);
   for (int s = 0; s < n; ++s) {
     if (!rays[s].seed || taken[s]) continue;
@@ -104,12 +113,14 @@ std::vector<std::vector<int>> tangled_sheets(const SurfaceMesh& mesh, double h, 
     while (!queue.empty() && static_cast<int>(sheet.size()) < options.max_vertices) {
       const int v = queue.front();
       queue.pop_front();
-      for (int w : conn.one_ring(v)) {
-        if (taken[w] || !(rays[w].medial < options.medial * h)) continue;
-        if (static_cast<int>(sheet.size()) >= options.max_vertices) break;
-        taken[w] = 1;
-        sheet.push_back(w);
-        queue.push_back(w);
+      for (int k = start[v]; k < start[v + 1]; ++k) {
+        for (const int w : tris[at[k]].v) {
+          if (taken[w] || !(rays[w].medial < options.medial * h)) continue;
+          if (static_cast<int>(sheet.size()) >= options.max_vertices) break;
+          taken[w] = 1;
+          sheet.push_back(w);
+          queue.push_back(w);
+        }
       }
     }
     std::sort(sheet.begin(), sheet.end());

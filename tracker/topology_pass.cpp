@@ -85,7 +85,9 @@ void fine_distances_near(MaterialField& field, const SurfaceMesh& mesh, const Sr
       }
     }
   }
-  fill_distances(field, mesh.view(), grid, flagged(wanted), radius, Srg::kFinest);
+  // Eq. 16 reads d where an h edge's two nodes differ, within h of the surface: 2h is ample,
+  // and a search for the nearest triangle stops there.
+  fill_distances(field, mesh.view(), grid, flagged(wanted), std::min(radius, 2 * grid.h()), Srg::kFinest);
 }
 
 // Whether a region holds one of the sorted cells `cells`.
@@ -274,12 +276,22 @@ void join(std::vector<Ijk>& marked, const std::vector<Ijk>& cells, const Srg& gr
   marked = grow_to_simple_faces(grid, vox, marked);
 }
 
+// With `previous` (a detection on a grid that refines only some of its 2h cells to h more),
+// the 2h and coarser levels, and the cell test on them, are taken from it.
 Detection detect(const SurfaceMesh& mesh, double h, const TopologyOptions& options,
                  const std::function<Vec3(const Vec3&)>& back_trace, TopologyMemory& memory, const RegionalLevelSet* rls,
-                 const std::vector<int>& fine, TopologyStats& stats, Stopwatch& clock) {
+                 const std::vector<int>& fine, TopologyStats& stats, Stopwatch& clock, Detection* previous = nullptr) {
   Detection d;
   d.grid = pass_grid(mesh, rls, options.band, h, fine);
-  d.vox = voxelize(mesh, *d.grid);
+  d.vox = voxelize(mesh, *d.grid, previous ? Srg::kFinest : 0);
+  if (previous) {
+    for (int l = 0; l < Srg::kFinest; ++l) {
+      d.vox.states[l] = std::move(previous->vox.states[l]);
+      d.vox.start[l] = std::move(previous->vox.start[l]);
+      d.vox.crossings[l] = std::move(previous->vox.crossings[l]);
+      d.vox.line_states[l] = std::move(previous->vox.line_states[l]);
+    }
+  }
   stats.voxelize_seconds += clock.lap();
   const double radius = 4.0 * h;
   d.field = material_field(mesh, *d.grid, d.vox, radius, /*distances=*/false);
@@ -297,6 +309,11 @@ Detection detect(const SurfaceMesh& mesh, double h, const TopologyOptions& optio
     estimate_invalid_nodes(d.field, mesh, *d.grid, d.vox, radius, back_trace, memory, rls);
   }
   stats.estimate_seconds += clock.lap();
+  if (previous) {
+    d.test = std::move(previous->test);
+    d.marked = std::move(previous->marked);
+    return d;
+  }
   d.test = cell_test(*d.grid, d.vox);
   for (const auto& r : d.test.regions) d.marked.insert(d.marked.end(), r.begin(), r.end());
   if (options.mark_crossings) {
@@ -309,8 +326,8 @@ Detection detect(const SurfaceMesh& mesh, double h, const TopologyOptions& optio
   return d;
 }
 
-// Tangled interior sheets (§3.2) among the vertices in and next to the marked cells: their 2h
-// cells (sorted), and in `fine` the background cells (and their neighbours) of the marked
+// Tangled interior sheets (§3.2) among the vertices in the marked cells (only there do they
+// change how a region is contoured): their 2h cells (sorted), and in `fine` the background cells (and their neighbours) of the marked
 // regions that hold one and lack h cells, which the pass's grid must refine to contour them on
 // the h cells.
 std::vector<Ijk> tangled_cells(const SurfaceMesh& mesh, double h, const TangledSheetOptions& options,
@@ -318,15 +335,11 @@ std::vector<Ijk> tangled_cells(const SurfaceMesh& mesh, double h, const TangledS
   const MarkedCells lattice(d.grid->origin(), d.grid->spacing(Srg::kMeshLevel));
   std::vector<Ijk> marked = d.marked;
   std::sort(marked.begin(), marked.end());
-  std::vector<char> near_marked(mesh.vertex_count(), 0);
+  std::vector<char> in_marked(mesh.vertex_count(), 0);
   for (int v = 0; v < mesh.vertex_count(); ++v) {
-    const Ijk c = lattice.cell_of(mesh.positions()[v]);
-    for (int k = 0; k < 27 && !near_marked[v]; ++k) {
-      const Ijk q{c[0] + k % 3 - 1, c[1] + k / 3 % 3 - 1, c[2] + k / 9 - 1};
-      near_marked[v] = std::binary_search(marked.begin(), marked.end(), q);
-    }
+    in_marked[v] = std::binary_search(marked.begin(), marked.end(), lattice.cell_of(mesh.positions()[v]));
   }
-  const auto sheets = tangled_sheets(mesh, h, options, &near_marked);
+  const auto sheets = tangled_sheets(mesh, h, options, &in_marked);
   for (const auto& sheet : sheets) stats.tangled_vertices += static_cast<int>(sheet.size());
   std::vector<Ijk> cells = sheet_cells(mesh, sheets, lattice);
   stats.tangled_cells = static_cast<int>(cells.size());
@@ -338,7 +351,9 @@ std::vector<Ijk> tangled_cells(const SurfaceMesh& mesh, double h, const TangledS
       if (d.grid->has_fine_nodes(c)) continue;
       for (int k = 0; k < 27; ++k) {
         const Ijk q{c[0] / 2 + k % 3 - 1, c[1] / 2 + k / 3 % 3 - 1, c[2] / 2 + k / 9 - 1};
-        if (q[0] >= 0 && q[1] >= 0 && q[2] >= 0 && q[0] < n[0] && q[1] < n[1] && q[2] < n[2]) {
+        // Only cells in the band: so the 2h level, and the cell test on it, stays as it is.
+        if (q[0] >= 0 && q[1] >= 0 && q[2] >= 0 && q[0] < n[0] && q[1] < n[1] && q[2] < n[2] &&
+            d.grid->cell_level(d.grid->cell_index(q)) >= Srg::kMeshLevel) {
           wanted.insert(d.grid->cell_index(q));
         }
       }
@@ -493,8 +508,8 @@ TopologyStats resolve_topology(SurfaceMesh& mesh, double h, const TopologyOption
     std::vector<int> fine;
     tangled = tangled_cells(mesh, h, options.tangled, d, stats, fine);
     stats.cell_test_seconds += clock.lap();
-    // Again, on a grid with h cells there (the marked 2h cells, in the band, stay as they were).
-    if (!fine.empty()) d = detect(mesh, h, options, back_trace, memory, rls, fine, stats, clock);
+    // Again on a grid with h cells there, its 2h level as it was.
+    if (!fine.empty()) d = detect(mesh, h, options, back_trace, memory, rls, fine, stats, clock, &d);
   }
   std::unique_ptr<Srg>& grid = d.grid;
   const Voxelization& vox = d.vox;

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "tracker/point_triangle.hpp"
 
@@ -113,6 +114,48 @@ std::vector<int> TriangleGrid::near(const Vec3& p, double radius, const std::fun
   for_each_near(p, radius, [&](int i) {
     if (keep(i)) out.push_back(i);
   });
+  std::sort(out.begin(), out.end());
+  out.erase(std::unique(out.begin(), out.end()), out.end());
+  return out;
+}
+
+std::vector<int> TriangleGrid::along(const Vec3& a, const Vec3& b) const {
+  std::vector<int> out;
+  if (items_.empty()) return out;
+  const Vec3 d = b - a;
+  double t0 = 0, t1 = 1;  // the segment's part inside the bins' box
+  for (int k = 0; k < 3; ++k) {
+    const double lo = origin_[k], hi = origin_[k] + dims_[k] * cell_;
+    if (d[k] == 0) {
+      if (a[k] < lo || a[k] > hi) return out;
+      continue;
+    }
+    double ta = (lo - a[k]) / d[k], tb = (hi - a[k]) / d[k];
+    if (ta > tb) std::swap(ta, tb);
+    t0 = std::max(t0, ta);
+    t1 = std::min(t1, tb);
+  }
+  if (t0 > t1) return out;
+  std::array<int, 3> c, step;
+  std::array<double, 3> next, delta;  // t of the next bin boundary per axis, t per bin
+  for (int k = 0; k < 3; ++k) {
+    const double x = a[k] + t0 * d[k];
+    c[k] = std::clamp(static_cast<int>(std::floor((x - origin_[k]) / cell_)), 0, dims_[k] - 1);
+    step[k] = d[k] > 0 ? 1 : -1;
+    const double inf = std::numeric_limits<double>::infinity();
+    delta[k] = d[k] != 0 ? cell_ / std::abs(d[k]) : inf;
+    const double boundary = origin_[k] + (c[k] + (d[k] > 0 ? 1 : 0)) * cell_;
+    next[k] = d[k] != 0 ? (boundary - a[k]) / d[k] : inf;
+  }
+  while (true) {
+    const size_t bin = (size_t(c[2]) * dims_[1] + c[1]) * dims_[0] + c[0];
+    out.insert(out.end(), items_.begin() + start_[bin], items_.begin() + start_[bin + 1]);
+    const int k = next[0] < next[1] ? (next[0] < next[2] ? 0 : 2) : (next[1] < next[2] ? 1 : 2);
+    if (next[k] > t1) break;
+    c[k] += step[k];
+    if (c[k] < 0 || c[k] >= dims_[k]) break;
+    next[k] += delta[k];
+  }
   std::sort(out.begin(), out.end());
   out.erase(std::unique(out.begin(), out.end()), out.end());
   return out;

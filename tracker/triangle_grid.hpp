@@ -30,6 +30,9 @@ class TriangleGrid {
   std::vector<int> near(const Vec3& p, double radius) const;
   /// The same, only the triangles `keep` accepts (asked before the repeats are merged).
   std::vector<int> near(const Vec3& p, double radius, const std::function<bool(int)>& keep) const;
+  /// The triangles binned in the bins the segment a-b passes through (3D DDA), each once: every
+  /// triangle the segment hits, for far fewer candidates than a ball around it holds.
+  std::vector<int> along(const Vec3& a, const Vec3& b) const;
 
  private:
   // Calls f(triangle index) for every triangle binned within `radius` of p (a triangle may repeat).

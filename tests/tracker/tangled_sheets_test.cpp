@@ -112,7 +112,8 @@ TEST(TangledSheets, ThePassContoursThemOnTheHCellsAndKeepsTheLayers) {
     std::printf("pressed layers on the %s cells: water %.1f%%, oil %.1f%%\n", on_h ? "h" : "2h", 100 * kept[on_h][kWater],
                 100 * kept[on_h][kOil]);
   }
-  // The overlap is resolved node by node at h, which moves the interfaces by parts of h.
+  // The overlap is resolved node by node at h. d_S at a node there also reads the faces buried
+  // in the other liquid, which moves even the free faces by up to 0.15 h (15% of the stack).
   for (const MaterialId m : {kWater, kOil}) EXPECT_GT(kept[true][m], 0.75) << m;
   EXPECT_GT(2.1 * kept[true][kWater] + 1.5 * kept[true][kOil], 0.8 * 3.6) << "of the stack's 3.6 h";
   EXPECT_LT(kept[false][kWater], 0.1) << "the 2h cells erase both water layers";
