@@ -1,6 +1,6 @@
 """Shared by the scene benches (bench/glass_at_rest.py, bench/cocktail_turnover.py): their
 command line (--exe, --threads, --work, --set) and one meniscus run of a scene given as a dict."""
-import argparse, json, os, subprocess, tempfile
+import argparse, json, os, shutil, subprocess, tempfile
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
@@ -39,11 +39,15 @@ def apply_sets(scene, sets):
 
 def run_scene(a, scene, name):
     """Writes scene to WORK/NAME.json and runs it into WORK/NAME: the output folder, and the
-    run's error text ("" when it succeeded)."""
+    run's error text ("" when it succeeded). WORK/NAME is emptied first: files an earlier run
+    left there (an interface mesh of a frame this run does not write) would be read as this
+    run's."""
     apply_sets(scene, a.set)
     path = os.path.join(a.work, name + ".json")
     json.dump(scene, open(path, "w"))
     out = os.path.join(a.work, name)
+    if os.path.isdir(out):
+        shutil.rmtree(out)
     r = subprocess.run([a.exe, "run", path, "-o", out, "-q", "--threads", str(a.threads)], capture_output=True,
                        text=True)
     return out, ("" if r.returncode == 0 else r.stderr.strip() or "exit %d" % r.returncode)

@@ -394,9 +394,12 @@ void check_later_bodies(const SceneDesc& scene, Diagnostics& diag) {
 void parse_tracker(ObjectReader& top, SceneDesc& scene) {
   ObjectReader r = top.object("tracker");
   TrackerDesc& t = scene.tracker;
-  // A fluid's volume control gives erased liquid back where the liquid is: no droplets for it.
+  // A fluid's volume control gives erased liquid back where the liquid is: no droplets for it,
+  // and tangled sheets on the 2h cells (contoured on the h cells, they disturbed the free
+  // surface at the glass in bench/cocktail_turnover.py: top area within 3.7%, against 1.0%).
   if (scene.velocity.type == VelocityType::fluid && scene.velocity.volume_control > 0) {
     t.options.topology_options.shed_erased = 0;
+    t.options.topology_options.tangled_on_h = false;
   }
   const std::string scheme = r.choice("rls_scheme", {"bfecc", "sl_linear", "sl_cubic"}, "bfecc");
   t.options.rls_advection.scheme = scheme == "sl_linear" ? tracker::RlsScheme::sl_linear
@@ -439,6 +442,7 @@ void parse_tracker(ObjectReader& top, SceneDesc& scene) {
       to.tangled.crossings = sr.integer("crossings", to.tangled.crossings, 2, 16);
       to.tangled.medial = sr.number("medial", to.tangled.medial, {0.25, 8.0, false});
       to.tangled.max_vertices = sr.integer("max_vertices", to.tangled.max_vertices, 1, 10000000);
+      to.tangled.near_air = sr.boolean("near_air", to.tangled.near_air);
       sr.finish();
     }
     t.options.rupture_droplets = tr.boolean("rupture_droplets", t.options.rupture_droplets);

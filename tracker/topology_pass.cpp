@@ -326,26 +326,49 @@ Detection detect(const SurfaceMesh& mesh, double h, const TopologyOptions& optio
   return d;
 }
 
-// Tangled interior sheets (§3.2) among the vertices in the marked cells (only there do they
-// change how a region is contoured): their 2h cells (sorted), and in `fine` the background cells (and their neighbours) of the marked
-// regions that hold one and lack h cells, which the pass's grid must refine to contour them on
-// the h cells.
+// Whether no 2h node within `reach` nodes of the cell is outside every liquid.
+bool away_from_air(const Detection& d, const Ijk& c, int reach) {
+  for (int z = -reach; z <= reach + 1; ++z) {
+    for (int y = -reach; y <= reach + 1; ++y) {
+      for (int x = -reach; x <= reach + 1; ++x) {
+        const int node = d.grid->find_node(Srg::kMeshLevel, {c[0] + x, c[1] + y, c[2] + z});
+        if (node >= 0 && d.vox.states[Srg::kMeshLevel][node].kind == NodeState::Kind::empty) return false;
+      }
+    }
+  }
+  return true;
+}
+
+// Tangled interior sheets (§3.2) in the marked regions (only there do they change how S is
+// contoured), and without near_air only in those away from air (§3.2): their 2h cells
+// (sorted), and in `fine` the background cells (and their neighbours) of the regions that hold
+// one and lack h cells, which the pass's grid must refine to contour them on the h cells.
 std::vector<Ijk> tangled_cells(const SurfaceMesh& mesh, double h, const TangledSheetOptions& options,
                                const Detection& d, TopologyStats& stats, std::vector<int>& fine) {
   const MarkedCells lattice(d.grid->origin(), d.grid->spacing(Srg::kMeshLevel));
-  std::vector<Ijk> marked = d.marked;
-  std::sort(marked.begin(), marked.end());
-  std::vector<char> in_marked(mesh.vertex_count(), 0);
-  for (int v = 0; v < mesh.vertex_count(); ++v) {
-    in_marked[v] = std::binary_search(marked.begin(), marked.end(), lattice.cell_of(mesh.positions()[v]));
+  const int reach = static_cast<int>(std::ceil(options.reach / 2));  // in 2h nodes
+  std::vector<std::vector<Ijk>> regions;
+  std::vector<Ijk> candidates;  // the cells of those regions, sorted
+  for (auto& region : connected_regions(d.marked)) {
+    const bool interior =
+        std::all_of(region.begin(), region.end(), [&](const Ijk& c) { return away_from_air(d, c, reach); });
+    if (!options.near_air && !interior) continue;
+    candidates.insert(candidates.end(), region.begin(), region.end());
+    regions.push_back(std::move(region));
   }
-  const auto sheets = tangled_sheets(mesh, h, options, &in_marked);
+  if (regions.empty()) return {};
+  std::sort(candidates.begin(), candidates.end());
+  std::vector<char> among(mesh.vertex_count(), 0);
+  for (int v = 0; v < mesh.vertex_count(); ++v) {
+    among[v] = std::binary_search(candidates.begin(), candidates.end(), lattice.cell_of(mesh.positions()[v]));
+  }
+  const auto sheets = tangled_sheets(mesh, h, options, &among);
   for (const auto& sheet : sheets) stats.tangled_vertices += static_cast<int>(sheet.size());
   std::vector<Ijk> cells = sheet_cells(mesh, sheets, lattice);
   stats.tangled_cells = static_cast<int>(cells.size());
   const Ijk n = d.grid->cells();
   std::set<int> wanted;
-  for (const auto& region : connected_regions(marked)) {
+  for (const auto& region : regions) {
     if (!holds_any(region, cells)) continue;
     for (const Ijk& c : region) {
       if (d.grid->has_fine_nodes(c)) continue;

@@ -80,5 +80,18 @@ TEST(SceneParse, ErasedLiquidBecomesDropletsWhereNoVolumeControlGivesItBack) {
   EXPECT_DOUBLE_EQ(parse_scene(j.dump(), "scene.json", ".").tracker.options.topology_options.shed_erased, 0.01);
 }
 
+TEST(SceneParse, TangledSheetsGoOnTheHCellsWhereNoVolumeControlGivesTheLiquidBack) {
+  nlohmann::json j = testing::small_scene();
+  const auto topology = [&] { return parse_scene(j.dump(), "scene.json", ".").tracker.options.topology_options; };
+  EXPECT_TRUE(topology().tangled_on_h);
+  EXPECT_TRUE(topology().tangled.near_air);
+  j["velocity"] = {{"type", "fluid"}};
+  EXPECT_FALSE(topology().tangled_on_h);
+  j["tracker"] = {{"topology", {{"tangled_sheets", {{"enabled", true}, {"near_air", false}, {"reach", 3}}}}}};
+  EXPECT_TRUE(topology().tangled_on_h);
+  EXPECT_FALSE(topology().tangled.near_air);
+  EXPECT_DOUBLE_EQ(topology().tangled.reach, 3.0);
+}
+
 }  // namespace
 }  // namespace meniscus::pipeline

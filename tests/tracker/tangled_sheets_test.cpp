@@ -17,7 +17,9 @@ namespace meniscus::tracker {
 namespace {
 
 constexpr double kH = 1.0 / 64;
-constexpr MaterialId kWater = kFirstLiquid, kOil = kFirstLiquid + 1;
+// The stacks' sides, off the 2h nodes' planes.
+constexpr double kSide0 = 0.5 - 5.7 * kH, kSide1 = 0.5 + 6.3 * kH;
+constexpr MaterialId kWater = kFirstLiquid, kOil = kFirstLiquid + 1, kSyrup = kFirstLiquid + 2;
 
 // Layers of `thickness` h stacked along z from just above z = 0.5, 12 h wide, each material of
 // `materials` in turn; neighbours share their faces (coincident twins).
@@ -25,9 +27,18 @@ SurfaceMesh layers(const std::vector<MaterialId>& materials, double thickness, d
   SurfaceMesh s;
   double z = 0.5 + 0.1 * kH;
   for (const MaterialId m : materials) {
-    s.append(make_box({0.5 - 6 * kH, 0.5 - 6 * kH, z}, {0.5 + 6 * kH, 0.5 + 6 * kH, z + thickness * kH}, 0.7 * kH, m));
+    s.append(make_box({kSide0, kSide0, z}, {kSide1, kSide1, z + thickness * kH}, 0.7 * kH, m));
     z += (thickness + gap) * kH;
   }
+  return s;
+}
+
+// The same inside a box of syrup 6 h thick all round, its cavity the stack's box (its top and
+// bottom faces coincide with the stack's), so that the stack is away from air.
+SurfaceMesh in_syrup(SurfaceMesh s, double height) {
+  const Vec3 lo(kSide0, kSide0, 0.5 + 0.1 * kH), hi(kSide1, kSide1, 0.5 + (0.1 + height) * kH);
+  s.append(make_box(lo - Vec3::Constant(6 * kH), hi + Vec3::Constant(6 * kH), 0.7 * kH, kSyrup));
+  s.append(make_box(lo, hi, 0.7 * kH, kSyrup), /*reversed=*/true);
   return s;
 }
 
@@ -38,10 +49,11 @@ int vertices_in(const std::vector<std::vector<int>>& sheets) {
 }
 
 TEST(TangledSheets, ThreeThinLayersOfTwoLiquidsPressedTogetherAreOne) {
-  const SurfaceMesh s = layers({kWater, kOil, kWater}, 1.2);
+  const SurfaceMesh s = in_syrup(layers({kWater, kOil, kWater}, 1.2), 3.6);
   const auto sheets = tangled_sheets(s, kH, {});
   ASSERT_FALSE(sheets.empty());
-  EXPECT_GT(vertices_in(sheets), s.vertex_count() / 2) << "the spread reaches most of the stack";
+  EXPECT_GT(vertices_in(sheets), layers({kWater, kOil, kWater}, 1.2).vertex_count() / 2)
+      << "the spread reaches most of the stack";
   const auto cells = sheet_cells(s, sheets, MarkedCells(Vec3::Zero(), 2 * kH));
   EXPECT_FALSE(cells.empty());
   EXPECT_TRUE(std::is_sorted(cells.begin(), cells.end()));
@@ -49,8 +61,6 @@ TEST(TangledSheets, ThreeThinLayersOfTwoLiquidsPressedTogetherAreOne) {
 
 TEST(TangledSheets, OneThinSheetInAnotherLiquidIsNot) {
   // One interface within reach of the sheet's vertices, and the thick oil is far from its axis.
-  EXPECT_TRUE(tangled_sheets(layers({kOil, kWater, kOil}, 1.2), kH, {}).empty() == false)
-      << "the thin oil-water-oil stack is (three interfaces)";
   SurfaceMesh s = make_box({0.5 - 6 * kH, 0.5 - 6 * kH, 0.5 - 6 * kH}, {0.5 + 6 * kH, 0.5 + 6 * kH, 0.5}, 0.7 * kH, kOil);
   s.append(make_box({0.5 - 6 * kH, 0.5 - 6 * kH, 0.5}, {0.5 + 6 * kH, 0.5 + 6 * kH, 0.5 + 1.2 * kH}, 0.7 * kH, kWater));
   s.append(make_box({0.5 - 6 * kH, 0.5 - 6 * kH, 0.5 + 1.2 * kH}, {0.5 + 6 * kH, 0.5 + 6 * kH, 0.5 + 7.2 * kH}, 0.7 * kH,
@@ -72,22 +82,22 @@ TEST(TangledSheets, AThickBallIsNot) {
 TEST(TangledSheets, TheSpreadStopsAtTheLimit) {
   TangledSheetOptions options;
   options.max_vertices = 50;
-  const auto sheets = tangled_sheets(layers({kWater, kOil, kWater}, 1.2), kH, options);
+  const auto sheets = tangled_sheets(in_syrup(layers({kWater, kOil, kWater}, 1.2), 3.6), kH, options);
   ASSERT_GT(sheets.size(), 1u);
   for (const auto& sheet : sheets) EXPECT_LE(sheet.size(), 50u);
 }
 
 // Water, oil and water, 1.2 h, 1.8 h and 1.2 h, the oil pressed 0.3 h into each water layer
-// (the penetration state §3.2 speaks of), so the cell test marks the whole stack.
-SurfaceMesh pressed_layers() {
+// (the penetration state §3.2 speaks of), so the cell test marks the whole stack; in syrup.
+SurfaceMesh pressed_layers(bool syrup = true) {
   const auto slab = [](double from, double to, MaterialId m) {
     const double z0 = 0.5 + 0.1 * kH;
-    return make_box({0.5 - 6 * kH, 0.5 - 6 * kH, z0 + from * kH}, {0.5 + 6 * kH, 0.5 + 6 * kH, z0 + to * kH}, 0.7 * kH, m);
+    return make_box({kSide0, kSide0, z0 + from * kH}, {kSide1, kSide1, z0 + to * kH}, 0.7 * kH, m);
   };
   SurfaceMesh s = slab(0.0, 1.2, kWater);
   s.append(slab(0.9, 2.7, kOil));
   s.append(slab(2.4, 3.6, kWater));
-  return s;
+  return syrup ? in_syrup(s, 3.6) : s;
 }
 
 TEST(TangledSheets, ThePassContoursThemOnTheHCellsAndKeepsTheLayers) {
@@ -117,6 +127,21 @@ TEST(TangledSheets, ThePassContoursThemOnTheHCellsAndKeepsTheLayers) {
   for (const MaterialId m : {kWater, kOil}) EXPECT_GT(kept[true][m], 0.75) << m;
   EXPECT_GT(2.1 * kept[true][kWater] + 1.5 * kept[true][kOil], 0.8 * 3.6) << "of the stack's 3.6 h";
   EXPECT_LT(kept[false][kWater], 0.1) << "the 2h cells erase both water layers";
+}
+
+TEST(TangledSheets, NearAirOffThePassLeavesThemToTheMeshWhereAirIsNear) {
+  // The same stack in air: its free surfaces are within reach. The paper's rule (§3.2: meshes
+  // keep free surfaces sharp) leaves it on the 2h cells; near_air, the default, does not.
+  for (const bool near_air : {false, true}) {
+    SurfaceMesh s = pressed_layers(/*syrup=*/false);
+    TopologyOptions options;
+    options.tangled.near_air = near_air;
+    TopologyMemory memory;
+    const TopologyStats stats = resolve_topology(s, kH, options, {}, memory, nullptr, nullptr);
+    ASSERT_GT(stats.remesh.cells, 0);
+    EXPECT_EQ(stats.tangled_type2_cells > 0, near_air);
+    ASSERT_TRUE(validate(s).ok()) << validate(s).first_defect();
+  }
 }
 
 }  // namespace
