@@ -71,41 +71,47 @@ void distances_near(MaterialField& field, const SurfaceMesh& mesh, const Srg& gr
   fill_distances(field, mesh.view(), grid, flagged(wanted), radius);
 }
 
-// Exact d_S at the h nodes of type-2 regions' 2h cells and of two layers of 2h cells around
-// them (growth), as distances_near does on the 2h nodes.
-void fine_distances_near(MaterialField& field, const SurfaceMesh& mesh, const Srg& grid, double radius,
-                         const std::vector<std::vector<Ijk>>& regions) {
-  if (regions.empty()) return;
-  std::vector<char> wanted(grid.node_count(Srg::kFinest), 0);
-  for (const auto& cells : regions) {
-    for (const Ijk& c : cells) {
-      for (int d = 0; d < 11 * 11 * 11; ++d) {
-        const Ijk p{2 * c[0] + d % 11 - 4, 2 * c[1] + d / 11 % 11 - 4, 2 * c[2] + d / 121 - 4};
-        if (const int n = grid.find_node(Srg::kFinest, p); n >= 0) wanted[n] = 1;
-      }
-    }
-  }
-  // Eq. 16 reads d where an h edge's two nodes differ, within h of the surface: 2h is ample,
-  // and a search for the nearest triangle stops there.
-  fill_distances(field, mesh.view(), grid, flagged(wanted), std::min(radius, 2 * grid.h()), Srg::kFinest);
-}
-
 // Whether a region holds one of the sorted cells `cells`.
 bool holds_any(const std::vector<Ijk>& region, const std::vector<Ijk>& cells) {
   return std::any_of(region.begin(), region.end(),
                      [&](const Ijk& c) { return std::binary_search(cells.begin(), cells.end(), c); });
 }
 
+// Exact d_S at the h nodes of type-2 regions' 2h cells and of two layers of 2h cells around
+// them (growth), as distances_near does on the 2h nodes. Within `radius` for the regions that
+// hold a cell of `coupled` (sorted: the film rule of apply_region_materials reads d_S up to
+// 4h); for the others (tangled sheets) within 2h, as Eq. 16 reads d only within h of S there.
+void fine_distances_near(MaterialField& field, const SurfaceMesh& mesh, const Srg& grid, double radius,
+                         const std::vector<std::vector<Ijk>>& regions, const std::vector<Ijk>& coupled) {
+  if (regions.empty()) return;
+  std::array<std::vector<char>, 2> wanted;  // [0]: within radius, [1]: within 2h
+  wanted.fill(std::vector<char>(grid.node_count(Srg::kFinest), 0));
+  for (const auto& cells : regions) {
+    const int near = holds_any(cells, coupled) ? 0 : 1;
+    for (const Ijk& c : cells) {
+      for (int d = 0; d < 11 * 11 * 11; ++d) {
+        const Ijk p{2 * c[0] + d % 11 - 4, 2 * c[1] + d / 11 % 11 - 4, 2 * c[2] + d / 121 - 4};
+        if (const int n = grid.find_node(Srg::kFinest, p); n >= 0) wanted[near][n] = 1;
+      }
+    }
+  }
+  for (size_t n = 0; n < wanted[0].size(); ++n) wanted[1][n] = wanted[1][n] && !wanted[0][n];
+  fill_distances(field, mesh.view(), grid, flagged(wanted[0]), radius, Srg::kFinest);
+  fill_distances(field, mesh.view(), grid, flagged(wanted[1]), std::min(radius, 2 * grid.h()), Srg::kFinest);
+}
+
+
 // Splits the marked cells' connected regions: those that hold a cell of `on_h` (sorted: the
-// cells of coupled regions or of tangled sheets) go on the h cells (type-2, §6.1), where the
-// pass's grid has them everywhere, and the rest stay in `marked` (type-1).
-std::vector<std::vector<Ijk>> take_type2(std::vector<Ijk>& marked, const std::vector<Ijk>& on_h, const Srg& grid) {
+// cells of coupled regions or of tangled sheets), and none of `keep_out` (sorted), go on the h
+// cells (type-2, §6.1), where the pass's grid has them everywhere; the rest stay in `marked`.
+std::vector<std::vector<Ijk>> take_type2(std::vector<Ijk>& marked, const std::vector<Ijk>& on_h, const Srg& grid,
+                                         const std::vector<Ijk>& keep_out = {}) {
   std::vector<std::vector<Ijk>> type2;
   if (on_h.empty()) return type2;
   std::vector<Ijk> rest;
   for (auto& region : connected_regions(marked)) {
     const bool fine = std::all_of(region.begin(), region.end(), [&](const Ijk& c) { return grid.has_fine_nodes(c); });
-    if (fine && holds_any(region, on_h)) {
+    if (fine && holds_any(region, on_h) && !holds_any(region, keep_out)) {
       type2.push_back(std::move(region));
     } else {
       rest.insert(rest.end(), region.begin(), region.end());
@@ -350,9 +356,10 @@ std::vector<Ijk> tangled_cells(const SurfaceMesh& mesh, double h, const TangledS
   std::vector<std::vector<Ijk>> regions;
   std::vector<Ijk> candidates;  // the cells of those regions, sorted
   for (auto& region : connected_regions(d.marked)) {
-    const bool interior =
-        std::all_of(region.begin(), region.end(), [&](const Ijk& c) { return away_from_air(d, c, reach); });
-    if (!options.near_air && !interior) continue;
+    if (!options.near_air &&
+        !std::all_of(region.begin(), region.end(), [&](const Ijk& c) { return away_from_air(d, c, reach); })) {
+      continue;
+    }
     candidates.insert(candidates.end(), region.begin(), region.end());
     regions.push_back(std::move(region));
   }
@@ -412,18 +419,22 @@ bool remesh_type2_then_type1(SurfaceMesh& mesh, const Srg& grid, const Voxelizat
   bool contoured = !coupling.regions.empty();
   RemeshOptions fine = options;
   fine.level = Srg::kFinest;
+  std::vector<Ijk> fallen;  // sorted: regions of tangled sheets reverted on h, for the 2h cells
   for (const auto& region : type2) {
     const bool couples = holds_any(region, coupling.cells);  // else a tangled sheet's
-    if (next_to(region, stats.remesh.region)) {
+    if (next_to(region, stats.remesh.region) || next_to(region, fallen)) {
       contoured = contoured && !couples;
       continue;
     }
     RemeshStats r = remesh_cells(mesh, grid, vox, field, level_cells_of(region), fine, &bins);
     if (r.reverted && !couples) {  // S is as it was: the sheet's cells go on the 2h cells
       marked.insert(marked.end(), region.begin(), region.end());
+      fallen.insert(fallen.end(), region.begin(), region.end());
+      std::sort(fallen.begin(), fallen.end());
       ++stats.tangled_fallbacks;
       continue;
     }
+    if (!couples) stats.tangled_type2_cells += static_cast<int>(r.region.size());
     take_erased(r, erased);
     contoured = contoured && (!couples || !r.region.empty());
     stats.type2_cells += static_cast<int>(r.region.size());
@@ -568,8 +579,8 @@ TopologyStats resolve_topology(SurfaceMesh& mesh, double h, const TopologyOption
 
   std::vector<std::vector<Ijk>> type2 =
       options.type2_on_h ? take_type2(marked, coupling.cells, *grid) : std::vector<std::vector<Ijk>>{};
-  for (auto& region : take_type2(marked, tangled, *grid)) {
-    stats.tangled_type2_cells += static_cast<int>(region.size());
+  // Without type2_on_h, the coupled regions' cells stay on the 2h cells, tangled or not.
+  for (auto& region : take_type2(marked, tangled, *grid, options.type2_on_h ? std::vector<Ijk>{} : coupling.cells)) {
     type2.push_back(std::move(region));
   }
   std::vector<std::vector<Ijk>> to_remesh = {marked};
@@ -577,7 +588,7 @@ TopologyStats resolve_topology(SurfaceMesh& mesh, double h, const TopologyOption
   for (const auto& [region, n] : sheets) to_remesh.push_back(region);
   to_remesh.insert(to_remesh.end(), type2.begin(), type2.end());
   distances_near(field, mesh, *grid, radius, to_remesh);
-  fine_distances_near(field, mesh, *grid, radius, type2);
+  fine_distances_near(field, mesh, *grid, radius, type2, coupling.cells);
   if (!coupling.regions.empty()) apply_region_materials(field, *rls, *region_nodes, coupling, *grid);
   stats.distance_seconds += clock.lap();
   std::optional<TriangleBins> bins;
