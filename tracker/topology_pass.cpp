@@ -100,7 +100,6 @@ void fine_distances_near(MaterialField& field, const SurfaceMesh& mesh, const Sr
   fill_distances(field, mesh.view(), grid, flagged(wanted[1]), std::min(radius, 2 * grid.h()), Srg::kFinest);
 }
 
-
 // Splits the marked cells' connected regions: those that hold a cell of `on_h` (sorted: the
 // cells of coupled regions or of tangled sheets), and none of `keep_out` (sorted), go on the h
 // cells (type-2, §6.1), where the pass's grid has them everywhere; the rest stay in `marked`.
@@ -410,8 +409,9 @@ RemeshStats remesh_marked(SurfaceMesh& mesh, const Srg& grid, const Voxelization
 // Type-2 first, region by region on the h cells (one next to another just remeshed waits for
 // the next pass, as the voxelization there is out of date, and its regions stay in the RLS),
 // those of coupled regions, then those of tangled sheets; the type-1 cells are other connected
-// regions, remeshed after them, with the tangled sheets' regions whose h cells were reverted. Returns whether every
-// coupled region's cells were remeshed; `type2_done` gets the 2h cells type-2 contoured.
+// regions, remeshed after them, with the tangled sheets' regions whose h cells were reverted.
+// Returns whether every coupled region's cells were remeshed; `type2_done` gets the 2h cells
+// type-2 contoured.
 bool remesh_type2_then_type1(SurfaceMesh& mesh, const Srg& grid, const Voxelization& vox, const MaterialField& field,
                              const std::vector<std::vector<Ijk>>& type2, std::vector<Ijk> marked,
                              const Coupling& coupling, const RemeshOptions& options, TriangleBins& bins,
