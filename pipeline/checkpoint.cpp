@@ -1,4 +1,4 @@
-// Checkpoint files. Layout, version 6 (little-endian, as the machine writes it):
+// Checkpoint files. Layout, version 7 (little-endian, as the machine writes it):
 //   "MNSCCKPT", u32 version, u64 header bytes,
 //   header: u64 simulation hash, i32 frame, u64 key count, per key: string pointer, string value,
 //   u64 state bytes, the state (Simulation::save_state), u64 FNV-1a of the state.
@@ -23,10 +23,11 @@ namespace fs = std::filesystem;
 namespace {
 
 constexpr std::array<char, 8> kMagic{'M', 'N', 'S', 'C', 'C', 'K', 'P', 'T'};
-constexpr std::uint32_t kVersion = 6;  // 2: per-stage volumes carry "conversion", regions their wrapping;
+constexpr std::uint32_t kVersion = 7;  // 2: per-stage volumes carry "conversion", regions their wrapping;
                                         // 3: films of wrapped regions; refined SRG nodes numbered by cell blocks;
                                         // 4: per-stage volumes carry "rupture"; 5: and "restoration";
-                                        // 6: the volumes restoration aims at (restore_drift)
+                                        // 6: the volumes restoration aims at (restore_drift);
+                                        // 7: attached regions and their S+
 constexpr std::uint64_t kMaxHeader = 64ull << 20;
 constexpr std::string_view kPrefix = "checkpoint_", kExtension = ".bin";
 

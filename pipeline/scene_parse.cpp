@@ -83,6 +83,9 @@ void parse_materials(ObjectReader& top, SceneDesc& scene, Diagnostics& diag) {
       m.id = tracker::kAir;
     } else if (m.kind == MaterialKind::solid) {
       m.id = tracker::kSolid;
+    } else if (next_liquid == tracker::kRegionSurface) {
+      r.error("kind", "one liquid too many; a scene has at most " +
+                          std::to_string(tracker::kRegionSurface - tracker::kFirstLiquid) + " liquids");
     } else {
       m.id = next_liquid++;
     }
@@ -435,6 +438,7 @@ void parse_tracker(ObjectReader& top, SceneDesc& scene) {
     to.shed_erased = tr.number("shed_erased", to.shed_erased, {0.0, 1.0, false});
     to.mark_crossings = tr.boolean("mark_crossings", to.mark_crossings);
     to.type2_on_h = tr.boolean("type2_on_h", to.type2_on_h);
+    to.keep_regions = tr.boolean("keep_regions", to.keep_regions);
     ObjectReader sr = tr.object("tangled_sheets");
     if (sr.valid()) {
       to.tangled_on_h = sr.boolean("enabled", to.tangled_on_h);

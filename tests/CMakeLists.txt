@@ -28,7 +28,7 @@ meniscus_tests(tracker_tests
           tracker/rls_test.cpp tracker/redistance_test.cpp tracker/voxelize_test.cpp
           tracker/cell_test_test.cpp tracker/crossing_materials_test.cpp tracker/cell_materials_test.cpp tracker/mesh_quality_test.cpp
           tracker/remesh_test.cpp tracker/topology_property_test.cpp tracker/volume_ledger_test.cpp
-          tracker/region_coupling_test.cpp tracker/particles_test.cpp
+          tracker/region_coupling_test.cpp tracker/attached_regions_test.cpp tracker/particles_test.cpp
           tracker/interconversion_test.cpp tracker/sheet_rupture_test.cpp tracker/tangled_sheets_test.cpp tracker/triangle_grid_test.cpp
           tracker/volume_restoration_test.cpp
   LIBS meniscus_fluid)

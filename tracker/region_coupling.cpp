@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <limits>
+#include <map>
 #include <set>
 
 #include "tracker/redistance_rls.hpp"
@@ -165,8 +166,48 @@ Coupling couple_regions(const Srg& grid, const Voxelization& vox, const RegionNo
   return out;
 }
 
+std::vector<int> staying_regions(const RegionalLevelSet& rls, const Coupling& coupling, const RegionNodes& nodes,
+                                 const MaterialField& field, const std::vector<std::vector<Ijk>>& type2,
+                                 const std::vector<Ijk>& type1, const Srg& grid) {
+  std::map<int, int> holder;  // region code -> the type-2 region holding it, -1 when several
+  std::set<int> joining;      // codes that meet their own liquid or lie in type-1 cells
+  for (size_t t = 0; t < type2.size(); ++t) {
+    std::set<int> codes, liquids;
+    for (const Ijk& c : type2[t]) {
+      for (int k = 0; k < 27; ++k) {
+        const int n = grid.find_node(Srg::kFinest, fine_node_of_cell(c, k));
+        if (n < 0) continue;
+        if (nodes.value[Srg::kFinest][n].code > 0) codes.insert(nodes.value[Srg::kFinest][n].code);
+        if (field[Srg::kFinest][n].code >= kFirstLiquid) liquids.insert(field[Srg::kFinest][n].code);
+      }
+    }
+    for (int code : codes) {
+      const auto [it, fresh] = holder.try_emplace(code, static_cast<int>(t));
+      if (!fresh) it->second = -1;
+      if (liquids.count(rls.region(code).material)) joining.insert(code);
+    }
+  }
+  for (const Ijk& c : type1) {
+    for (int k = 0; k < 8; ++k) {
+      const int n = grid.find_node(kMeshLevel, cell_corner(c, k));
+      if (n >= 0 && nodes.value[kMeshLevel][n].code > 0) joining.insert(nodes.value[kMeshLevel][n].code);
+    }
+  }
+  std::vector<int> out;
+  for (int code : coupling.regions) {
+    const RegionInfo& info = rls.region(code);
+    const auto it = holder.find(code);
+    if (info.material < kFirstLiquid || info.wrapping >= kFirstLiquid || it == holder.end() || it->second < 0 ||
+        joining.count(code) || static_cast<int>(out.size()) == kMaxRegionSurfaces) {
+      continue;
+    }
+    out.push_back(code);
+  }
+  return out;
+}
+
 void apply_region_materials(MaterialField& field, const RegionalLevelSet& rls, const RegionNodes& nodes,
-                            const Coupling& coupling, const Srg& grid) {
+                            const Coupling& coupling, const Srg& grid, const std::vector<int>& staying) {
   const auto& regions = coupling.regions;
   auto coupled = [&](int code) { return std::binary_search(regions.begin(), regions.end(), code); };
   for (int l = 0; l < Srg::kLevels; ++l) {
@@ -176,7 +217,11 @@ void apply_region_materials(MaterialField& field, const RegionalLevelSet& rls, c
       // remeshing builds that liquid's film around the region instead of opening it.
       if (!coupled(r.code)) continue;
       const RegionInfo& info = rls.region(r.code);
-      field[l][i] = {info.wrapping >= kFirstLiquid ? info.wrapping : info.material, r.d};
+      const auto stays = std::lower_bound(staying.begin(), staying.end(), r.code);
+      const MaterialId m = stays != staying.end() && *stays == r.code
+                               ? kRegionSurface + static_cast<int>(stays - staying.begin())
+                               : info.wrapping >= kFirstLiquid ? info.wrapping : info.material;
+      field[l][i] = {m, r.d};
     }
   }
   // A film that ruptures (its region was wrapped and is no longer, §6.2) goes with the region:
@@ -208,6 +253,7 @@ void apply_region_materials(MaterialField& field, const RegionalLevelSet& rls, c
 
 void remove_regions(RegionalLevelSet& rls, const std::vector<int>& regions) {
   if (regions.empty()) return;
+  for (int code : regions) rls.region(code).attached = false;
   RegionalLevelSet::LevelValues values = rls.values();
   for (auto& level : values) {
     for (RlsValue& v : level) {

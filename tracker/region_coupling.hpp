@@ -44,9 +44,19 @@ Coupling couple_regions(const Srg& grid, const Voxelization& vox, const RegionNo
 
 /// Eq. 3-4 for the coupled regions: their nodes take m = M_R(r) and d = d_R on every level;
 /// the ether nodes of the coupling's cells (2h corners and h nodes) d = min(d_S, d_R), so
-/// Eq. 16 finds the isosurface.
+/// Eq. 16 finds the isosurface. The nodes of `staying[j]` (regions that stay in the RLS) take
+/// kRegionSurface + j instead, so that remeshing contours them as a surface of their own (S+).
 void apply_region_materials(MaterialField& field, const RegionalLevelSet& rls, const RegionNodes& nodes,
-                            const Coupling& coupling, const Srg& grid);
+                            const Coupling& coupling, const Srg& grid, const std::vector<int>& staying = {});
+
+/// §6.1 S+: of the coupled regions, those that stay in the RLS, at most kMaxRegionSurfaces,
+/// ascending: liquid regions, not wrapped, whose liquid S does not hold at the nodes of the
+/// type-2 region that holds their cells (one meeting its own liquid joins it), and whose cells
+/// lie in one type-2 region and in no type-1 one (`type1`: the type-1 cells), so that the pass
+/// contours all of each or nothing. `field` as S gives it, before apply_region_materials.
+std::vector<int> staying_regions(const RegionalLevelSet& rls, const Coupling& coupling, const RegionNodes& nodes,
+                                 const MaterialField& field, const std::vector<std::vector<Ijk>>& type2,
+                                 const std::vector<Ijk>& type1, const Srg& grid);
 
 /// The regions' nodes become ether (code 0); the remaining interfaces' distances are recomputed.
 void remove_regions(RegionalLevelSet& rls, const std::vector<int>& regions);

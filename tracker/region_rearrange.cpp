@@ -55,6 +55,7 @@ int rearrange_regions(RegionalLevelSet& rls) {
           const RegionInfo info = rls.region(v.code);
           new_code[r] = rls.add_region(info.material);
           rls.region(new_code[r]).adjacent = info.adjacent;
+          rls.region(new_code[r]).attached = info.attached;  // the cavity in S holds both pieces
           keeper.push_back(r);
           ++added;
         }

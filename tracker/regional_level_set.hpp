@@ -22,6 +22,9 @@ struct RegionInfo {
   MaterialId wrapping = kAir;
   double wrapped_time = 0.0;  ///< scene time the region has spent coupled to S while wrapped
   MaterialId film = kAir;     ///< the last liquid that wrapped it (its droplets' when it ruptures)
+  /// §6.1 S+: the region met S and stays in the RLS (TopologyOptions::keep_regions); the
+  /// liquids of S around it hold its cavity, so exports add its surface and carve nothing.
+  bool attached = false;
 };
 
 /// A region given by a signed distance function: negative inside, |value| ~ distance.

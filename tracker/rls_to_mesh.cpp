@@ -30,7 +30,8 @@ MaterialId wrapping_material(const MaterialMesh& contour, double h,
   return best;
 }
 
-std::vector<int> regions_to_mesh(RegionalLevelSet& rls, std::span<const RegionMesh> contours, SurfaceMesh& mesh,
+std::vector<int> regions_to_mesh(RegionalLevelSet& rls, std::span<const RegionMesh> contours,
+                                 const std::map<int, MaterialMesh>& surfaces, SurfaceMesh& mesh,
                                  double h, const InterconversionOptions& options,
                                  const std::function<MaterialId(const Vec3&)>& ether_material) {
   std::vector<int> converted;
@@ -51,7 +52,14 @@ std::vector<int> regions_to_mesh(RegionalLevelSet& rls, std::span<const RegionMe
     const MaterialId wrap = wrapping_material(r.mesh, h, ether_material);
     const bool large = area > options.max_area * h * h;
     const bool unwrapped = options.wrapped_by_gas_to_mesh && wrap < kFirstLiquid;
-    if (!large && !unwrapped && !close_to_s(r.mesh)) continue;
+    const bool attached = rls.region(r.code).attached;
+    if (!large && !unwrapped && (attached || !close_to_s(r.mesh))) continue;
+    converted.push_back(r.code);
+    if (attached) {  // S holds its cavity; its S+ is the twin of that cavity
+      const auto it = surfaces.find(r.code);
+      if (r.mesh.material >= kFirstLiquid) mesh.append(it != surfaces.end() ? it->second : r.mesh);
+      continue;
+    }
     // The region's own liquid as a closed mesh (none for air), and its cavity in the liquid
     // that wraps it (none for a gas or solid), coincident with it.
     if (r.mesh.material >= kFirstLiquid) mesh.append(r.mesh);
@@ -61,7 +69,6 @@ std::vector<int> regions_to_mesh(RegionalLevelSet& rls, std::span<const RegionMe
       for (auto& t : cavity.triangles) std::swap(t[1], t[2]);
       mesh.append(cavity);
     }
-    converted.push_back(r.code);
   }
   if (!converted.empty()) remove_regions(rls, converted);
   return converted;

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <functional>
+#include <map>
 #include <span>
 #include <vector>
 
@@ -20,9 +21,12 @@ namespace meniscus::tracker {
 MaterialId wrapping_material(const MaterialMesh& contour, double h,
                              const std::function<MaterialId(const Vec3&)>& ether_material, bool liquid_only = false);
 
-/// Converts the regions §7 gives back to S (and those within options.near h of S); returns
-/// their codes, ascending. `contours` are the regions' contours (contour_regions(rls)).
-std::vector<int> regions_to_mesh(RegionalLevelSet& rls, std::span<const RegionMesh> contours, SurfaceMesh& mesh,
+/// Converts the regions §7 gives back to S (and those within options.near h of S, attached
+/// ones aside); returns their codes, ascending. `contours` are the regions' contours
+/// (contour_regions(rls)); an attached region (RegionInfo::attached) joins S with its S+ from
+/// `surfaces` (by code; else its contour), coincident with the cavity S holds for it.
+std::vector<int> regions_to_mesh(RegionalLevelSet& rls, std::span<const RegionMesh> contours,
+                                 const std::map<int, MaterialMesh>& surfaces, SurfaceMesh& mesh,
                                  double h, const InterconversionOptions& options,
                                  const std::function<MaterialId(const Vec3&)>& ether_material);
 

@@ -18,6 +18,14 @@ using MaterialId = int;
 constexpr MaterialId kSolid = 0;
 constexpr MaterialId kAir = 1;
 constexpr MaterialId kFirstLiquid = 2;
+/// Scenes name liquids below kRegionSurface. From it on, an id names the S+ of an RLS region
+/// (§6.1) in S, from the topology pass that contours it until the tracker takes it out: the
+/// region stays in the RLS in contact with S, and this is its surface, coincident with the
+/// cavity the pass gave the liquids around it. Below 64: remeshing keys its stencil points by
+/// edge * 64 + material.
+constexpr MaterialId kRegionSurface = 32;
+constexpr int kMaxRegionSurfaces = 32;
+inline bool is_region_surface(MaterialId m) { return m >= kRegionSurface; }
 
 struct Triangle {
   std::array<int, 3> v;  ///< vertex indices, counter-clockwise seen from outside the material

@@ -52,6 +52,7 @@ std::map<MaterialId, double> SurfaceTracker::drift_targets() const {
 }
 
 void SurfaceTracker::advance(const VelocityField& u, double t, double dt) {
+  take_region_surfaces();  // S+ is the frame's output, not part of S the steps move
   if (options_.sample_flux) ledger_.record_flux(mesh_, u, t + 0.5 * dt, dt);
   if (restores_drift() && reference_.empty()) reference_ = liquid_volumes();  // S and particles: no regions
   // The first step after a pass keeps the pass's positions for the next pass's estimation.
@@ -81,14 +82,21 @@ void SurfaceTracker::topology_pass(const VelocityField* u, double t) {
   const double period = period_;
   std::function<Vec3(const Vec3&)> back_trace;
   if (u) back_trace = [u, t, period](const Vec3& x) { return Vec3(x - period * u->at(x, t)); };
+  take_region_surfaces();
+  region_surfaces_.clear();  // the pass contours the attached regions anew
   const std::vector<FilmCap> caps = rupturing_films();
   std::vector<RemovedPiece> droplets;
+  std::vector<char> was_attached;  // per region code, before the pass
+  if (rls_) {
+    for (const RegionInfo& r : rls_->regions()) was_attached.push_back(r.attached);
+  }
   // What each liquid held before the pass, the target of restoring the pass's change alone.
   const bool restore = options_.restore_volume && mesh_.triangle_count() > 0;
   std::map<MaterialId, double> before;
   if (restore && !restores_drift()) before = material_volumes(mesh_);
   const TopologyStats s = tracker::resolve_topology(mesh_, options_.h, options_.topology_options, back_trace,
                                                     memory_, rls_ ? &*rls_ : nullptr, &droplets);
+  surfaces_in_s_ = s.staying_regions > 0;
   for (int code : memory_.coupled_regions) {  // the film's age (§6.2)
     RegionInfo& r = rls_->region(code);
     if (r.wrapping >= kFirstLiquid) r.wrapped_time += period;
@@ -113,12 +121,31 @@ void SurfaceTracker::topology_pass(const VelocityField* u, double t) {
     std::erase_if(before, [&](const auto& mv) {
       return !now.count(mv.first) || (s.absorbed_regions > 0 && now.at(mv.first) >= mv.second);
     });
+    // A region that attached in this pass took its cavity out of the one liquid it sat in
+    // (whose exports carved it before): that liquid's mesh is smaller by the region's S+.
+    if (surfaces_in_s_) {
+      const std::map<MaterialId, double> v = material_volumes(mesh_);
+      for (size_t j = 0; j < memory_.region_surfaces.size(); ++j) {
+        const int code = memory_.region_surfaces[j];
+        const RegionInfo& info = rls_->region(code);
+        std::vector<MaterialId> around = info.adjacent;
+        std::erase(around, kSolid);
+        const auto sv = v.find(kRegionSurface + static_cast<int>(j));
+        if (!info.attached || was_attached[code] || sv == v.end() || around.size() != 1 ||
+            around[0] == info.material || !before.count(around[0])) {
+          continue;
+        }
+        before[around[0]] -= sv->second;
+      }
+    }
     // The next pass estimates from S as this one left it.
     KeptSurface& kept = memory_.surface;
     if (!kept.has_positions) kept.positions = mesh_.positions(), kept.has_positions = true;
     restore_volumes(mesh_, before, 0.5 * options_.h, options_.particles.solid_distance);
     ledger_.record(VolumeStage::restoration, mesh_);
   }
+  // Passes within advance() have no quality pass before the next step.
+  if (options_.topology_every_substeps > 0) take_region_surfaces();
   period_ = 0.0;
   ++passes_;
   if (options_.check) {
@@ -159,6 +186,7 @@ void SurfaceTracker::improve_and_convert(const VelocityField* u, double t) {
     mesh_ = std::move(improved);
     ledger_.record(VolumeStage::quality, mesh_);
     last_quality_.pinches += pinch_singular_vertices(mesh_);
+    take_region_surfaces();  // before debris removal, which would take a small S+ for debris
     std::vector<RemovedPiece> pieces;
     const ParticleOptions& po = options_.particles;
     last_quality_.debris += remove_debris(mesh_, 0.5 * options_.h, po.enabled ? &pieces : nullptr,
@@ -166,6 +194,7 @@ void SurfaceTracker::improve_and_convert(const VelocityField* u, double t) {
     spawn_particles(particles_, pieces, u, t, particle_stats_);
     ledger_.record(VolumeStage::cleanup, mesh_);
   }
+  take_region_surfaces();
   update_regions(u, t);
   // Last of the frame (after redistancing and L_R): a new region starts from the exact
   // distances to the mesh it was, and with the liquid it was trapped in as its ether.
@@ -198,7 +227,14 @@ void SurfaceTracker::update_regions(const VelocityField* u, double t) {
   // takes the volume the region had.
   if (options_.particles.enabled && options_.particles.max_volume > 0) regions_to_particles(u, t);
   if (options_.rls_redistance) redistance_rls(*rls_);
+  const int codes = rls_->region_count();
   rearrange_regions(*rls_);
+  // An attached region torn in two: its S+ holds both pieces, so neither uses it.
+  for (int c = codes; c < rls_->region_count(); ++c) {
+    if (!rls_->region(c).attached) continue;
+    std::erase_if(region_surfaces_,
+                  [&](const auto& e) { return rls_->region(e.first).material == rls_->region(c).material; });
+  }
   // L_R (Eq. 5): the ether next to a region is filled by what S holds there, as the last
   // pass's field says at its nearest node (air where no pass ran), or by a container's solid.
   rls_->update_adjacent_materials(
@@ -207,7 +243,9 @@ void SurfaceTracker::update_regions(const VelocityField* u, double t) {
   const std::vector<RegionMesh> contours = contour_regions(*rls_);  // the regions as they now stand
   if (options_.wrapping) choose_wrapping(contours);
   if (options_.interconversion.enabled) {
-    const auto converted = regions_to_mesh(*rls_, contours, mesh_, options_.h, options_.interconversion, medium);
+    const auto converted =
+        regions_to_mesh(*rls_, contours, region_surfaces_, mesh_, options_.h, options_.interconversion, medium);
+    for (int code : converted) region_surfaces_.erase(code);
     ledger_.record(VolumeStage::conversion, mesh_);
     conversions_.to_mesh += static_cast<int>(converted.size());
   }
@@ -277,7 +315,21 @@ void SurfaceTracker::choose_wrapping(std::span<const RegionMesh> contours) {
 // §3.2: small smooth blocks trapped in a liquid, and small air pockets, leave S for the RLS
 // (made here if the scene had none). The region's ether is the liquid it was trapped in.
 void SurfaceTracker::blocks_to_regions() {
-  const std::vector<LiquidBlock> blocks = find_rls_blocks(mesh_, options_.h, options_.interconversion);
+  std::vector<LiquidBlock> blocks = find_rls_blocks(mesh_, options_.h, options_.interconversion);
+  // The cavity of an attached region is no air pocket: the region fills it (half a cell in
+  // from most of its faces).
+  const auto filled = [&](const MaterialMesh& pocket) {
+    int in = 0;
+    for (const auto& t : pocket.triangles) {
+      const Vec3 a = pocket.positions[t[0]], b = pocket.positions[t[1]], c = pocket.positions[t[2]];
+      const Vec3 n = (b - a).cross(c - a);
+      if (n.squaredNorm() == 0) continue;
+      const int code = rls_->sample((a + b + c) / 3.0 - 0.5 * options_.h * n.normalized()).code;
+      in += code > 0 && rls_->region(code).attached;
+    }
+    return 2 * in > static_cast<int>(pocket.triangles.size());
+  };
+  if (rls_) std::erase_if(blocks, [&](const LiquidBlock& b) { return b.mesh.material == kAir && filled(b.mesh); });
   if (blocks.empty()) return;
   if (!rls_) rls_.emplace(options_.rls_domain, options_.h, options_.rls_band);
   remove_blocks(mesh_, blocks);
@@ -298,6 +350,7 @@ void SurfaceTracker::regions_to_particles(const VelocityField* u, double t) {
   for (const RegionMesh& r : contour_regions(*rls_)) {
     if (r.mesh.triangles.empty()) continue;
     const auto& around = rls_->region(r.code).adjacent;
+    if (rls_->region(r.code).attached) continue;  // S holds its cavity
     if (std::any_of(around.begin(), around.end(), [](MaterialId m) { return m >= kFirstLiquid; })) continue;
     const double volume = enclosed_volume(r.mesh.positions, r.mesh.triangles);
     if (!(volume > 0 && volume < limit)) continue;
@@ -315,8 +368,8 @@ namespace {
 
 // S+ (§6.1): a region inside one liquid of S is a cavity of that liquid's export, so no two
 // materials' exported volumes overlap; the liquid, or air where there is none. (A region that
-// meets S is contoured into S by the pass, so it has one ether material or none; a wrapped
-// region is a cavity of its film's liquid.)
+// meets S is contoured into S by the pass, or stays attached with its cavity in S, so it has one
+// ether material or none; a wrapped region is a cavity of its film's liquid.)
 MaterialId cavity_of(const RegionalLevelSet& rls, const RegionMesh& r) {
   const RegionInfo& info = rls.region(r.code);
   if (info.wrapping >= kFirstLiquid && info.wrapping != r.mesh.material) return info.wrapping;  // its film's liquid (§6.2)
@@ -339,11 +392,58 @@ SurfaceMesh FrameSurfaces::as_mesh() const {
   return out;
 }
 
+void SurfaceTracker::take_region_surfaces() {
+  if (!surfaces_in_s_) return;
+  KeptSurface& kept = memory_.surface;  // the next pass estimates from S as this one left it
+  if (options_.topology && !(kept.has_positions && kept.has_triangles)) kept.keep(SurfaceMesh(mesh_));
+  region_surfaces_ = region_surfaces();
+  surfaces_in_s_ = false;
+  mesh_.remove_triangles([](const Triangle& t) { return is_region_surface(t.material); });
+}
+
+std::map<int, MaterialMesh> SurfaceTracker::region_surfaces() const {
+  if (!surfaces_in_s_) return region_surfaces_;
+  std::map<int, MaterialMesh> out;
+  const std::vector<int>& codes = memory_.region_surfaces;
+  for (MaterialId m : mesh_.materials()) {
+    if (!is_region_surface(m)) continue;
+    const int code = codes.at(m - kRegionSurface);
+    MaterialMesh surface = mesh_.material_mesh(m);
+    surface.material = rls_->region(code).material;
+    out[code] = std::move(surface);
+  }
+  return out;
+}
+
+namespace {
+
+// How an export treats a region: attached ones with their S+ (S holds their cavity) as S; the
+// others contoured, with their cavity in the liquid around them (cavity_of).
+struct RegionParts {
+  std::map<int, MaterialMesh> attached;  ///< S+ by code
+  std::vector<RegionMesh> contoured;     ///< the others, with `cavity` each
+  std::vector<MaterialId> cavity;
+};
+
+RegionParts region_parts(const std::optional<RegionalLevelSet>& rls, std::map<int, MaterialMesh> surfaces) {
+  RegionParts out;
+  if (!rls || rls->region_count() <= 1) return out;
+  for (auto& [code, m] : surfaces) {
+    if (rls->region(code).attached) out.attached[code] = std::move(m);
+  }
+  for (RegionMesh& r : contour_regions(*rls)) {
+    if (r.mesh.triangles.empty() || out.attached.count(r.code)) continue;
+    // An attached region without S+ (its pass did not contour it) has its cavity in S already.
+    out.cavity.push_back(rls->region(r.code).attached ? kAir : cavity_of(*rls, r));
+    out.contoured.push_back(std::move(r));
+  }
+  return out;
+}
+
+}  // namespace
+
 FrameSurfaces SurfaceTracker::extract() const {
   std::map<MaterialId, MaterialMesh> by_material;
-  for (MaterialId m : mesh_.materials()) by_material[m] = mesh_.material_mesh(m);
-  std::map<MaterialId, int> from_s;  // vertices each material's part of S has
-  for (const auto& [m, mesh] : by_material) from_s[m] = static_cast<int>(mesh.positions.size());
   auto append = [&](MaterialId m, const MaterialMesh& part, bool reversed) {
     MaterialMesh& dst = by_material[m];
     dst.material = m;
@@ -354,12 +454,18 @@ FrameSurfaces SurfaceTracker::extract() const {
                                        : std::array<int, 3>{t[0] + base, t[1] + base, t[2] + base});
     }
   };
-  if (rls_ && rls_->region_count() > 1) {
-    for (const RegionMesh& r : contour_regions(*rls_)) {
-      if (r.mesh.triangles.empty()) continue;
-      if (r.mesh.material >= kFirstLiquid) append(r.mesh.material, r.mesh, false);  // a bubble is only a cavity
-      if (const MaterialId around = cavity_of(*rls_, r); around != kAir) append(around, r.mesh, true);
-    }
+  for (MaterialId m : mesh_.materials()) {
+    if (!is_region_surface(m)) by_material[m] = mesh_.material_mesh(m);
+  }
+  const RegionParts parts = region_parts(rls_, region_surfaces());
+  // S+ of attached regions: with S, as its cavity's twin is (exports offset the pair as S's).
+  for (const auto& [code, m] : parts.attached) append(m.material, m, false);
+  std::map<MaterialId, int> from_s;  // vertices each material's part of S has
+  for (const auto& [m, mesh] : by_material) from_s[m] = static_cast<int>(mesh.positions.size());
+  for (size_t i = 0; i < parts.contoured.size(); ++i) {
+    const MaterialMesh& r = parts.contoured[i].mesh;
+    if (r.material >= kFirstLiquid) append(r.material, r, false);  // a bubble is only a cavity
+    if (parts.cavity[i] != kAir) append(parts.cavity[i], r, true);
   }
   FrameSurfaces out;
   for (auto& [m, mesh] : by_material) {
@@ -372,14 +478,18 @@ FrameSurfaces SurfaceTracker::extract() const {
 }
 
 std::map<MaterialId, double> SurfaceTracker::liquid_volumes() const {
-  std::map<MaterialId, double> v = material_volumes(mesh_);
+  std::map<MaterialId, double> v;
+  for (const auto& [m, volume] : material_volumes(mesh_)) {
+    if (!is_region_surface(m)) v[m] += volume;
+  }
   for (const Particle& p : particles_) v[p.material] += particle_volume(p);
-  if (!rls_ || rls_->region_count() <= 1) return v;
-  for (const RegionMesh& r : contour_regions(*rls_)) {
-    if (r.mesh.triangles.empty()) continue;
-    const double volume = enclosed_volume(r.mesh.positions, r.mesh.triangles);
-    if (r.mesh.material >= kFirstLiquid) v[r.mesh.material] += volume;
-    if (const MaterialId around = cavity_of(*rls_, r); around != kAir) v[around] -= volume;
+  const RegionParts parts = region_parts(rls_, region_surfaces());
+  for (const auto& [code, m] : parts.attached) v[m.material] += enclosed_volume(m.positions, m.triangles);
+  for (size_t i = 0; i < parts.contoured.size(); ++i) {
+    const MaterialMesh& r = parts.contoured[i].mesh;
+    const double volume = enclosed_volume(r.positions, r.triangles);
+    if (r.material >= kFirstLiquid) v[r.material] += volume;
+    if (parts.cavity[i] != kAir) v[parts.cavity[i]] -= volume;
   }
   return v;
 }

@@ -158,6 +158,12 @@ class SurfaceTracker {
   /// containers (set_particle_solids), else pass_material_at.
   MaterialId ether_at(const Vec3& x) const;
   void regions_to_particles(const VelocityField* u, double t);
+  /// §6.1 S+: moves the S+ the last pass put into S (materials from kRegionSurface on) to
+  /// region_surfaces_, after the quality pass kept it coincident with the cavities around it.
+  void take_region_surfaces();
+  /// The attached regions' S+ from the last pass, by code, labelled with their liquids: in S
+  /// still, or taken out.
+  std::map<int, MaterialMesh> region_surfaces() const;
   void update_regions(const VelocityField* u, double t);
   void blocks_to_regions();
   void choose_wrapping(std::span<const RegionMesh> contours);
@@ -174,6 +180,8 @@ class SurfaceTracker {
   double period_ = 0.0;    // time since the last pass
   int substeps_ = 0, passes_ = 0;
   std::vector<Particle> particles_;
+  std::map<int, MaterialMesh> region_surfaces_;  // taken S+ (take_region_surfaces)
+  bool surfaces_in_s_ = false;                   // S holds the last pass's S+
   std::map<MaterialId, double> reference_;  // restore_drift: each liquid's volume at the start
   ParticleStats particle_stats_;
   ConversionStats conversions_;

@@ -142,19 +142,41 @@ std::vector<int> contoured_codes(const Srg& grid, const RegionNodes& nodes, cons
 }
 
 // Contoured into S: the coupled regions leave the RLS (when S was remeshed in all their cells),
-// except wrapped regions (§6.2), which stay inside the film S now has around them. Returns how many left.
+// except wrapped regions (§6.2), which stay inside the film S now has around them, and the
+// `staying` ones (ascending, keep_regions). Returns how many left.
 int absorb_regions(RegionalLevelSet& rls, const Srg& grid, const RegionNodes& nodes, const std::vector<int>& coupled,
-                   const std::vector<Ijk>& remeshed, std::vector<Ijk> type2) {
+                   const std::vector<int>& staying, const std::vector<Ijk>& remeshed, std::vector<Ijk> type2) {
   std::sort(type2.begin(), type2.end());
   const std::vector<int> in_s = contoured_codes(grid, nodes, remeshed, type2);
   std::vector<int> absorbed;
   for (int code : coupled) {
-    if (rls.region(code).wrapping < kFirstLiquid && std::binary_search(in_s.begin(), in_s.end(), code)) {
+    if (!std::binary_search(in_s.begin(), in_s.end(), code)) continue;
+    if (rls.region(code).wrapping >= kFirstLiquid) {
+      rls.region(code).attached = false;  // S holds its film now, not its cavity
+    } else if (!std::binary_search(staying.begin(), staying.end(), code)) {
       absorbed.push_back(code);
     }
   }
   remove_regions(rls, absorbed);
   return static_cast<int>(absorbed.size());
+}
+
+// The staying regions whose S+ the pass made are attached (S holds their cavity); the pass's
+// field names their own material again, for whoever reads it after the pass. Returns how many.
+int mark_attached(RegionalLevelSet& rls, const std::vector<int>& staying, const SurfaceMesh& mesh, MaterialField& field) {
+  std::vector<char> made(staying.size(), 0);
+  for (const Triangle& t : mesh.triangles()) {
+    if (is_region_surface(t.material)) made[t.material - kRegionSurface] = 1;
+  }
+  for (size_t j = 0; j < staying.size(); ++j) {
+    if (made[j]) rls.region(staying[j]).attached = true;
+  }
+  for (auto& level : field) {
+    for (RlsValue& v : level) {
+      if (is_region_surface(v.code)) v.code = rls.region(staying[v.code - kRegionSurface]).material;
+    }
+  }
+  return static_cast<int>(std::count(made.begin(), made.end(), 1));
 }
 
 // Whether a region touches (26-neighbourhood) the sorted cells `remeshed`.
@@ -435,7 +457,14 @@ bool remesh_type2_then_type1(SurfaceMesh& mesh, const Srg& grid, const Voxelizat
       continue;
     }
     if (!couples) stats.tangled_type2_cells += static_cast<int>(r.region.size());
-    take_erased(r, erased);
+    // What the liquids around a coupled region give up is its place (its cavity, or what it
+    // now holds as it joins S), not liquid erased.
+    if (couples) {
+      r.volume_change.clear();
+      r.erased.clear();
+    } else {
+      take_erased(r, erased);
+    }
     contoured = contoured && (!couples || !r.region.empty());
     stats.type2_cells += static_cast<int>(r.region.size());
     type2_done.insert(type2_done.end(), r.region.begin(), r.region.end());
@@ -498,6 +527,7 @@ TopologyStats& TopologyStats::operator+=(const TopologyStats& o) {
   tangled_cells += o.tangled_cells;
   tangled_type2_cells += o.tangled_type2_cells;
   tangled_fallbacks += o.tangled_fallbacks;
+  staying_regions += o.staying_regions;
   thin_necks += o.thin_necks;
   regions += o.regions;
   invalid_nodes += o.invalid_nodes;
@@ -526,7 +556,7 @@ std::vector<std::pair<std::string, double>> TopologyStats::fields() const {
           {"ruptured_volume", ruptured_volume}, {"crossing_cells", crossing_cells},
           {"shed_volume", shed_volume}, {"type2_cells", type2_cells}, {"tangled_vertices", tangled_vertices},
           {"tangled_cells", tangled_cells}, {"tangled_type2_cells", tangled_type2_cells},
-          {"tangled_fallbacks", tangled_fallbacks}};
+          {"tangled_fallbacks", tangled_fallbacks}, {"staying_regions", staying_regions}};
 }
 
 TopologyStats resolve_topology(SurfaceMesh& mesh, double h, const TopologyOptions& options,
@@ -583,13 +613,17 @@ TopologyStats resolve_topology(SurfaceMesh& mesh, double h, const TopologyOption
   for (auto& region : take_type2(marked, tangled, *grid, options.type2_on_h ? std::vector<Ijk>{} : coupling.cells)) {
     type2.push_back(std::move(region));
   }
+  std::vector<int> staying;  // regions contoured as S+ that stay in the RLS
+  if (rls && options.keep_regions && options.type2_on_h) {
+    staying = staying_regions(*rls, coupling, *region_nodes, field, type2, marked, *grid);
+  }
   std::vector<std::vector<Ijk>> to_remesh = {marked};
   for (const auto& [region, n] : necks) to_remesh.push_back(region);
   for (const auto& [region, n] : sheets) to_remesh.push_back(region);
   to_remesh.insert(to_remesh.end(), type2.begin(), type2.end());
   distances_near(field, mesh, *grid, radius, to_remesh);
   fine_distances_near(field, mesh, *grid, radius, type2, coupling.cells);
-  if (!coupling.regions.empty()) apply_region_materials(field, *rls, *region_nodes, coupling, *grid);
+  if (!coupling.regions.empty()) apply_region_materials(field, *rls, *region_nodes, coupling, *grid, staying);
   stats.distance_seconds += clock.lap();
   std::optional<TriangleBins> bins;
   std::map<MaterialId, double> volumes;  // before remeshing, for the volume limit
@@ -618,9 +652,12 @@ TopologyStats resolve_topology(SurfaceMesh& mesh, double h, const TopologyOption
     if (!sheets.empty()) rupture_sheets(mesh, *grid, vox, field, sheets, limited, *bins, stats, *droplets);
   }
   if (!coupling.regions.empty() && contoured) {
-    stats.absorbed_regions = absorb_regions(*rls, *grid, *region_nodes, coupling.regions, stats.remesh.region, type2_done);
+    stats.absorbed_regions =
+        absorb_regions(*rls, *grid, *region_nodes, coupling.regions, staying, stats.remesh.region, type2_done);
   }
   memory.coupled_regions = coupling.regions;
+  memory.region_surfaces = staying;
+  if (!staying.empty()) stats.staying_regions = mark_attached(*rls, staying, mesh, field);
   stats.remesh_seconds = clock.lap();
   if (stats.remesh.cells > 0) mesh.remove_unused_vertices();
   stats.bookkeeping_seconds += clock.lap();

@@ -44,6 +44,12 @@ struct TopologyOptions {
   /// h cells, where the 2h cells would erase layers thinner than a cell; false: on the 2h cells.
   bool tangled_on_h = true;
   TangledSheetOptions tangled;
+  /// §6.1 S+: a liquid region that meets S stays in the RLS (with type2_on_h; not one that
+  /// meets its own liquid, which joins it, nor a wrapped one): the liquids around it are
+  /// contoured to its isosurface, so S holds its cavity, and its own contour comes out of the
+  /// pass as S+ (materials from kRegionSurface on, TopologyMemory::region_surfaces). False: it
+  /// is contoured into S and leaves the RLS.
+  bool keep_regions = false;
   RemeshOptions remesh;
 };
 
@@ -77,6 +83,7 @@ struct TopologyStats {
   /// 2h cells of tangled sheets' marked regions contoured on their h cells (part of type2_cells)
   int tangled_type2_cells = 0;
   int tangled_fallbacks = 0;  ///< of their regions, reverted on the h cells and remeshed on the 2h cells
+  int staying_regions = 0;    ///< coupled regions contoured as S+ that stay in the RLS (keep_regions)
   RemeshStats remesh;
   double fraction_remeshed() const { return cells_tested ? double(remesh.cells) / cells_tested : 0.0; }
   /// Sums the figures of another pass (the tracker reports the passes of a frame together).
@@ -107,6 +114,8 @@ struct TopologyMemory {
   MaterialField field;
   KeptSurface surface;
   std::vector<int> coupled_regions;  ///< the regions the last pass coupled to S (§5.3), ascending
+  /// The regions whose S+ the last pass put into S: region_surfaces[j] as material kRegionSurface + j.
+  std::vector<int> region_surfaces;
 };
 
 /// Runs one pass on S with finest spacing h (the mesh level is 2h). `back_trace` maps a node

@@ -4,6 +4,7 @@
 // particles and the volumes restoration aims at.
 // Loading checks every size against the grids it belongs to, so a damaged file is an error.
 #include <array>
+#include <map>
 #include <stdexcept>
 #include <string>
 
@@ -115,6 +116,7 @@ void put_rls(BinaryWriter& out, const RegionalLevelSet& rls) {
     out.put(r.wrapping);
     out.put(r.wrapped_time);
     out.put(r.film);
+    out.put<std::uint8_t>(r.attached);
   }
 }
 
@@ -136,6 +138,7 @@ RegionalLevelSet get_rls(BinaryReader& in) {
     rls.region(code).wrapping = in.get<MaterialId>();
     rls.region(code).wrapped_time = in.get<double>();
     rls.region(code).film = in.get<MaterialId>();
+    rls.region(code).attached = in.get<std::uint8_t>() != 0;
   }
   for (const auto& level : values) {
     for (const RlsValue& v : level) {
@@ -176,6 +179,15 @@ void SurfaceTracker::save_state(BinaryWriter& out) const {
   out.put_vector(radius);
   out.put_vector(material);
   out.put_map(reference_);
+  out.put_vector(memory_.region_surfaces);
+  out.put<std::uint8_t>(surfaces_in_s_);
+  out.put<std::uint64_t>(region_surfaces_.size());
+  for (const auto& [code, m] : region_surfaces_) {
+    out.put(code);
+    out.put(m.material);
+    put_points(out, m.positions);
+    out.put_vector(m.triangles);
+  }
 }
 
 void SurfaceTracker::load_state(BinaryReader& in) {
@@ -204,6 +216,34 @@ void SurfaceTracker::load_state(BinaryReader& in) {
   const auto material = in.get_vector<MaterialId>();
   if (v.size() != x.size() || radius.size() != x.size() || material.size() != x.size()) fail("particle lists of different lengths");
   auto reference = in.get_map<MaterialId, double>();
+  memory.region_surfaces = in.get_vector<int>();
+  const bool surfaces_in_s = in.get<std::uint8_t>() != 0;
+  const int regions = rls ? rls->region_count() : 0;
+  for (int code : memory.region_surfaces) {
+    if (code <= 0 || code >= regions) fail("an S+ names a region that does not exist");
+  }
+  std::map<int, MaterialMesh> surfaces;
+  const auto surface_count = in.get<std::uint64_t>();
+  if (surface_count > in.left()) fail("bad S+ count");
+  for (std::uint64_t k = 0; k < surface_count; ++k) {
+    const auto code = in.get<int>();
+    if (code <= 0 || code >= regions) fail("an S+ names a region that does not exist");
+    MaterialMesh& m = surfaces[code];
+    m.material = in.get<MaterialId>();
+    m.positions = get_points(in);
+    m.triangles = in.get_vector<std::array<int, 3>>();
+    for (const auto& t : m.triangles) {
+      for (int v : t) {
+        if (v < 0 || size_t(v) >= m.positions.size()) fail("an S+ triangle names a vertex that does not exist");
+      }
+    }
+  }
+  for (const Triangle& t : mesh.triangles()) {
+    if (is_region_surface(t.material) &&
+        (!surfaces_in_s || t.material - kRegionSurface >= static_cast<int>(memory.region_surfaces.size()))) {
+      fail("S holds an S+ that names no region");
+    }
+  }
   std::vector<Particle> particles(x.size());
   for (size_t i = 0; i < x.size(); ++i) particles[i] = {x[i], v[i], radius[i], material[i]};
   mesh_ = std::move(mesh);
@@ -216,6 +256,8 @@ void SurfaceTracker::load_state(BinaryReader& in) {
   pending_ = {};
   particles_ = std::move(particles);
   reference_ = std::move(reference);
+  region_surfaces_ = std::move(surfaces);
+  surfaces_in_s_ = surfaces_in_s;
   particle_stats_ = {};
 }
 

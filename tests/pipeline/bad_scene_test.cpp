@@ -94,6 +94,13 @@ const BadCase kCases[] = {
      "/tracker/topology/mark_crossings: expected true or false, got a number"},
     {"type-2 switch not a boolean", [](json& j) { j["tracker"] = {{"topology", {{"type2_on_h", "yes"}}}}; },
      "/tracker/topology/type2_on_h: expected true or false, got a string"},
+    {"keep-regions switch not a boolean", [](json& j) { j["tracker"] = {{"topology", {{"keep_regions", 1}}}}; },
+     "/tracker/topology/keep_regions: expected true or false, got a number"},
+    {"31 liquids",
+     [](json& j) {
+       for (int i = 0; i < 30; ++i) j["materials"].push_back({{"name", std::to_string(100 + i)}, {"kind", "liquid"}});
+     },
+     "/materials/31/kind: one liquid too many; a scene has at most 30 liquids"},
     {"tangled-sheet crossings too few",
      [](json& j) { j["tracker"] = {{"topology", {{"tangled_sheets", {{"crossings", 1}}}}}}; },
      "/tracker/topology/tangled_sheets/crossings: expected an integer in [2, 16], got 1"},

@@ -88,7 +88,7 @@ TEST(Simulation, StatsLineKeepsItsKeysInOrder) {
                                       "overlap_nodes", "self_intersecting_nodes", "refused_regions", "coupled_regions", "absorbed_regions", "coupled_cells",
                                       "ruptured_sheets", "thin_sheet_cells", "ruptured_volume", "crossing_cells",
                                       "shed_volume", "type2_cells", "tangled_vertices", "tangled_cells",
-                                      "tangled_type2_cells", "tangled_fallbacks"}));
+                                      "tangled_type2_cells", "tangled_fallbacks", "staying_regions"}));
   EXPECT_GT(line["topology"]["cells_tested"].get<double>(), 0.0);
   for (const auto& [name, m] : line["materials"].items()) {
     EXPECT_EQ(keys_of(m), (std::vector<std::string>{"triangles", "volume", "area", "volume_change"})) << name;

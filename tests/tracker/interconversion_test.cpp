@@ -94,7 +94,7 @@ TEST(Interconversion, WithNearSetABlockBesideTheRestOfSStaysMeshAndARegionBeside
   SurfaceMesh tank = make_box({0.15, 0.15, 0.15}, {0.85, 0.75, 0.85}, kH, kWater);
   const auto water = [](const Vec3&) { return kWater; };
   o.near = 6;
-  EXPECT_EQ(regions_to_mesh(rls, contour_regions(rls), tank, kH, o, water), std::vector<int>{1}) << "4 h from the floor";
+  EXPECT_EQ(regions_to_mesh(rls, contour_regions(rls), {}, tank, kH, o, water), std::vector<int>{1}) << "4 h from the floor";
   EXPECT_FALSE(tank.material_mesh(kOil).triangles.empty());
 }
 

@@ -20,6 +20,7 @@ namespace {
 constexpr double kH = 1.0 / 48;
 constexpr MaterialId kWater = kFirstLiquid, kOil = kFirstLiquid + 1;
 
+using testing::has_code;
 using testing::unit_box;
 
 double sphere_volume(double r) { return 4.0 / 3.0 * std::numbers::pi * r * r * r; }
@@ -33,15 +34,6 @@ RegionalLevelSet one_drop(MaterialId m, const Vec3& c, double r, int* code) {
   *code = rls.add_region(m);
   rls.initialize({{*code, [c, r](const Vec3& x) { return (x - c).norm() - r; }}});
   return rls;
-}
-
-bool has_code(const RegionalLevelSet& rls, int code) {
-  for (const auto& level : rls.values()) {
-    for (const RlsValue& v : level) {
-      if (v.code == code) return true;
-    }
-  }
-  return false;
 }
 
 TrackerOptions options() {

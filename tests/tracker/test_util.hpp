@@ -2,6 +2,7 @@
 #pragma once
 
 #include "base/vec.hpp"
+#include "tracker/regional_level_set.hpp"
 
 namespace meniscus::tracker::testing {
 
@@ -10,6 +11,16 @@ inline Aabb unit_box() {
   b.extend(Vec3::Zero());
   b.extend(Vec3::Ones());
   return b;
+}
+
+/// Whether some node of the RLS carries the region code.
+inline bool has_code(const RegionalLevelSet& rls, int code) {
+  for (const auto& level : rls.values()) {
+    for (const RlsValue& v : level) {
+      if (v.code == code) return true;
+    }
+  }
+  return false;
 }
 
 }  // namespace meniscus::tracker::testing
