@@ -7,7 +7,7 @@
 
 namespace meniscus::tracker {
 
-int rearrange_regions(RegionalLevelSet& rls) {
+int rearrange_regions(RegionalLevelSet& rls, std::vector<int>* sources) {
   const Srg& g = rls.grid();
   RegionalLevelSet::LevelValues values = rls.values();
   std::array<int, Srg::kLevels> base{};
@@ -57,6 +57,7 @@ int rearrange_regions(RegionalLevelSet& rls) {
           rls.region(new_code[r]).adjacent = info.adjacent;
           rls.region(new_code[r]).attached = info.attached;  // the cavity in S holds both pieces
           keeper.push_back(r);
+          if (sources) sources->push_back(v.code);
           ++added;
         }
       }

@@ -279,8 +279,12 @@ class Remesher {
     if (t < 0) {
       // Eq. 16: the interface between the two nodes' materials, from their distances to their
       // own surfaces; the same point for either material's pass.
-      const double sum = double(fa.d) + double(fb.d);
-      t = sum > 0 ? fa.d / sum : 0.5;
+      double da = fa.d, db = fb.d;
+      if (opt_.region_distance && is_region_surface(fa.code) != is_region_surface(fb.code)) {
+        da = (*opt_.region_distance)[level_][na].d, db = (*opt_.region_distance)[level_][nb].d;
+      }
+      const double sum = da + db;
+      t = sum > 0 ? da / sum : 0.5;
     }
     t = std::clamp(t, opt_.min_fraction, 1.0 - opt_.min_fraction);
     const Vec3 pa = grid_.node_position(level_, na), pb = grid_.node_position(level_, nb);

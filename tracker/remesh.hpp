@@ -41,6 +41,11 @@ struct RemeshOptions {
   const std::map<MaterialId, double>* volumes = nullptr;
   /// Fill RemeshStats::volume_change and erased (sheet rupture's droplets).
   bool record_erased = false;
+  /// d_R per level and node (RegionNodes): on an edge from a node of a region that stays in
+  /// the RLS (material from kRegionSurface on) to one outside it, Eq. 16 reads d_R at both
+  /// ends, so its S+ and the cavity around it lie on the region's own isosurface (null: the
+  /// field's d, min(d_S, d_R) at the outer node).
+  const MaterialField* region_distance = nullptr;
 };
 
 struct RemeshStats {

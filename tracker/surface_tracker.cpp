@@ -4,8 +4,10 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <set>
 
 #include "tracker/advect_mesh.hpp"
+#include "base/union_find.hpp"
 #include "base/check.hpp"
 #include "tracker/mesh_validate.hpp"
 #include "tracker/mesh_quality.hpp"
@@ -228,13 +230,9 @@ void SurfaceTracker::update_regions(const VelocityField* u, double t) {
   if (options_.particles.enabled && options_.particles.max_volume > 0) regions_to_particles(u, t);
   if (options_.rls_redistance) redistance_rls(*rls_);
   const int codes = rls_->region_count();
-  rearrange_regions(*rls_);
-  // An attached region torn in two: its S+ holds both pieces, so neither uses it.
-  for (int c = codes; c < rls_->region_count(); ++c) {
-    if (!rls_->region(c).attached) continue;
-    std::erase_if(region_surfaces_,
-                  [&](const auto& e) { return rls_->region(e.first).material == rls_->region(c).material; });
-  }
+  std::vector<int> torn;  // the code each new region came from
+  rearrange_regions(*rls_, &torn);
+  share_torn_surfaces(torn, codes);
   // L_R (Eq. 5): the ether next to a region is filled by what S holds there, as the last
   // pass's field says at its nearest node (air where no pass ran), or by a container's solid.
   rls_->update_adjacent_materials(
@@ -248,6 +246,60 @@ void SurfaceTracker::update_regions(const VelocityField* u, double t) {
     for (int code : converted) region_surfaces_.erase(code);
     ledger_.record(VolumeStage::conversion, mesh_);
     conversions_.to_mesh += static_cast<int>(converted.size());
+  }
+}
+
+namespace {
+
+// An S+ split into its connected pieces, each under the code of the region found on the inner
+// side of most of its faces (0: none).
+std::map<int, MaterialMesh> pieces_by_region(const MaterialMesh& surface, const RegionalLevelSet& rls, double h) {
+  UnionFind sets(static_cast<int>(surface.positions.size()));
+  for (const auto& t : surface.triangles) sets.unite(t[0], t[1]), sets.unite(t[0], t[2]);
+  std::map<int, std::map<int, int>> votes;  // piece root -> code -> faces
+  for (const auto& t : surface.triangles) {
+    const Vec3 a = surface.positions[t[0]], b = surface.positions[t[1]], c = surface.positions[t[2]];
+    const Vec3 n = (b - a).cross(c - a);
+    const int code = n.squaredNorm() > 0 ? rls.sample((a + b + c) / 3.0 - 0.5 * h * n.normalized()).code : 0;
+    ++votes[sets.find(t[0])][code];
+  }
+  std::map<int, int> code_of;  // piece root -> code
+  for (const auto& [root, count] : votes) {
+    code_of[root] = std::max_element(count.begin(), count.end(), [](auto& x, auto& y) { return x.second < y.second; })->first;
+  }
+  std::map<int, MaterialMesh> out;
+  std::map<std::pair<int, int>, int> index;  // (code, vertex) -> vertex of the code's piece
+  for (const auto& t : surface.triangles) {
+    const int code = code_of[sets.find(t[0])];
+    MaterialMesh& m = out[code];
+    m.material = surface.material;
+    std::array<int, 3> tri{};
+    for (int k = 0; k < 3; ++k) {
+      const auto [it, fresh] = index.try_emplace({code, t[k]}, static_cast<int>(m.positions.size()));
+      if (fresh) m.positions.push_back(surface.positions[t[k]]);
+      tri[k] = it->second;
+    }
+    m.triangles.push_back(tri);
+  }
+  return out;
+}
+
+}  // namespace
+
+// Regions torn by rearrangement (`torn`: the source of each region from code `first` on): the
+// source's S+ is shared out by pieces among it and its new regions; a region left without a
+// piece is contoured from the RLS for the frame's exports.
+void SurfaceTracker::share_torn_surfaces(const std::vector<int>& torn, int first) {
+  std::set<int> sources(torn.begin(), torn.end());
+  for (int source : sources) {
+    const auto it = region_surfaces_.find(source);
+    if (it == region_surfaces_.end()) continue;
+    const MaterialMesh whole = std::move(it->second);
+    region_surfaces_.erase(it);
+    for (auto& [code, piece] : pieces_by_region(whole, *rls_, options_.h)) {
+      const bool kin = code == source || (code >= first && torn[code - first] == source);
+      if (kin) region_surfaces_[code] = std::move(piece);
+    }
   }
 }
 

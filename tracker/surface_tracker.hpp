@@ -164,6 +164,7 @@ class SurfaceTracker {
   /// The attached regions' S+ from the last pass, by code, labelled with their liquids: in S
   /// still, or taken out.
   std::map<int, MaterialMesh> region_surfaces() const;
+  void share_torn_surfaces(const std::vector<int>& torn, int first);
   void update_regions(const VelocityField* u, double t);
   void blocks_to_regions();
   void choose_wrapping(std::span<const RegionMesh> contours);

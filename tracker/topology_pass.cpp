@@ -366,6 +366,30 @@ bool away_from_air(const Detection& d, const Ijk& c, int reach) {
   return true;
 }
 
+// The background cells (and their neighbours in the band) of the marked regions that hold one
+// of `cells` (sorted) and lack h cells somewhere, ascending: the pass's grid must refine them
+// to contour those regions on the h cells.
+std::vector<int> cells_to_refine(const Detection& d, const std::vector<std::vector<Ijk>>& regions,
+                                 const std::vector<Ijk>& cells) {
+  const Ijk n = d.grid->cells();
+  std::set<int> wanted;
+  for (const auto& region : regions) {
+    if (!holds_any(region, cells)) continue;
+    for (const Ijk& c : region) {
+      if (d.grid->has_fine_nodes(c)) continue;
+      for (int k = 0; k < 27; ++k) {
+        const Ijk q{c[0] / 2 + k % 3 - 1, c[1] / 2 + k / 3 % 3 - 1, c[2] / 2 + k / 9 - 1};
+        // Only cells in the band: so the 2h level, and the cell test on it, stays as it is.
+        if (q[0] >= 0 && q[1] >= 0 && q[2] >= 0 && q[0] < n[0] && q[1] < n[1] && q[2] < n[2] &&
+            d.grid->cell_level(d.grid->cell_index(q)) >= Srg::kMeshLevel) {
+          wanted.insert(d.grid->cell_index(q));
+        }
+      }
+    }
+  }
+  return {wanted.begin(), wanted.end()};
+}
+
 // Tangled interior sheets (§3.2) in the marked regions (only there do they change how S is
 // contoured), and without near_air only in those away from air (§3.2): their 2h cells
 // (sorted), and in `fine` the background cells (and their neighbours) of the regions that hold
@@ -394,23 +418,7 @@ std::vector<Ijk> tangled_cells(const SurfaceMesh& mesh, double h, const TangledS
   for (const auto& sheet : sheets) stats.tangled_vertices += static_cast<int>(sheet.size());
   std::vector<Ijk> cells = sheet_cells(mesh, sheets, lattice);
   stats.tangled_cells = static_cast<int>(cells.size());
-  const Ijk n = d.grid->cells();
-  std::set<int> wanted;
-  for (const auto& region : regions) {
-    if (!holds_any(region, cells)) continue;
-    for (const Ijk& c : region) {
-      if (d.grid->has_fine_nodes(c)) continue;
-      for (int k = 0; k < 27; ++k) {
-        const Ijk q{c[0] / 2 + k % 3 - 1, c[1] / 2 + k / 3 % 3 - 1, c[2] / 2 + k / 9 - 1};
-        // Only cells in the band: so the 2h level, and the cell test on it, stays as it is.
-        if (q[0] >= 0 && q[1] >= 0 && q[2] >= 0 && q[0] < n[0] && q[1] < n[1] && q[2] < n[2] &&
-            d.grid->cell_level(d.grid->cell_index(q)) >= Srg::kMeshLevel) {
-          wanted.insert(d.grid->cell_index(q));
-        }
-      }
-    }
-  }
-  fine.assign(wanted.begin(), wanted.end());
+  fine = cells_to_refine(d, regions, cells);
   return cells;
 }
 
@@ -568,8 +576,8 @@ TopologyStats resolve_topology(SurfaceMesh& mesh, double h, const TopologyOption
   if (rls && rls->region_count() <= 1) rls = nullptr;
   Detection d = detect(mesh, h, options, back_trace, memory, rls, {}, stats, clock);
   std::vector<Ijk> tangled;  // 2h cells of tangled interior sheets, sorted
+  std::vector<int> fine;     // background cells the grid refines to h beyond its band's
   if (options.tangled_on_h && !d.marked.empty()) {
-    std::vector<int> fine;
     tangled = tangled_cells(mesh, h, options.tangled, d, stats, fine);
     stats.cell_test_seconds += clock.lap();
     // Again on a grid with h cells there, its 2h level as it was.
@@ -585,11 +593,26 @@ TopologyStats resolve_topology(SurfaceMesh& mesh, double h, const TopologyOption
   std::optional<RegionNodes> region_nodes;
   Coupling coupling;
   if (rls) {
-    region_nodes = sample_regions(*rls, *grid);
-    coupling = couple_regions(*grid, vox, *region_nodes, options.type2_on_h);
+    const auto couple = [&] {
+      region_nodes = sample_regions(*rls, *grid);
+      coupling = couple_regions(*grid, vox, *region_nodes, options.type2_on_h);
+      join(marked, coupling.cells, *grid, vox);
+    };
+    couple();
+    // Regions that stay are contoured on the h cells or not at all: where the flood fill took
+    // their marked region past the grid's h cells, the grid gets them, and the pass detects again.
+    if (options.keep_regions && options.type2_on_h && !coupling.cells.empty()) {
+      std::vector<int> more = cells_to_refine(d, connected_regions(marked), coupling.cells);
+      if (!more.empty()) {
+        more.insert(more.end(), fine.begin(), fine.end());
+        std::sort(more.begin(), more.end());
+        more.erase(std::unique(more.begin(), more.end()), more.end());
+        d = detect(mesh, h, options, back_trace, memory, rls, more, stats, clock, &d);
+        couple();
+      }
+    }
     stats.coupled_regions = static_cast<int>(coupling.regions.size());
     stats.coupled_cells = static_cast<int>(coupling.cells.size());
-    join(marked, coupling.cells, *grid, vox);
   }
   std::vector<std::pair<std::vector<Ijk>, int>> necks;  // flood-filled region, thin cells in it
   if (options.split_thin_necks) necks = seeded_regions(*grid, vox, thin_neck_cells(mesh, *grid, vox));
@@ -639,6 +662,7 @@ TopologyStats resolve_topology(SurfaceMesh& mesh, double h, const TopologyOption
     TopologyOptions limited = options;
     limited.remesh.volumes = &volumes;
     limited.remesh.record_erased = options.shed_erased > 0 && droplets;
+    if (!staying.empty()) limited.remesh.region_distance = &region_nodes->value;
     RemeshStats erased;  // what the marked cells', the type-2 regions' and the necks' remeshing took
     contoured = remesh_type2_then_type1(mesh, *grid, vox, field, type2, marked, coupling, limited.remesh, *bins,
                                         stats, erased, type2_done);

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "base/binary_stream.hpp"
 #include "test_util.hpp"
 #include "tracker/mesh_overlap.hpp"
 #include "tracker/mesh_validate.hpp"
@@ -153,6 +154,72 @@ TEST(AttachedRegions, ALargeAttachedDropBecomesMeshWithoutAJump) {
   EXPECT_NEAR(after.at(kWater), before.at(kWater), 5e-3 * before.at(kOil));
 }
 
-}  // namespace
+// A divergence-free flow that flattens everything onto the plane y = 0.51 about x = z = 0.5.
+struct Flatten final : VelocityField {
+  Vec3 at(const Vec3& x, double) const override { return 2.0 * Vec3(x.x() - 0.5, -2 * (x.y() - 0.51), x.z() - 0.5); }
+};
 
+// Fig. 11: an attached drop spreading on the water surface turns into mesh in the frame its area
+// passes max_area, its liquid's volume within 0.5% across that frame's conversion.
+TEST(AttachedRegions, ASpreadingDropTurnsIntoMeshOnceItsAreaPassesTheLimit) {
+  const double r = 0.08;  // area 185 h^2
+  int code = 0;
+  TrackerOptions o = keeping();
+  o.interconversion.enabled = true;
+  o.interconversion.max_area = 230;
+  RegionalLevelSet rls(unit_box(), kH);
+  code = rls.add_region(kOil);
+  rls.initialize({{code, [r](const Vec3& x) { return (x - Vec3(0.5, 0.51, 0.5)).norm() - r; }}});
+  SurfaceTracker tracker(make_box({0.3, 0.2, 0.3}, {0.7, 0.51, 0.7}, kH, kWater), std::move(rls), o);
+  const Flatten u;
+  const double dt = 0.0125;
+  int converted_in = -1;
+  for (int frame = 0; frame < 10 && converted_in < 0; ++frame) {
+    for (int s = 0; s < 2; ++s) tracker.advance(u, (2 * frame + s) * dt, dt);
+    tracker.resolve_topology(&u, (2 * frame + 2) * dt);
+    const double before = tracker.liquid_volumes().at(kOil);
+    tracker.improve_and_convert(&u, (2 * frame + 2) * dt);
+    const double after = tracker.liquid_volumes().at(kOil);
+    check_frame(tracker, "frame " + std::to_string(frame));
+    if (tracker.take_conversion_stats().to_mesh == 0) {
+      EXPECT_TRUE(has_code(*tracker.rls(), code)) << "frame " << frame;
+      continue;
+    }
+    converted_in = frame;
+    EXPECT_FALSE(has_code(*tracker.rls(), code));
+    EXPECT_NEAR(after, before, 5e-3 * before) << "the jump at the conversion";
+    const MeshReport rep = validate(tracker.mesh());
+    ASSERT_TRUE(rep.ok()) << rep.first_defect();
+  }
+  EXPECT_GT(converted_in, 0) << "it spreads for a while first";
+}
+
+// A checkpoint between frames carries the attached flag and the S+, so a resumed run exports
+// the same frame; a damaged S+ is an error.
+TEST(AttachedRegions, TheCheckpointStateCarriesThemAndTheirSurfaces) {
+  int code = 0;
+  SurfaceTracker tracker = pool_and_drop(kOil, {0.5, 0.51, 0.5}, 0.1, code, keeping());
+  tracker.resolve_topology(nullptr, 0.0);
+  tracker.improve_and_convert();
+  BinaryWriter out;
+  tracker.save_state(out);
+  int other = 0;
+  SurfaceTracker restored = pool_and_drop(kOil, {0.3, 0.3, 0.3}, 0.05, other, keeping());
+  BinaryReader in(out.bytes());
+  restored.load_state(in);
+  EXPECT_EQ(in.left(), 0u);
+  EXPECT_TRUE(restored.rls()->region(code).attached);
+  const FrameSurfaces a = tracker.extract(), b = restored.extract();
+  ASSERT_EQ(a.materials.size(), b.materials.size());
+  for (size_t i = 0; i < a.materials.size(); ++i) {
+    EXPECT_EQ(a.materials[i].positions, b.materials[i].positions);
+    EXPECT_EQ(a.materials[i].triangles, b.materials[i].triangles);
+  }
+  std::vector<std::uint8_t> bytes = out.bytes();
+  bytes.resize(bytes.size() - 8);  // the last S+ triangle cut short
+  BinaryReader cut(bytes);
+  EXPECT_THROW(restored.load_state(cut), std::runtime_error);
+}
+
+}  // namespace
 }  // namespace meniscus::tracker
