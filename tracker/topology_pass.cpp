@@ -13,6 +13,7 @@
 #include "tracker/region_coupling.hpp"
 #include "tracker/sheet_rupture.hpp"
 #include "base/stopwatch.hpp"
+#include "base/union_find.hpp"
 #include "tracker/triangle_bins.hpp"
 #include "tracker/volume_ledger.hpp"
 #include "tracker/voxelize.hpp"
@@ -188,6 +189,29 @@ bool next_to(const std::vector<Ijk>& region, const std::vector<Ijk>& remeshed) {
     }
   }
   return false;
+}
+
+// Regions that touch (26-neighbourhood) go together, each sorted: the remeshing of one would
+// make the other wait for the next pass, and a region that stays in the RLS waits for good.
+std::vector<std::vector<Ijk>> merge_touching(std::vector<std::vector<Ijk>> regions) {
+  for (auto& r : regions) std::sort(r.begin(), r.end());
+  UnionFind sets(static_cast<int>(regions.size()));
+  for (size_t i = 0; i < regions.size(); ++i) {
+    for (size_t j = i + 1; j < regions.size(); ++j) {
+      if (next_to(regions[i], regions[j])) sets.unite(static_cast<int>(i), static_cast<int>(j));
+    }
+  }
+  std::map<int, std::vector<Ijk>> merged;
+  for (size_t i = 0; i < regions.size(); ++i) {
+    auto& into = merged[sets.find(static_cast<int>(i))];
+    into.insert(into.end(), regions[i].begin(), regions[i].end());
+  }
+  std::vector<std::vector<Ijk>> out;
+  for (auto& [root, cells] : merged) {
+    std::sort(cells.begin(), cells.end());
+    out.push_back(std::move(cells));
+  }
+  return out;
 }
 
 // The flood-filled regions of some seed cells, each with the number of seeds it holds.
@@ -636,6 +660,7 @@ TopologyStats resolve_topology(SurfaceMesh& mesh, double h, const TopologyOption
   for (auto& region : take_type2(marked, tangled, *grid, options.type2_on_h ? std::vector<Ijk>{} : coupling.cells)) {
     type2.push_back(std::move(region));
   }
+  type2 = merge_touching(std::move(type2));
   std::vector<int> staying;  // regions contoured as S+ that stay in the RLS
   if (rls && options.keep_regions && options.type2_on_h) {
     staying = staying_regions(*rls, coupling, *region_nodes, field, type2, marked, *grid);

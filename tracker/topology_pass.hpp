@@ -48,8 +48,8 @@ struct TopologyOptions {
   /// meets its own liquid, which joins it, nor a wrapped one): the liquids around it are
   /// contoured to its isosurface, so S holds its cavity, and its own contour comes out of the
   /// pass as S+ (materials from kRegionSurface on, TopologyMemory::region_surfaces). False: it
-  /// is contoured into S and leaves the RLS.
-  bool keep_regions = false;
+  /// is contoured into S and leaves the RLS, as before S+ existed.
+  bool keep_regions = true;
   RemeshOptions remesh;
 };
 

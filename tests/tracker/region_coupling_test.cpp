@@ -1,6 +1,6 @@
-// Mesh/RLS coupling in the topology pass (§5.3, §6.1): regions that meet S are contoured into
-// it and leave the RLS; isolated regions stay, with L_R from S, and their exports do not
-// overlap the liquid around them.
+// Mesh/RLS coupling in the topology pass (§5.3, §6.1): regions that meet their own liquid, and
+// without keep_regions all that meet S, are contoured into it and leave the RLS; isolated
+// regions stay, with L_R from S, and their exports do not overlap the liquid around them.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -61,10 +61,13 @@ TEST(RegionCoupling, WaterDropTouchingMeshWaterMergesIntoIt) {
   EXPECT_NEAR(rep.materials[0].volume - box, sphere_volume(r) - cap, 0.1 * sphere_volume(r));  // the drop's share
 }
 
+// Without keep_regions (tests/tracker/attached_regions_test.cpp has it on, the default).
 TEST(RegionCoupling, OilDropThroughTheWaterSurfaceBecomesOilMeshAgainstWaterAndAir) {
   const double r = 0.1;
   int code = 0;
-  SurfaceTracker tracker(pool(0.51), one_drop(kOil, {0.5, 0.51, 0.5}, r, &code), options());
+  TrackerOptions o = options();
+  o.topology_options.keep_regions = false;
+  SurfaceTracker tracker(pool(0.51), one_drop(kOil, {0.5, 0.51, 0.5}, r, &code), o);
   const TopologyStats st = tracker.resolve_topology(nullptr, 0.0);
   EXPECT_EQ(st.absorbed_regions, 1);
   EXPECT_FALSE(has_code(*tracker.rls(), code));
@@ -216,6 +219,7 @@ Contoured contour_drop(bool on_h, double r) {
   int code = 0;
   TrackerOptions o = options();
   o.topology_options.type2_on_h = on_h;
+  o.topology_options.keep_regions = false;  // contoured into S, to compare with the 2h cells
   SurfaceTracker tracker(pool(0.51), one_drop(kOil, {0.5, 0.5, 0.5}, r, &code), o);
   Contoured out;
   out.region = tracker.liquid_volumes().at(kOil);

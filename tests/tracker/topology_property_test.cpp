@@ -91,8 +91,9 @@ TEST_P(TopologyProperty, InvariantsHoldAfterEveryPass) {
 INSTANTIATE_TEST_SUITE_P(Seeds, TopologyProperty, ::testing::Values(1, 2, 3, 4));
 
 // The same packings with every other sphere an RLS region (mesh and RLS bodies of 2 to 5
-// materials): regions that meet S are contoured into it (tracker/region_coupling), and the
-// exported frame keeps the invariants after every pass.
+// materials): regions that meet S stay in the RLS with their S+, or join S where they meet their
+// own liquid (tracker/region_coupling), and the exported frame keeps the invariants after every
+// pass.
 class TopologyPropertyWithRls : public ::testing::TestWithParam<int> {};
 
 TEST_P(TopologyPropertyWithRls, ExportsStayClosedAndApartAfterEveryPass) {
@@ -131,11 +132,11 @@ TEST_P(TopologyPropertyWithRls, ExportsStayClosedAndApartAfterEveryPass) {
   const fluid::CurlNoiseField u(unit_box(), noise);
   double t = 0;
   const double dt = 0.02;
-  int absorbed = 0;
+  int met = 0;
   for (int pass = 0; pass < 50; ++pass) {
     for (int s = 0; s < 2; ++s, t += dt) tracker.advance(u, t, dt);
     const TopologyStats st = tracker.resolve_topology(&u, t);
-    absorbed += st.absorbed_regions;
+    met += st.absorbed_regions + st.staying_regions;
     const std::string when = "seed " + std::to_string(seed) + ", pass " + std::to_string(pass);
     EXPECT_FALSE(st.remesh.reverted) << when << ": " << st.remesh.failure;
     tracker.improve_and_convert();
@@ -147,7 +148,7 @@ TEST_P(TopologyPropertyWithRls, ExportsStayClosedAndApartAfterEveryPass) {
     for (const Vec3& p : frame.positions()) ASSERT_TRUE(p.allFinite()) << when;
     ASSERT_EQ(deep_overlaps(frame), 0) << when << ", exported";
   }
-  EXPECT_GT(absorbed, 0) << "no region ever met S";  // seeds 1-4 absorb 3, 3, 1 and 2
+  EXPECT_GT(met, 0) << "no region ever met S";
 }
 
 INSTANTIATE_TEST_SUITE_P(Seeds, TopologyPropertyWithRls, ::testing::Values(1, 2, 3, 4));
