@@ -1,10 +1,12 @@
 #!/usr/bin/env python3
-"""Mesh/RLS coupling over a scene (issue "Semi-explicit coupling"): runs a scene twice, with
-type-2 remeshing on the h cells (the default) and with regions contoured on the 2h cells
-("tracker": {"topology": {"type2_on_h": false}}), each with --check, and prints for each run:
+"""Mesh/RLS coupling over a scene (issue "Semi-explicit coupling"): runs a scene three times:
+as it is (regions that meet S stay in the RLS with their S+, type-2 remeshing on the h cells),
+with those regions contoured into S ("tracker": {"topology": {"keep_regions": false}}), and
+contoured on the 2h cells ("type2_on_h": false too), each with --check, and prints for each run:
 every material's volume over the scene (mesh, regions and particles against frame 0), its jump
-in the frames where regions were contoured into S, the share of the remeshed cells that type-2
-contoured, and the topology pass's seconds by stage.
+in the frames where regions were contoured into S, how many passes kept regions in contact with
+S, the share of the remeshed cells that type-2 contoured, and the topology pass's seconds by
+stage.
 
   bench/coupling.py [--exe build/pipeline/meniscus] [--scene rls_drops] [--work DIR]
 """
@@ -38,6 +40,9 @@ def report(label, rows):
                           for k in names if k in r["materials"] and k in prev["materials"])
         print("  frame %3d: %d region(s) contoured into S, %d of %d remeshed 2h cells by type-2; volume %s" %
               (r["frame"], t["absorbed_regions"], t.get("type2_cells", 0), t["cells_remeshed"], jumps))
+    staying = [r.get("topology", {}).get("staying_regions", 0) for r in rows]
+    print("  regions staying in contact with S: in %d passes, at most %d at once" %
+          (sum(1 for n in staying if n > 0), max(staying)))
     sums = {s: sum(r.get("topology", {}).get(s, 0.0) for r in rows) for s in STAGES}
     cells = sum(r.get("topology", {}).get("cells_remeshed", 0) for r in rows)
     type2 = sum(r.get("topology", {}).get("type2_cells", 0) for r in rows)
@@ -55,10 +60,16 @@ def main():
     ap.add_argument("--work", default=None, help="folder for the runs (default: a temporary one)")
     a = ap.parse_args()
     work = a.work or tempfile.mkdtemp(prefix="coupling-")
+    os.makedirs(work, exist_ok=True)
     scene = json.load(open(os.path.join("scenes", a.scene + ".json")))
-    for label, on_h in (("type-2 on the h cells", True), ("regions on the 2h cells", False)):
-        scene.setdefault("tracker", {}).setdefault("topology", {})["type2_on_h"] = on_h
-        path = os.path.join(work, "%s_%s.json" % (a.scene, "h" if on_h else "2h"))
+    runs = (("regions stay, with S+ (type-2 on the h cells)", True, True, "stay"),
+            ("regions contoured into S on the h cells", False, True, "h"),
+            ("regions contoured into S on the 2h cells", False, False, "2h"))
+    for label, keep, on_h, tag in runs:
+        topology = scene.setdefault("tracker", {}).setdefault("topology", {})
+        topology["keep_regions"] = keep
+        topology["type2_on_h"] = on_h
+        path = os.path.join(work, "%s_%s.json" % (a.scene, tag))
         json.dump(scene, open(path, "w"))
         out = path[:-5]
         done = subprocess.run([a.exe, "run", path, "-o", out, "--check", "--quiet"], capture_output=True, text=True)

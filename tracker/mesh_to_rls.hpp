@@ -17,7 +17,9 @@ namespace meniscus::tracker {
 struct InterconversionOptions {
   bool enabled = false;
   double max_volume = 1000.0;  ///< mesh -> RLS below |V| = max_volume h^3 (the paper's (10h)^3)
-  double min_feature = 4.0;    ///< ... and above F(S_I) = min_feature h (the paper's 4h)
+  /// ... and above F(S_I) = min_feature h (the paper's 4h); an attached region (S+) becomes
+  /// mesh only when its F is at least this too
+  double min_feature = 4.0;
   /// RLS -> mesh (§7 condition 1) once a region's isosurface area passes max_area h^2: twice
   /// the area of a sphere of max_volume, so that a converted block does not turn straight back.
   double max_area = 970.0;

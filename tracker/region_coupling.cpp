@@ -193,12 +193,18 @@ std::vector<int> staying_regions(const RegionalLevelSet& rls, const Coupling& co
       if (n >= 0 && nodes.value[kMeshLevel][n].code > 0) joining.insert(nodes.value[kMeshLevel][n].code);
     }
   }
+  // A fragment of (2.5h)^3 or less (§7's particle size; rearrangement tears them off a
+  // spreading region) joins S, where the quality pass makes debris of it.
+  std::map<int, int> inside;  // h nodes per region code
+  for (const RlsValue& v : nodes.value[Srg::kFinest]) {
+    if (v.code > 0) ++inside[v.code];
+  }
   std::vector<int> out;
   for (int code : coupling.regions) {
     const RegionInfo& info = rls.region(code);
     const auto it = holder.find(code);
     if (info.material < kFirstLiquid || info.wrapping >= kFirstLiquid || it == holder.end() || it->second < 0 ||
-        joining.count(code) || static_cast<int>(out.size()) == kMaxRegionSurfaces) {
+        joining.count(code) || inside[code] < 16 || static_cast<int>(out.size()) == kMaxRegionSurfaces) {
       continue;
     }
     out.push_back(code);

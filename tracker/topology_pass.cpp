@@ -81,7 +81,7 @@ bool holds_any(const std::vector<Ijk>& region, const std::vector<Ijk>& cells) {
 // Exact d_S at the h nodes of type-2 regions' 2h cells and of two layers of 2h cells around
 // them (growth), as distances_near does on the 2h nodes. Within `radius` for the regions that
 // hold a cell of `coupled` (sorted: the film rule of apply_region_materials reads d_S up to
-// 4h); for the others (tangled sheets) within 2h, as Eq. 16 reads d only within h of S there.
+// 4h); for the others within 2h, as Eq. 16 reads d only within h of S there.
 void fine_distances_near(MaterialField& field, const SurfaceMesh& mesh, const Srg& grid, double radius,
                          const std::vector<std::vector<Ijk>>& regions, const std::vector<Ijk>& coupled) {
   if (regions.empty()) return;
@@ -670,7 +670,10 @@ TopologyStats resolve_topology(SurfaceMesh& mesh, double h, const TopologyOption
   for (const auto& [region, n] : sheets) to_remesh.push_back(region);
   to_remesh.insert(to_remesh.end(), type2.begin(), type2.end());
   distances_near(field, mesh, *grid, radius, to_remesh);
-  fine_distances_near(field, mesh, *grid, radius, type2, coupling.cells);
+  // d_S up to 4h only where a film may rupture (the film rule of apply_region_materials).
+  const bool films = std::any_of(coupling.regions.begin(), coupling.regions.end(),
+                                 [&](int code) { return rls->region(code).film >= kFirstLiquid; });
+  fine_distances_near(field, mesh, *grid, radius, type2, films ? coupling.cells : std::vector<Ijk>{});
   if (!coupling.regions.empty()) apply_region_materials(field, *rls, *region_nodes, coupling, *grid, staying);
   stats.distance_seconds += clock.lap();
   std::optional<TriangleBins> bins;

@@ -159,40 +159,55 @@ struct Flatten final : VelocityField {
   Vec3 at(const Vec3& x, double) const override { return 2.0 * Vec3(x.x() - 0.5, -2 * (x.y() - 0.51), x.z() - 0.5); }
 };
 
-// Fig. 11: an attached drop spreading on the water surface turns into mesh in the frame its area
-// passes max_area, its liquid's volume within 0.5% across that frame's conversion.
-TEST(AttachedRegions, ASpreadingDropTurnsIntoMeshOnceItsAreaPassesTheLimit) {
-  const double r = 0.08;  // area 185 h^2
+// An attached drop spreading on the water surface (Fig. 11): the frame in which it turned into
+// mesh (-1: none in ten frames), and its liquid's volume before and after that conversion.
+struct Spread {
+  int frame = -1;
+  double before = 0, after = 0;
+};
+
+Spread spread_drop(double min_feature) {
   int code = 0;
   TrackerOptions o = keeping();
   o.interconversion.enabled = true;
-  o.interconversion.max_area = 230;
+  o.interconversion.max_area = 230;  // the drop starts at 185 h^2
+  o.interconversion.min_feature = min_feature;
   RegionalLevelSet rls(unit_box(), kH);
   code = rls.add_region(kOil);
-  rls.initialize({{code, [r](const Vec3& x) { return (x - Vec3(0.5, 0.51, 0.5)).norm() - r; }}});
+  rls.initialize({{code, [](const Vec3& x) { return (x - Vec3(0.5, 0.51, 0.5)).norm() - 0.08; }}});
   SurfaceTracker tracker(make_box({0.3, 0.2, 0.3}, {0.7, 0.51, 0.7}, kH, kWater), std::move(rls), o);
   const Flatten u;
   const double dt = 0.0125;
-  int converted_in = -1;
-  for (int frame = 0; frame < 10 && converted_in < 0; ++frame) {
+  Spread out;
+  for (int frame = 0; frame < 10 && out.frame < 0; ++frame) {
     for (int s = 0; s < 2; ++s) tracker.advance(u, (2 * frame + s) * dt, dt);
     tracker.resolve_topology(&u, (2 * frame + 2) * dt);
     const double before = tracker.liquid_volumes().at(kOil);
     tracker.improve_and_convert(&u, (2 * frame + 2) * dt);
-    const double after = tracker.liquid_volumes().at(kOil);
     check_frame(tracker, "frame " + std::to_string(frame));
     if (tracker.take_conversion_stats().to_mesh == 0) {
       EXPECT_TRUE(has_code(*tracker.rls(), code)) << "frame " << frame;
       continue;
     }
-    converted_in = frame;
+    out = {frame, before, tracker.liquid_volumes().at(kOil)};
     EXPECT_FALSE(has_code(*tracker.rls(), code));
-    EXPECT_NEAR(after, before, 5e-3 * before) << "the jump at the conversion";
     const MeshReport rep = validate(tracker.mesh());
-    ASSERT_TRUE(rep.ok()) << rep.first_defect();
+    EXPECT_TRUE(rep.ok()) << rep.first_defect();
   }
-  EXPECT_GT(converted_in, 0) << "it spreads for a while first";
+  return out;
 }
+
+// §7 condition 1: it turns into mesh in the frame its area passes max_area, with its S+, so its
+// volume does not jump (the issue asks for below 0.5%).
+TEST(AttachedRegions, ASpreadingDropTurnsIntoMeshOnceItsAreaPassesTheLimit) {
+  const Spread s = spread_drop(1.0);  // a lens down to one h thick may become mesh
+  EXPECT_GT(s.frame, 0) << "it spreads for a while first";
+  EXPECT_NEAR(s.after, s.before, 5e-3 * s.before) << "the jump at the conversion";
+}
+
+// ... but not while it is thinner than the 2h cells hold (F below min_feature h): type-1
+// remeshing would erase the lens.
+TEST(AttachedRegions, AThinLensStaysInTheRls) { EXPECT_EQ(spread_drop(4.0).frame, -1); }
 
 // A checkpoint between frames carries the attached flag and the S+, so a resumed run exports
 // the same frame; a damaged S+ is an error.
