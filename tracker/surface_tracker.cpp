@@ -510,10 +510,11 @@ FrameSurfaces SurfaceTracker::extract() const {
     if (!is_region_surface(m)) by_material[m] = mesh_.material_mesh(m);
   }
   const RegionParts parts = region_parts(rls_, region_surfaces());
-  // S+ of attached regions: with S, as its cavity's twin is (exports offset the pair as S's).
-  for (const auto& [code, m] : parts.attached) append(m.material, m, false);
   std::map<MaterialId, int> from_s;  // vertices each material's part of S has
   for (const auto& [m, mesh] : by_material) from_s[m] = static_cast<int>(mesh.positions.size());
+  // S+ of attached regions (on the h lattice of the pass's grid, whose origin lies on a multiple
+  // of 4h: the RLS's own lattice where the domain starts on one too).
+  for (const auto& [code, m] : parts.attached) append(m.material, m, false);
   for (size_t i = 0; i < parts.contoured.size(); ++i) {
     const MaterialMesh& r = parts.contoured[i].mesh;
     if (r.material >= kFirstLiquid) append(r.material, r, false);  // a bubble is only a cavity
