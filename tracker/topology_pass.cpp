@@ -446,6 +446,36 @@ std::vector<Ijk> tangled_cells(const SurfaceMesh& mesh, double h, const TangledS
   return cells;
 }
 
+// The cell test with RLS (§5.3): the regions that meet S and their cells, joined to the marked
+// ones, with `nodes` the regions sampled on the pass's grid. Regions that stay are contoured on
+// the h cells or not at all: where the flood fill took their marked region past the grid's h
+// cells (beyond `fine`, the cells refined already), the grid gets them and the pass detects again.
+Coupling couple_to_s(Detection& d, std::optional<RegionNodes>& nodes, const SurfaceMesh& mesh, double h,
+                     const TopologyOptions& options, const std::function<Vec3(const Vec3&)>& back_trace,
+                     TopologyMemory& memory, const RegionalLevelSet& rls, const std::vector<int>& fine,
+                     TopologyStats& stats, Stopwatch& clock) {
+  Coupling coupling;
+  const auto couple = [&] {
+    nodes = sample_regions(rls, *d.grid);
+    coupling = couple_regions(*d.grid, d.vox, *nodes, options.type2_on_h);
+    join(d.marked, coupling.cells, *d.grid, d.vox);
+  };
+  couple();
+  if (options.keep_regions && options.type2_on_h && !coupling.cells.empty()) {
+    std::vector<int> more = cells_to_refine(d, connected_regions(d.marked), coupling.cells);
+    if (!more.empty()) {
+      more.insert(more.end(), fine.begin(), fine.end());
+      std::sort(more.begin(), more.end());
+      more.erase(std::unique(more.begin(), more.end()), more.end());
+      d = detect(mesh, h, options, back_trace, memory, &rls, more, stats, clock, &d);
+      couple();
+    }
+  }
+  stats.coupled_regions = static_cast<int>(coupling.regions.size());
+  stats.coupled_cells = static_cast<int>(coupling.cells.size());
+  return coupling;
+}
+
 // The marked cells in one remesh; if that took too much of a material, region by region.
 RemeshStats remesh_marked(SurfaceMesh& mesh, const Srg& grid, const Voxelization& vox, const MaterialField& field,
                           const std::vector<Ijk>& marked, const RemeshOptions& options, TriangleBins& bins) {
@@ -617,26 +647,7 @@ TopologyStats resolve_topology(SurfaceMesh& mesh, double h, const TopologyOption
   std::optional<RegionNodes> region_nodes;
   Coupling coupling;
   if (rls) {
-    const auto couple = [&] {
-      region_nodes = sample_regions(*rls, *grid);
-      coupling = couple_regions(*grid, vox, *region_nodes, options.type2_on_h);
-      join(marked, coupling.cells, *grid, vox);
-    };
-    couple();
-    // Regions that stay are contoured on the h cells or not at all: where the flood fill took
-    // their marked region past the grid's h cells, the grid gets them, and the pass detects again.
-    if (options.keep_regions && options.type2_on_h && !coupling.cells.empty()) {
-      std::vector<int> more = cells_to_refine(d, connected_regions(marked), coupling.cells);
-      if (!more.empty()) {
-        more.insert(more.end(), fine.begin(), fine.end());
-        std::sort(more.begin(), more.end());
-        more.erase(std::unique(more.begin(), more.end()), more.end());
-        d = detect(mesh, h, options, back_trace, memory, rls, more, stats, clock, &d);
-        couple();
-      }
-    }
-    stats.coupled_regions = static_cast<int>(coupling.regions.size());
-    stats.coupled_cells = static_cast<int>(coupling.cells.size());
+    coupling = couple_to_s(d, region_nodes, mesh, h, options, back_trace, memory, *rls, fine, stats, clock);
   }
   std::vector<std::pair<std::vector<Ijk>, int>> necks;  // flood-filled region, thin cells in it
   if (options.split_thin_necks) necks = seeded_regions(*grid, vox, thin_neck_cells(mesh, *grid, vox));
