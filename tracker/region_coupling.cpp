@@ -193,8 +193,8 @@ std::vector<int> staying_regions(const RegionalLevelSet& rls, const Coupling& co
       if (n >= 0 && nodes.value[kMeshLevel][n].code > 0) joining.insert(nodes.value[kMeshLevel][n].code);
     }
   }
-  // A fragment of (2.5h)^3 or less (§7's particle size; rearrangement tears them off a
-  // spreading region) joins S, where the quality pass makes debris of it.
+  // A fragment of fewer than 16 h nodes, about (2.5h)^3 (§7's particle size; rearrangement
+  // tears them off a spreading region), joins S, where the quality pass makes debris of it.
   std::map<int, int> inside;  // h nodes per region code
   for (const RlsValue& v : nodes.value[Srg::kFinest]) {
     if (v.code > 0) ++inside[v.code];

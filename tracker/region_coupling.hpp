@@ -50,7 +50,7 @@ void apply_region_materials(MaterialField& field, const RegionalLevelSet& rls, c
                             const Coupling& coupling, const Srg& grid, const std::vector<int>& staying = {});
 
 /// §6.1 S+: of the coupled regions, those that stay in the RLS, at most kMaxRegionSurfaces,
-/// ascending: liquid regions of more than 16 h nodes, not wrapped, whose liquid S does not hold at the nodes of the
+/// ascending: liquid regions of 16 h nodes or more, not wrapped, whose liquid S does not hold at the nodes of the
 /// type-2 region that holds their cells (one meeting its own liquid joins it), and whose cells
 /// lie in one type-2 region and in no type-1 one (`type1`: the type-1 cells), so that the pass
 /// contours all of each or nothing. `field` as S gives it, before apply_region_materials.

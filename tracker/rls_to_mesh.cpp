@@ -54,13 +54,14 @@ std::vector<int> regions_to_mesh(RegionalLevelSet& rls, std::span<const RegionMe
     const bool unwrapped = options.wrapped_by_gas_to_mesh && wrap < kFirstLiquid;
     const bool attached = rls.region(r.code).attached;
     if (!large && !unwrapped && (attached || !close_to_s(r.mesh))) continue;
+    // Without the S+ of this frame's pass its cavity in S is older than its contour: it waits.
+    if (attached && !surfaces.count(r.code)) continue;
     // An attached region thinner than the mesh level holds (a lens spread on a surface) stays:
     // type-1 remeshing on the 2h cells would erase it, where type-2 keeps it at h.
     if (attached && feature_size(r.mesh, h) < options.min_feature * h) continue;
     converted.push_back(r.code);
     if (attached) {  // S holds its cavity; its S+ is the twin of that cavity
-      const auto it = surfaces.find(r.code);
-      if (r.mesh.material >= kFirstLiquid) mesh.append(it != surfaces.end() ? it->second : r.mesh);
+      if (r.mesh.material >= kFirstLiquid) mesh.append(surfaces.at(r.code));
       continue;
     }
     // The region's own liquid as a closed mesh (none for air), and its cavity in the liquid

@@ -26,6 +26,7 @@ constexpr MaterialId kFirstLiquid = 2;
 constexpr MaterialId kRegionSurface = 32;
 constexpr int kMaxRegionSurfaces = 32;
 inline bool is_region_surface(MaterialId m) { return m >= kRegionSurface; }
+static_assert(kRegionSurface + kMaxRegionSurfaces <= 64);
 
 struct Triangle {
   std::array<int, 3> v;  ///< vertex indices, counter-clockwise seen from outside the material

@@ -26,6 +26,9 @@ namespace meniscus::tracker {
 SurfaceTracker::SurfaceTracker(SurfaceMesh initial, std::optional<RegionalLevelSet> rls, TrackerOptions options)
     : mesh_(std::move(initial)), rls_(std::move(rls)), options_(options) {
   options_.quality.h = options_.h;
+  // Passes within advance() have no quality pass after them and steps before the next frame's
+  // exports, which an S+ taken out of S would not follow: there regions that meet S join it.
+  if (options_.topology_every_substeps > 0) options_.topology_options.keep_regions = false;
   ledger_.reset(mesh_);
   // L_R before any pass, so the first frame's exports carve the regions too: S scanned once on
   // the RLS grid.
@@ -104,6 +107,7 @@ void SurfaceTracker::topology_pass(const VelocityField* u, double t) {
     if (r.wrapping >= kFirstLiquid) r.wrapped_time += period;
   }
   if (!caps.empty()) film_droplets(caps, u, t);
+  std::erase_if(droplets, [](const RemovedPiece& d) { return is_region_surface(d.material); });  // the RLS holds it
   pending_ += s;
   ledger_.record(VolumeStage::topology, mesh_);
   const bool shed = options_.particles.enabled && options_.rupture_droplets;
@@ -146,8 +150,6 @@ void SurfaceTracker::topology_pass(const VelocityField* u, double t) {
     restore_volumes(mesh_, before, 0.5 * options_.h, options_.particles.solid_distance);
     ledger_.record(VolumeStage::restoration, mesh_);
   }
-  // Passes within advance() have no quality pass before the next step.
-  if (options_.topology_every_substeps > 0) take_region_surfaces();
   period_ = 0.0;
   ++passes_;
   if (options_.check) {
@@ -449,6 +451,10 @@ void SurfaceTracker::take_region_surfaces() {
   KeptSurface& kept = memory_.surface;  // the next pass estimates from S as this one left it
   if (options_.topology && !(kept.has_positions && kept.has_triangles)) kept.keep(SurfaceMesh(mesh_));
   region_surfaces_ = region_surfaces();
+  // Named as the pass's field names them, so that its distances find them.
+  for (Triangle& t : kept.triangles) {
+    if (is_region_surface(t.material)) t.material = rls_->region(memory_.region_surfaces.at(t.material - kRegionSurface)).material;
+  }
   surfaces_in_s_ = false;
   mesh_.remove_triangles([](const Triangle& t) { return is_region_surface(t.material); });
 }

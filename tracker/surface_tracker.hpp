@@ -159,7 +159,8 @@ class SurfaceTracker {
   MaterialId ether_at(const Vec3& x) const;
   void regions_to_particles(const VelocityField* u, double t);
   /// §6.1 S+: moves the S+ the last pass put into S (materials from kRegionSurface on) to
-  /// region_surfaces_, after the quality pass kept it coincident with the cavities around it.
+  /// region_surfaces_: after the quality pass kept it coincident with the cavities around it,
+  /// and before anything else changes S (a step, the next pass).
   void take_region_surfaces();
   /// The attached regions' S+ from the last pass, by code, labelled with their liquids: in S
   /// still, or taken out.

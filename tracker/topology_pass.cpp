@@ -720,6 +720,7 @@ TopologyStats resolve_topology(SurfaceMesh& mesh, double h, const TopologyOption
   }
   memory.coupled_regions = coupling.regions;
   memory.region_surfaces = staying;
+
   if (!staying.empty()) stats.staying_regions = mark_attached(*rls, staying, mesh, field);
   stats.remesh_seconds = clock.lap();
   if (stats.remesh.cells > 0) mesh.remove_unused_vertices();

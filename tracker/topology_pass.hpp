@@ -121,8 +121,8 @@ struct TopologyMemory {
 /// Runs one pass on S with finest spacing h (the mesh level is 2h). `back_trace` maps a node
 /// position to where its material was at the previous pass (identity if empty).
 /// With `rls`, its regions' material decides where a back-traced node lies inside one (Eq. 11),
-/// and regions that touch or cross S are contoured into S and removed from it
-/// (tracker/region_coupling). With `droplets`, the liquid of ruptured sheets is appended
+/// and regions that touch or cross S either stay in it, contoured as S+ (keep_regions), or are
+/// contoured into S and removed from it (tracker/region_coupling). With `droplets`, the liquid of ruptured sheets is appended
 /// there as pieces (without, sheets do not rupture).
 TopologyStats resolve_topology(SurfaceMesh& mesh, double h, const TopologyOptions& options,
                                const std::function<Vec3(const Vec3&)>& back_trace, TopologyMemory& memory,

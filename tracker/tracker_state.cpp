@@ -132,6 +132,7 @@ RegionalLevelSet get_rls(BinaryReader& in) {
   RegionalLevelSet rls(domain, grid.h(), options);
   for (std::uint64_t k = 0; k < regions; ++k) {
     const auto material = in.get<MaterialId>();
+    if (material < 0 || is_region_surface(material)) fail("a region names no material");
     const int code = k == 0 ? 0 : rls.add_region(material);
     rls.region(code).material = material;
     rls.region(code).adjacent = in.get_vector<MaterialId>();
@@ -217,7 +218,9 @@ void SurfaceTracker::load_state(BinaryReader& in) {
   if (v.size() != x.size() || radius.size() != x.size() || material.size() != x.size()) fail("particle lists of different lengths");
   auto reference = in.get_map<MaterialId, double>();
   memory.region_surfaces = in.get_vector<int>();
-  const bool surfaces_in_s = in.get<std::uint8_t>() != 0;
+  // Saved between frames, after the tracker took the S+ out of S.
+  if (in.get<std::uint8_t>() != 0) fail("S holds an S+ between frames");
+  if (memory.region_surfaces.size() > size_t(kMaxRegionSurfaces)) fail("too many S+");
   const int regions = rls ? rls->region_count() : 0;
   for (int code : memory.region_surfaces) {
     if (code <= 0 || code >= regions) fail("an S+ names a region that does not exist");
@@ -230,6 +233,7 @@ void SurfaceTracker::load_state(BinaryReader& in) {
     if (code <= 0 || code >= regions) fail("an S+ names a region that does not exist");
     MaterialMesh& m = surfaces[code];
     m.material = in.get<MaterialId>();
+    if (m.material != rls->region(code).material) fail("an S+ of another material than its region's");
     m.positions = get_points(in);
     m.triangles = in.get_vector<std::array<int, 3>>();
     for (const auto& t : m.triangles) {
@@ -238,10 +242,16 @@ void SurfaceTracker::load_state(BinaryReader& in) {
       }
     }
   }
-  for (const Triangle& t : mesh.triangles()) {
-    if (is_region_surface(t.material) &&
-        (!surfaces_in_s || t.material - kRegionSurface >= static_cast<int>(memory.region_surfaces.size()))) {
-      fail("S holds an S+ that names no region");
+  const auto check_materials = [](const std::vector<Triangle>& tris) {
+    for (const Triangle& t : tris) {
+      if (t.material < 0 || is_region_surface(t.material)) fail("a triangle of S names no material");
+    }
+  };
+  check_materials(mesh.triangles());
+  check_materials(kept.triangles);
+  for (const auto& level : memory.field) {
+    for (const RlsValue& v : level) {
+      if (is_region_surface(v.code)) fail("the pass's field names no material");
     }
   }
   std::vector<Particle> particles(x.size());
@@ -257,7 +267,7 @@ void SurfaceTracker::load_state(BinaryReader& in) {
   particles_ = std::move(particles);
   reference_ = std::move(reference);
   region_surfaces_ = std::move(surfaces);
-  surfaces_in_s_ = surfaces_in_s;
+  surfaces_in_s_ = false;
   particle_stats_ = {};
 }
 

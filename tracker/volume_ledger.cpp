@@ -55,8 +55,14 @@ void VolumeLedger::rebook(MaterialId m, double change, VolumeStage from, VolumeS
   stage_of(s, to) += change;
 }
 
+std::map<MaterialId, double> VolumeLedger::liquids(const SurfaceMesh& mesh) {
+  std::map<MaterialId, double> v = material_volumes(mesh);
+  std::erase_if(v, [](const auto& mv) { return is_region_surface(mv.first); });  // the RLS holds them
+  return v;
+}
+
 void VolumeLedger::record(VolumeStage stage, const SurfaceMesh& now) {
-  std::map<MaterialId, double> volumes = material_volumes(now);
+  std::map<MaterialId, double> volumes = liquids(now);
   auto book = [&](MaterialId m, double change) { stage_of(booked_[m], stage) += change; };
   for (const auto& [m, v] : volumes) {
     const auto it = last_.find(m);

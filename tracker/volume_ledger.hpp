@@ -39,7 +39,7 @@ struct StageVolumes {
 class VolumeLedger {
  public:
   /// Starts from the volumes of S now.
-  void reset(const SurfaceMesh& mesh) { last_ = material_volumes(mesh); }
+  void reset(const SurfaceMesh& mesh) { last_ = liquids(mesh); }
   /// Books the change since the last record (or reset) to `stage`.
   void record(VolumeStage stage, const SurfaceMesh& now);
   /// Moves `change` of material m's booked change from one stage to another (a stage that
@@ -58,6 +58,8 @@ class VolumeLedger {
   }
 
  private:
+  /// material_volumes without the S+ of RLS regions (kRegionSurface on).
+  static std::map<MaterialId, double> liquids(const SurfaceMesh& mesh);
   std::map<MaterialId, double> last_;
   std::map<MaterialId, StageVolumes> booked_;
 };
