@@ -253,6 +253,12 @@ void SurfaceTracker::update_regions(const VelocityField* u, double t) {
 
 namespace {
 
+// The region half a cell inside the face abc of an outward surface (0: none, or a degenerate face).
+int code_inside(const RegionalLevelSet& rls, const Vec3& a, const Vec3& b, const Vec3& c, double h) {
+  const Vec3 n = (b - a).cross(c - a);
+  return n.squaredNorm() > 0 ? rls.sample((a + b + c) / 3.0 - 0.5 * h * n.normalized()).code : 0;
+}
+
 // An S+ split into its connected pieces, each under the code of the region found on the inner
 // side of most of its faces (0: none).
 std::map<int, MaterialMesh> pieces_by_region(const MaterialMesh& surface, const RegionalLevelSet& rls, double h) {
@@ -260,10 +266,8 @@ std::map<int, MaterialMesh> pieces_by_region(const MaterialMesh& surface, const 
   for (const auto& t : surface.triangles) sets.unite(t[0], t[1]), sets.unite(t[0], t[2]);
   std::map<int, std::map<int, int>> votes;  // piece root -> code -> faces
   for (const auto& t : surface.triangles) {
-    const Vec3 a = surface.positions[t[0]], b = surface.positions[t[1]], c = surface.positions[t[2]];
-    const Vec3 n = (b - a).cross(c - a);
-    const int code = n.squaredNorm() > 0 ? rls.sample((a + b + c) / 3.0 - 0.5 * h * n.normalized()).code : 0;
-    ++votes[sets.find(t[0])][code];
+    const auto& p = surface.positions;
+    ++votes[sets.find(t[0])][code_inside(rls, p[t[0]], p[t[1]], p[t[2]], h)];
   }
   std::map<int, int> code_of;  // piece root -> code
   for (const auto& [root, count] : votes) {
@@ -375,10 +379,8 @@ void SurfaceTracker::blocks_to_regions() {
   const auto filled = [&](const MaterialMesh& pocket) {
     int in = 0;
     for (const auto& t : pocket.triangles) {
-      const Vec3 a = pocket.positions[t[0]], b = pocket.positions[t[1]], c = pocket.positions[t[2]];
-      const Vec3 n = (b - a).cross(c - a);
-      if (n.squaredNorm() == 0) continue;
-      const int code = rls_->sample((a + b + c) / 3.0 - 0.5 * options_.h * n.normalized()).code;
+      const auto& p = pocket.positions;
+      const int code = code_inside(*rls_, p[t[0]], p[t[1]], p[t[2]], options_.h);
       in += code > 0 && rls_->region(code).attached;
     }
     return 2 * in > static_cast<int>(pocket.triangles.size());

@@ -14,8 +14,6 @@
 #include "tracker/primitive_meshes.hpp"
 #include "tracker/surface_tracker.hpp"
 #include "tracker/volume_ledger.hpp"
-#include "tracker/rls_contour.hpp"
-#include "tracker/winding_number.hpp"
 
 namespace meniscus::tracker {
 namespace {
@@ -24,9 +22,8 @@ constexpr double kH = 1.0 / 48;
 constexpr MaterialId kWater = kFirstLiquid, kOil = kFirstLiquid + 1;
 
 using testing::has_code;
+using testing::sphere_volume;
 using testing::unit_box;
-
-double sphere_volume(double r) { return 4.0 / 3.0 * std::numbers::pi * r * r * r; }
 
 // Water from 0.2 to 0.8 in x and z and up to 0.51 in y, and an RLS drop of `m` at c.
 SurfaceTracker pool_and_drop(MaterialId m, const Vec3& c, double r, int& code, TrackerOptions o) {

@@ -21,9 +21,8 @@ constexpr double kH = 1.0 / 48;
 constexpr MaterialId kWater = kFirstLiquid, kOil = kFirstLiquid + 1;
 
 using testing::has_code;
+using testing::sphere_volume;
 using testing::unit_box;
-
-double sphere_volume(double r) { return 4.0 / 3.0 * std::numbers::pi * r * r * r; }
 
 // Water in a box from 0.2 to 0.8 in x and z and from 0.2 to `top` in y, as S (0.51: the top
 // between two planes of nodes).

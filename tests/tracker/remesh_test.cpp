@@ -7,6 +7,7 @@
 #include <numbers>
 #include <set>
 
+#include "test_util.hpp"
 #include "tracker/advect_mesh.hpp"
 #include "tracker/clip_mesh.hpp"
 #include "tracker/mesh_overlap.hpp"
@@ -21,6 +22,8 @@
 namespace meniscus::tracker {
 namespace {
 
+using testing::sphere_volume;
+
 Aabb testing_unit_box() {
   Aabb b;
   b.extend(Vec3::Zero());
@@ -29,8 +32,6 @@ Aabb testing_unit_box() {
 }
 
 constexpr double kH = 1.0 / 64;
-
-double sphere_volume(double r) { return 4.0 / 3.0 * std::numbers::pi * r * r * r; }
 
 void expect_valid(const SurfaceMesh& s, const std::string& when) {
   const MeshReport r = validate(s);

@@ -20,13 +20,12 @@
 namespace meniscus::tracker {
 namespace {
 
+using testing::sphere_volume;
 using testing::unit_box;
 
 std::function<double(const Vec3&)> sphere(Vec3 c, double r) {
   return [c, r](const Vec3& x) { return (x - c).norm() - r; };
 }
-
-double sphere_volume(double r) { return 4.0 / 3.0 * std::numbers::pi * r * r * r; }
 
 SurfaceMesh as_surface(const std::vector<RegionMesh>& regions) {
   SurfaceMesh s;

@@ -1,6 +1,8 @@
 // Shared helpers of the tracker tests.
 #pragma once
 
+#include <numbers>
+
 #include "base/vec.hpp"
 #include "tracker/regional_level_set.hpp"
 
@@ -12,6 +14,8 @@ inline Aabb unit_box() {
   b.extend(Vec3::Ones());
   return b;
 }
+
+inline double sphere_volume(double r) { return 4.0 / 3.0 * std::numbers::pi * r * r * r; }
 
 /// Whether some node of the RLS carries the region code.
 inline bool has_code(const RegionalLevelSet& rls, int code) {
